@@ -1,0 +1,202 @@
+"""Dataset conventions shared by every stage (see docs/data-formats.md).
+
+Opening checks names, dimensions, units and finiteness and raises :class:`InputError`
+naming the file, the variable and what is wrong. Saving adds provenance attributes and
+writes atomically (a temporary file renamed into place), so a failed stage never leaves a
+half-written output behind.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Mapping
+
+import numpy as np
+import xarray as xr
+
+from . import __version__
+
+
+class InputError(ValueError):
+    """Bad user input: the message names the file, the variable and the problem."""
+
+
+# Accepted spellings of the units fishbeam uses; anything else is an error, not a guess.
+_UNIT_ALIASES = {
+    "m": {"m", "meter", "metre", "meters", "metres"},
+    "s": {"s", "second", "seconds", "sec"},
+    "1": {"1", "", "-", "dimensionless", "rad", "radian"},
+    "kg m-3": {"kg m-3", "kg/m3", "kg/m^3", "kg m^-3"},
+    "m2": {"m2", "m^2"},
+    "m4": {"m4", "m^4"},
+    "N m-1": {"N m-1", "N/m"},
+    "N": {"N"},
+    "N m": {"N m", "N*m", "Nm"},
+    "Pa s": {"Pa s", "Pa*s", "Pa.s"},
+}
+
+
+def _normalise_unit(unit: str) -> str:
+    u = unit.strip()
+    for canonical, aliases in _UNIT_ALIASES.items():
+        if u in aliases:
+            return canonical
+    return u
+
+
+def check_variable(
+    ds: xr.Dataset,
+    name: str,
+    dims: tuple[str, ...] | None,
+    units: str | None,
+    source: str,
+    optional: bool = False,
+    allow_nan: bool = False,
+) -> xr.DataArray | None:
+    """Return ``ds[name]`` after checking its dimensions, units and values.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+    name : str
+        Variable name.
+    dims : tuple of str or None
+        Required dimension names (any order); ``None`` skips the check.
+    units : str or None
+        Required ``units`` attribute (canonical spelling, aliases accepted).
+    source : str
+        File name, used in error messages.
+    optional : bool
+        Return ``None`` instead of raising when the variable is absent.
+    allow_nan : bool
+        Accept NaN values.
+    """
+    if name not in ds.variables:
+        if optional:
+            return None
+        raise InputError(f"{source}: variable '{name}' is missing (has: {sorted(ds.variables)})")
+    da = ds[name]
+    if dims is not None and set(da.dims) != set(dims):
+        raise InputError(
+            f"{source}: variable '{name}' has dimensions {da.dims}, expected {tuple(dims)}"
+        )
+    if units is not None:
+        got = da.attrs.get("units")
+        if got is None:
+            raise InputError(f"{source}: variable '{name}' has no 'units' attribute (expected '{units}')")
+        if _normalise_unit(str(got)) != _normalise_unit(units):
+            raise InputError(
+                f"{source}: variable '{name}' has units '{got}', expected '{units}' "
+                "(fishbeam files are SI; convert before use)"
+            )
+    if not allow_nan and np.issubdtype(da.dtype, np.number):
+        bad = ~np.isfinite(da.values)
+        if bad.any():
+            idx = np.argwhere(bad)[0]
+            where = ", ".join(f"{d}={i}" for d, i in zip(da.dims, idx))
+            raise InputError(
+                f"{source}: variable '{name}' has {int(bad.sum())} NaN/inf values (first at {where})"
+            )
+    return da
+
+
+def open_checked(path: str | os.PathLike, spec: Mapping[str, tuple]) -> xr.Dataset:
+    """Open a NetCDF file and check variables against ``spec``.
+
+    ``spec`` maps a variable name to ``(dims, units)`` or ``(dims, units, optional)``.
+    The file is loaded into memory and closed.
+    """
+    path = Path(path)
+    if not path.exists():
+        raise InputError(f"{path}: file does not exist")
+    try:
+        with xr.open_dataset(path) as ds:
+            ds = ds.load()
+    except Exception as exc:  # netCDF4/h5py raise many types for corrupt files
+        raise InputError(f"{path}: cannot be read as NetCDF ({exc})") from exc
+    for name, entry in spec.items():
+        dims, units, *rest = entry
+        check_variable(ds, name, dims, units, str(path), optional=bool(rest and rest[0]))
+    for coord in ("time", "s"):
+        if coord in ds.coords:
+            check_variable(ds, coord, None, "s" if coord == "time" else "m", str(path))
+            values = ds[coord].values
+            if values.size > 1 and not np.all(np.diff(values) > 0):
+                raise InputError(f"{path}: coordinate '{coord}' is not strictly increasing")
+    return ds
+
+
+def attrs(units: str, long_name: str, **extra) -> dict:
+    """Attribute dictionary for a variable: units, long_name and extras (e.g. frame)."""
+    out = {"units": units, "long_name": long_name}
+    out.update(extra)
+    return out
+
+
+def _jsonable(value):
+    if isinstance(value, Mapping):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, (np.floating, np.integer)):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, Path):
+        return str(value)
+    return value
+
+
+def provenance(stage: str, params: Mapping | None = None) -> dict:
+    """Provenance attributes: package version, stage and its parameters (as JSON)."""
+    return {
+        "fishbeam_version": __version__,
+        "fishbeam_stage": stage,
+        "fishbeam_parameters": json.dumps(_jsonable(dict(params or {})), sort_keys=True),
+        "Conventions": "CF-1.8",
+    }
+
+
+def save_dataset(ds: xr.Dataset, path: str | os.PathLike, stage: str, params: Mapping | None = None) -> Path:
+    """Write ``ds`` to NetCDF-4 atomically, with provenance attributes.
+
+    The output is deterministic (no timestamps), so re-running a stage on the same input gives
+    byte-identical files and Snakemake's checksums do not trigger needless downstream runs.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    ds = ds.copy()
+    ds.attrs.update(provenance(stage, params))
+    encoding = {
+        name: {"zlib": True, "complevel": 4}
+        for name, var in ds.data_vars.items()
+        if np.issubdtype(var.dtype, np.number)
+    }
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".part", dir=path.parent)
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise
+    return path
+
+
+def write_json(data: Mapping, path: str | os.PathLike) -> Path:
+    """Write a JSON summary atomically (sorted keys, deterministic)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".part")
+    tmp.write_text(json.dumps(_jsonable(dict(data)), indent=2, sort_keys=True) + "\n")
+    os.replace(tmp, path)
+    return path
+
+
+def stage_parameters(ds: xr.Dataset) -> dict:
+    """The parameters a fishbeam output was made with (from its provenance)."""
+    return json.loads(ds.attrs.get("fishbeam_parameters", "{}"))

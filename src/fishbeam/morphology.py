@@ -1,0 +1,128 @@
+"""Body morphology: cross-section area, second moment of area and density along the body.
+
+The cross-section is an ellipse of full lateral width ``w`` and full dorso-ventral height
+``h``. Bending happens in the deformation plane, i.e. about the dorso-ventral axis, so the
+lateral semi-axis ``w/2`` is the lever arm:
+
+    A = pi w h / 4,        I = pi w^3 h / 64.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from .io import InputError, attrs, check_variable, open_checked
+
+
+def ellipse_area(width, height):
+    """Area of an elliptical section [m2] from full width and height [m]."""
+    return np.pi * np.asarray(width) * np.asarray(height) / 4.0
+
+
+def ellipse_second_moment(width, height):
+    """Second moment of area [m4] of an ellipse about its dorso-ventral (height) axis."""
+    return np.pi * np.asarray(width) ** 3 * np.asarray(height) / 64.0
+
+
+def make_morphology(s, width, height, density) -> xr.Dataset:
+    """Build a ``morphology.nc`` dataset.
+
+    Parameters
+    ----------
+    s : array (n,)
+        Arc length from the snout [m].
+    width, height : array (n,)
+        Full lateral width and dorso-ventral height of the elliptical section [m].
+    density : float or array (n,)
+        Tissue density [kg m-3].
+    """
+    s = np.asarray(s, float)
+    density = np.broadcast_to(np.asarray(density, float), s.shape)
+    ds = xr.Dataset(
+        {
+            "width": ("s", np.asarray(width, float), attrs("m", "full lateral width of the section")),
+            "height": ("s", np.asarray(height, float), attrs("m", "full dorso-ventral height of the section")),
+            "density": ("s", density.copy(), attrs("kg m-3", "tissue density")),
+        },
+        coords={"s": ("s", s, attrs("m", "arc length from the snout"))},
+    )
+    return with_section_properties(ds)
+
+
+def with_section_properties(ds: xr.Dataset) -> xr.Dataset:
+    """Add ``area`` and ``second_moment`` from the ellipse where the dataset lacks them."""
+    ds = ds.copy()
+    if "area" not in ds:
+        ds["area"] = ("s", ellipse_area(ds.width.values, ds.height.values), attrs("m2", "cross-section area"))
+    if "second_moment" not in ds:
+        ds["second_moment"] = (
+            "s",
+            ellipse_second_moment(ds.width.values, ds.height.values),
+            attrs("m4", "second moment of area about the dorso-ventral axis"),
+        )
+    return ds
+
+
+def open_morphology(path) -> xr.Dataset:
+    """Open and check a ``morphology.nc`` file; fill in ellipse section properties."""
+    ds = open_checked(
+        path,
+        {
+            "width": (("s",), "m"),
+            "height": (("s",), "m"),
+            "area": (("s",), "m2", True),
+            "second_moment": (("s",), "m4", True),
+        },
+    )
+    density = check_variable(ds, "density", None, "kg m-3", str(path))
+    if density.ndim == 0:
+        ds["density"] = ("s", np.full(ds.sizes["s"], float(density)), density.attrs)
+    for name in ("width", "height", "density"):
+        if np.any(ds[name].values < 0):
+            raise InputError(f"{path}: variable '{name}' has negative values")
+    if np.any(ds["density"].values <= 0):
+        raise InputError(f"{path}: variable 'density' must be positive")
+    if ds.s.values[0] < 0:
+        raise InputError(f"{path}: coordinate 's' starts below 0 (s is arc length from the snout)")
+    return with_section_properties(ds)
+
+
+def on_grid(morph: xr.Dataset, s) -> xr.Dataset:
+    """Morphology linearly interpolated to arc lengths ``s`` [m] (no extrapolation)."""
+    s = np.asarray(s, float)
+    lo, hi = float(morph.s[0]), float(morph.s[-1])
+    tol = 1e-9 * max(hi, 1e-12)
+    if s.min() < lo - tol or s.max() > hi + tol:
+        raise InputError(
+            f"morphology covers s in [{lo:.6g}, {hi:.6g}] m but values are needed on [{s.min():.6g}, {s.max():.6g}] m"
+        )
+    s_clip = np.clip(s, lo, hi)
+    return morph.interp(s=s_clip).assign_coords(s=s)
+
+
+def body_length(morph: xr.Dataset) -> float:
+    """Body length l [m] (the last arc-length coordinate)."""
+    return float(morph.s[-1])
+
+
+def larva_morphology(length=3.8e-3, n=101, max_width=0.45e-3, max_height=0.55e-3, density=1000.0,
+                     tip_fraction=0.15) -> xr.Dataset:
+    """A smooth zebrafish-larva-like body: rounded snout, widest at ~0.2 l, tapering tail.
+
+    Section sizes follow ``w(s) = w_max * g(s/l)`` with ``g`` rising like a half-ellipse over the
+    first 20 % of the body and then tapering linearly to ``tip_fraction`` of the maximum at the
+    tail tip (a beam needs non-zero stiffness and mass at its free end). A value of 0 at the snout
+    closes the surface mesh there.
+    """
+    s = np.linspace(0.0, length, n)
+    u = s / length
+    g = np.where(
+        u < 0.2,
+        np.sqrt(np.clip(1.0 - ((u - 0.2) / 0.2) ** 2, 0.0, 1.0)),
+        1.0 - (1.0 - tip_fraction) * (u - 0.2) / 0.8,
+    )
+    g = np.maximum(g, 0.0)
+    # the mechanical model needs non-zero section at s = 0; the surface closes with an apex anyway
+    g[0] = max(g[1] * 0.5, 1e-3)
+    return make_morphology(s, max_width * g, max_height * g, density)
