@@ -19,7 +19,7 @@ angle imposed by a mirrored ghost segment so that ``theta(0) = 0`` holds at the 
 Two Jacobians: ``"method"`` perturbs every variable in turn (one-sided finite differences,
 ``n_var`` residual evaluations) and solves densely, as the method did; ``"fast"`` perturbs
 groups of columns that share no residual row (30 evaluations whatever ``n``), stores the
-banded result sparsely, factorises it once and reuses the factorisation while Newton converges
+banded result, factorises it (banded LU, LAPACK gbtrf) once and reuses the factorisation while Newton converges
 well. Both build exactly the same finite differences.
 """
 
@@ -32,8 +32,8 @@ from typing import Callable
 
 import numpy as np
 import scipy.linalg
+import scipy.linalg.lapack as lapack
 import scipy.sparse
-import scipy.sparse.linalg
 import xarray as xr
 
 from . import beam
@@ -211,6 +211,34 @@ class _Layout:
         for gi, g in enumerate(self.groups):
             group_of[g] = gi
         self.pattern_group = group_of[self.pattern_cols]
+        self.bandwidth = int(np.max(np.abs(self.pattern_rows - self.pattern_cols)))
+
+
+class BandedJacobian:
+    """A banded matrix in LAPACK ``gbtrf`` storage, factorised by LU with partial pivoting."""
+
+    def __init__(self, rows, cols, vals, size, bandwidth):
+        kl = ku = bandwidth
+        self.kl, self.ku, self.size = kl, ku, size
+        self.rows, self.cols, self.vals = rows, cols, vals
+        ab = np.zeros((2 * kl + ku + 1, size))
+        ab[kl + ku + rows - cols, cols] = vals
+        lu, piv, info = lapack.dgbtrf(ab, kl, ku)
+        if info > 0:
+            raise np.linalg.LinAlgError(f"singular Jacobian: zero pivot in column {info - 1}")
+        self._lu, self._piv = lu, piv
+
+    def solve(self, rhs):
+        x, info = lapack.dgbtrs(self._lu, self.kl, self.ku, rhs, self._piv)
+        return x
+
+    def toarray(self):
+        out = np.zeros((self.size, self.size))
+        out[self.rows, self.cols] = self.vals
+        return out
+
+    def tocsc(self):
+        return scipy.sparse.csc_matrix((self.vals, (self.rows, self.cols)), shape=(self.size, self.size))
 
 
 class Stepper:
@@ -352,8 +380,8 @@ class Stepper:
         self.stats["jacobians"] += 1
         return J
 
-    def jacobian_fast(self, xs, old, loads, F0=None):
-        """Sparse finite-difference Jacobian by column grouping over the banded structure."""
+    def jacobian_fast(self, xs, old, loads, F0=None) -> BandedJacobian:
+        """Banded finite-difference Jacobian by column grouping, LU-factorised."""
         L = self.layout
         F0 = self.residual(xs, old, loads) if F0 is None else F0
         h = self.fd_step
@@ -364,7 +392,7 @@ class Stepper:
             diffs[gi] = (self.residual(xp, old, loads) - F0) / h
         vals = diffs[L.pattern_group, L.pattern_rows]
         self.stats["jacobians"] += 1
-        return scipy.sparse.csc_matrix((vals, (L.pattern_rows, L.pattern_cols)), shape=(xs.size, xs.size))
+        return BandedJacobian(L.pattern_rows, L.pattern_cols, vals, xs.size, L.bandwidth)
 
     # -- one step --------------------------------------------------------------------------
     def step(self, old: State, loads: Loads, t: float, step_index: int = -1) -> State:
@@ -381,37 +409,58 @@ class Stepper:
         F = self.residual(xs, old, loads)
         res = np.max(np.abs(F))
         prev_step = None
-        for it in range(1, self.max_iter + 1):
-            if res <= self.tol:
-                break
+        fresh = False
+        converged = res <= self.tol
+        it = 0
+        while not converged and it < self.max_iter:
+            it += 1
             if self.jacobian == "method":
                 J = self.jacobian_method(xs, old, loads, F)
                 dx = scipy.linalg.solve(J, -F, check_finite=False)
+                fresh = True
             else:
                 if self._lu is None:
-                    self._lu = scipy.sparse.linalg.splu(self.jacobian_fast(xs, old, loads, F))
+                    self._lu = self.jacobian_fast(xs, old, loads, F)
+                    fresh = True
                 dx = self._lu.solve(-F)
-            step_norm = np.max(np.abs(dx))
-            xs = xs + dx
-            F = self.residual(xs, old, loads)
-            res = np.max(np.abs(F))
+            # a diverging update is refused: a stale Jacobian is refreshed, a fresh one backtracks
+            lam = 1.0
+            while True:
+                x_try = xs + lam * dx
+                F_try = self.residual(x_try, old, loads)
+                res_try = np.max(np.abs(F_try))
+                # full Newton steps; only a diverging update (non-finite, or growing the residual
+                # tenfold) is refused
+                ok = np.isfinite(res_try) and (res_try < 10.0 * res or res_try <= self.tol)
+                if ok:
+                    break
+                if not fresh:
+                    break
+                lam *= 0.5
+                if lam < 1e-4:
+                    break
             self.stats["iterations"] += 1
-            if not np.isfinite(res):
-                break
-            # a reused factorisation that contracts slowly is refreshed
+            if not ok:
+                if not fresh:  # stale factorisation: refresh and try again from the same point
+                    self._lu = None
+                    prev_step = None
+                    continue
+                raise ConvergenceError(
+                    f"Newton-Raphson stalled at step {step_index} (t = {t:.6g} s) after {it} iterations: "
+                    f"max scaled residual {res:.3e}"
+                )
+            step_norm = lam * np.max(np.abs(dx))
+            xs, F, res = x_try, F_try, res_try
             if self.jacobian == "fast" and prev_step is not None and step_norm > 0.2 * prev_step:
-                self._lu = None
+                self._lu = None  # slow contraction: refresh the factorisation next iteration
+            fresh = False if self.jacobian == "fast" else True
             prev_step = step_norm
-            if step_norm <= self.tol * (1.0 + np.max(np.abs(xs))) and res <= 1e3 * self.tol * (1.0 + np.max(np.abs(xs))):
-                break
-        else:
+            scale = 1.0 + np.max(np.abs(xs))
+            converged = res <= self.tol or (step_norm <= self.tol * scale and res <= 1e3 * self.tol * scale)
+        if not converged:
             raise ConvergenceError(
                 f"Newton-Raphson did not converge at step {step_index} (t = {t:.6g} s) after "
                 f"{self.max_iter} iterations: max scaled residual {res:.3e}"
-            )
-        if not np.isfinite(res):
-            raise ConvergenceError(
-                f"Newton-Raphson diverged at step {step_index} (t = {t:.6g} s): residual is not finite"
             )
         self.stats["steps"] += 1
         new = self.unpack(xs)
@@ -497,7 +546,6 @@ def simulate(
     records = []
     work = 0.0
     e0 = energies(model, state)
-    muscle_prev = loads(t_start).muscle_moment
     kappa_prev = _curvature(model, state.theta)
     w = model.node_length
     t0 = _time.process_time()
@@ -529,7 +577,6 @@ def simulate(
             last_report = (20 * i) // n_steps
             progress(f"forward: step {i}/{n_steps} t = {t:.4g} s ({100 * i // n_steps} %), "
                      f"{stepper.stats['iterations'] / i:.2f} Newton iterations per step")
-    del muscle_prev
     cpu = _time.process_time() - t0
     return _to_dataset(model, records, e0, stepper, dt, cpu, jacobian)
 
@@ -566,6 +613,7 @@ def _to_dataset(model, records, e0, stepper, dt, cpu, jacobian) -> xr.Dataset:
             "theta_segment": (("time", "s_segment"), np.stack([st.theta for st in states]), attrs("1", "segment angle")),
             "normal_force_segment": (("time", "s_segment"), np.stack([st.N for st in states]), attrs("N", "segment normal force")),
             "shear_force_segment": (("time", "s_segment"), np.stack([st.Q for st in states]), attrs("N", "segment shear force")),
+            "angular_velocity_segment": (("time", "s_segment"), np.stack([st.omega for st in states]), attrs("s-1", "segment angular velocity")),
         },
         coords={
             "time": ("time", times, attrs("s", "time")),
@@ -591,6 +639,18 @@ def _to_dataset(model, records, e0, stepper, dt, cpu, jacobian) -> xr.Dataset:
     )
     ds_.attrs["cpu_seconds"] = float(cpu)  # informative; not deterministic, kept out of saved files by callers
     return ds_
+
+
+def final_state(ds: xr.Dataset, model: BeamModel) -> State:
+    """The State at the last time of a :func:`simulate` result, to continue a run from it."""
+    last = ds.isel(time=-1)
+    c = last.centreline.values
+    return State(
+        xi=c[:, 0] - model.s, eta=c[:, 1].copy(), v=last.velocity.values.copy(), a=last.acceleration.values.copy(),
+        M=last.bending_moment.values.copy(), theta=last.theta_segment.values.copy(),
+        N=last.normal_force_segment.values.copy(), Q=last.shear_force_segment.values.copy(),
+        omega=last.angular_velocity_segment.values.copy(),
+    )
 
 
 def stderr_progress(msg: str) -> None:

@@ -106,23 +106,23 @@ def body_length(morph: xr.Dataset) -> float:
     return float(morph.s[-1])
 
 
-def larva_morphology(length=3.8e-3, n=101, max_width=0.45e-3, max_height=0.55e-3, density=1000.0,
-                     tip_fraction=0.15) -> xr.Dataset:
-    """A smooth zebrafish-larva-like body: rounded snout, widest at ~0.2 l, tapering tail.
+def larva_profile(u, tip_fraction=0.1, widest=0.2, snout_fraction=0.5):
+    """Fish-like section profile g(u), u = s/l, with maximum 1 at ``u = widest``.
 
-    Section sizes follow ``w(s) = w_max * g(s/l)`` with ``g`` rising like a half-ellipse over the
-    first 20 % of the body and then tapering linearly to ``tip_fraction`` of the maximum at the
-    tail tip (a beam needs non-zero stiffness and mass at its free end). A value of 0 at the snout
-    closes the surface mesh there.
+    Two parabolas joined with zero slope at ``widest`` (C1, no kink): from ``snout_fraction``
+    at the snout up to 1, then down to ``tip_fraction`` at the tail tip. A beam needs non-zero
+    mass and stiffness at its free ends; the surface mesh closes snout and tail with an apex.
     """
+    u = np.asarray(u, float)
+    head = snout_fraction + (1.0 - snout_fraction) * (1.0 - ((widest - u) / widest) ** 2)
+    tail = tip_fraction + (1.0 - tip_fraction) * (1.0 - ((u - widest) / (1.0 - widest)) ** 2)
+    return np.where(u < widest, head, tail)
+
+
+def larva_morphology(length=3.8e-3, n=101, max_width=0.45e-3, max_height=0.55e-3, density=1000.0,
+                     tip_fraction=0.1, widest=0.2) -> xr.Dataset:
+    """A zebrafish-larva-like body of ``n`` stations: smooth profile :func:`larva_profile` for
+    width and height, uniform density."""
     s = np.linspace(0.0, length, n)
-    u = s / length
-    g = np.where(
-        u < 0.2,
-        np.sqrt(np.clip(1.0 - ((u - 0.2) / 0.2) ** 2, 0.0, 1.0)),
-        1.0 - (1.0 - tip_fraction) * (u - 0.2) / 0.8,
-    )
-    g = np.maximum(g, 0.0)
-    # the mechanical model needs non-zero section at s = 0; the surface closes with an apex anyway
-    g[0] = max(g[1] * 0.5, 1e-3)
+    g = larva_profile(s / length, tip_fraction, widest)
     return make_morphology(s, max_width * g, max_height * g, density)

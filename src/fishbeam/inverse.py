@@ -1,0 +1,194 @@
+"""Inverse dynamics: N, Q, M from kinematics and external forces (spec section 3).
+
+At each time the three distributions are interpolating splines over uniformly spaced control
+points (:class:`fishbeam.splines.ControlSpline`; quintic, 12 points, ends fixed at 0 by
+default) chosen to minimise the squared residuals of S10, S11 and S16 at every evaluation point
+along the body. The residuals are the functions of :mod:`fishbeam.beam`, the same the forward
+simulator solves.
+
+The problem is made nondimensional so that no balance dominates by its units: control values of
+``N`` and ``Q`` in units of a force scale ``F``, of ``M`` in ``F l``; force residuals in ``F / l``,
+moment residuals in ``F``. Two solvers give the same answer:
+
+``lm``      the method's: Levenberg-Marquardt per time step (``scipy.optimize.least_squares``),
+            treating the residuals as a general non-linear function;
+``linear``  the residuals are affine in the control values, so all time steps are one batched
+            linear least-squares problem, solved by batched QR.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+from scipy.optimize import least_squares
+
+from . import beam
+from .io import InputError, attrs
+from .splines import ControlSpline
+
+
+@dataclass
+class BodyState:
+    """What the balances need along the body, arrays over (time, s) [SI]."""
+
+    theta: np.ndarray
+    dtheta_ds: np.ndarray
+    acceleration: np.ndarray  # (time, s, 2), relative to the frame of the equations
+    theta_tt: np.ndarray
+    rho_A: np.ndarray  # (s,)
+    rho_I: np.ndarray  # (s,)
+    force: np.ndarray  # (time, s, 2) total external force per unit length
+    moment: np.ndarray  # (time, s) total external moment per unit length
+
+
+def residuals(N, dN, Q, dQ, M, dM, b: BodyState, idx=slice(None)):
+    """Residuals of S10-S11 [N m-1] (..., s, 2) and S16 [N] (..., s) for given distributions."""
+    th, dth = b.theta[idx], b.dtheta_ds[idx]
+    dF = beam.internal_force_derivative(N, dN, Q, dQ, th, dth)
+    rf = beam.force_balance_residual(b.rho_A, b.acceleration[idx], dF, b.force[idx])
+    rm = beam.moment_balance_residual(b.rho_I, b.theta_tt[idx], dM, Q, b.moment[idx])
+    return rf, rm
+
+
+class _System:
+    """Nondimensional affine least-squares system r(c) = A c - y for every time step."""
+
+    def __init__(self, body: BodyState, s, spline: ControlSpline):
+        self.body, self.s, self.spline = body, s, spline
+        self.B = spline.basis(s)
+        self.dB = spline.basis(s, 1)
+        self.length = spline.length
+        nt = body.theta.shape[0]
+        scale = np.sqrt(np.mean(np.sum(body.force**2, -1)) + np.mean(np.sum((body.rho_A[:, None] * body.acceleration).reshape(-1, 2) ** 2, -1)))
+        self.F = max(scale, 1e-300) * self.length  # force scale [N]
+        self.nt, self.ns, self.nk = nt, s.size, self.B.shape[1]
+
+    def split(self, c):
+        """Nondimensional unknowns (..., 3 nk) -> physical N, Q, M control values."""
+        k = self.nk
+        return c[..., :k] * self.F, c[..., k:2 * k] * self.F, c[..., 2 * k:] * self.F * self.length
+
+    def weighted(self, rf, rm):
+        """Stack residuals into the nondimensional vector (..., 3 ns)."""
+        return np.concatenate([rf[..., 0] * self.length / self.F, rf[..., 1] * self.length / self.F,
+                               rm / self.F], axis=-1)
+
+    def evaluate(self, c, idx=slice(None)):
+        """Nondimensional residual vector for nondimensional unknowns ``c``."""
+        cN, cQ, cM = self.split(c)
+        B, dB = self.B, self.dB
+        rf, rm = residuals(cN @ B.T, cN @ dB.T, cQ @ B.T, cQ @ dB.T, cM @ B.T, cM @ dB.T, self.body, idx)
+        return self.weighted(rf, rm)
+
+    def matrices(self):
+        """(A, y): A (nt, 3 ns, 3 nk), y (nt, 3 ns) with residual = A c - y, built from the same
+        residual functions applied to each basis function (the residual is affine in c)."""
+        zero = np.zeros((self.nt, self.ns))
+        r0 = self.weighted(*residuals(zero, zero, zero, zero, zero, zero, self.body))
+        B = self.B.T[None, :, :]  # (1, nk, ns) -> broadcast over time
+        dB = self.dB.T[None, :, :]
+        z = np.zeros_like(B)
+        L, F = self.length, self.F
+        ex = lambda a: a[:, None]  # (nt, 1, ...) broadcast over basis functions
+        b = self.body
+        body_lin = BodyState(ex(b.theta), ex(b.dtheta_ds), np.zeros((self.nt, 1, self.ns, 2)), np.zeros((self.nt, 1, self.ns)),
+                             b.rho_A, b.rho_I, np.zeros((self.nt, 1, self.ns, 2)), np.zeros((self.nt, 1, self.ns)))
+        cols = []
+        for N, dN, Q, dQ, M, dM, unit in ((B, dB, z, z, z, z, F), (z, z, B, dB, z, z, F), (z, z, z, z, B, dB, F * L)):
+            rf, rm = residuals(N * unit, dN * unit, Q * unit, dQ * unit, M * unit, dM * unit, body_lin)
+            cols.append(self.weighted(rf, rm))  # (nt, nk, 3 ns)
+        A = np.concatenate(cols, axis=1).transpose(0, 2, 1)
+        return A, -r0
+
+
+def solve_linear(system: _System):
+    """All time steps at once: batched QR least squares. Returns nondimensional c (nt, 3 nk)."""
+    A, y = system.matrices()
+    q, r = np.linalg.qr(A)
+    rhs = np.einsum("tij,ti->tj", q, y)
+    return np.linalg.solve(r, rhs[..., None])[..., 0]
+
+
+def solve_lm(system: _System, tol=1e-14):
+    """The method's solver: Levenberg-Marquardt per time step, warm-started from the last."""
+    nk3 = 3 * system.nk
+    out = np.empty((system.nt, nk3))
+    c = np.zeros(nk3)
+    for i in range(system.nt):
+        res = least_squares(lambda x: system.evaluate(x, i), c, method="lm", xtol=tol, ftol=tol, gtol=tol)
+        c = res.x
+        out[i] = c
+    return out
+
+
+SOLVERS = {"linear": solve_linear, "lm": solve_lm}
+
+
+def body_state(frame: xr.Dataset, morph: xr.Dataset, force, moment) -> BodyState:
+    """Gather the balances' inputs from a head-frame dataset, morphology and external loads."""
+    return BodyState(
+        theta=frame.theta.values,
+        dtheta_ds=frame.curvature.values,
+        acceleration=frame.acceleration.transpose("time", "s", "component").values,
+        theta_tt=frame.theta_tt.values,
+        rho_A=(morph.density * morph.area).values,
+        rho_I=(morph.density * morph.second_moment).values,
+        force=np.asarray(force),
+        moment=np.asarray(moment),
+    )
+
+
+def reconstruct(frame: xr.Dataset, morph: xr.Dataset, force, moment, n_control=12, degree=5,
+                fixed_ends=True, solver="linear") -> xr.Dataset:
+    """Internal forces and moments along the body at every time (``internal_forces.nc``).
+
+    Parameters
+    ----------
+    frame : head-frame dataset from :func:`fishbeam.frames.head_frame` (or any frame whose
+        ``theta``, ``curvature``, ``acceleration``, ``theta_tt`` are consistent with the loads)
+    morph : morphology on the same ``s`` grid
+    force : (time, s, 2) total external force per unit length in that frame [N m-1]
+        (fluid + fictitious)
+    moment : (time, s) total external moment per unit length [N]
+    n_control, degree, fixed_ends : the spline (method: 12, 5, True)
+    solver : {"linear", "lm"}
+
+    Returns
+    -------
+    Dataset with ``normal_force``, ``shear_force``, ``bending_moment`` (time, s), the residuals
+    ``residual_force`` (time, s, component) and ``residual_moment`` (time, s), and the control
+    values (time, control).
+    """
+    if solver not in SOLVERS:
+        raise ValueError(f"unknown solver {solver!r}; choose one of {sorted(SOLVERS)}")
+    s = frame.s.values
+    if abs(s[0]) > 1e-12 * s[-1]:
+        raise InputError("inverse dynamics needs the kinematics to start at the snout (s = 0)")
+    spline = ControlSpline(float(s[-1]), n_control, degree, fixed_ends)
+    body = body_state(frame, morph, force, moment)
+    system = _System(body, s, spline)
+    c = SOLVERS[solver](system)
+    cN, cQ, cM = system.split(c)
+    B, dB = system.B, system.dB
+    N, Q, M = cN @ B.T, cQ @ B.T, cM @ B.T
+    rf, rm = residuals(N, cN @ dB.T, Q, cQ @ dB.T, M, cM @ dB.T, body)
+    ctrl = lambda a: spline.full_values(a)
+    out = xr.Dataset(
+        {
+            "normal_force": (("time", "s"), N, attrs("N", "normal force N (positive in compression)")),
+            "shear_force": (("time", "s"), Q, attrs("N", "shear force Q")),
+            "bending_moment": (("time", "s"), M, attrs("N m", "bending moment M* (elastic + muscle, S16)")),
+            "residual_force": (("time", "s", "component"), rf, attrs("N m-1", "residual of S10-S11", frame="head")),
+            "residual_moment": (("time", "s"), rm, attrs("N", "residual of S16")),
+            "normal_force_control": (("time", "control"), ctrl(cN), attrs("N", "control-point values of N")),
+            "shear_force_control": (("time", "control"), ctrl(cQ), attrs("N", "control-point values of Q")),
+            "bending_moment_control": (("time", "control"), ctrl(cM), attrs("N m", "control-point values of M")),
+        },
+        coords={"time": frame.time, "s": frame.s, "component": ["x", "y"],
+                "s_control": ("control", spline.s_control, attrs("m", "control-point positions"))},
+    )
+    out.attrs.update({"solver": solver, "n_control": n_control, "spline_degree": degree,
+                      "fixed_ends": int(fixed_ends)})
+    return out

@@ -1,0 +1,150 @@
+"""Figures from datasets (never computes physics). Every figure is saved as PNG and PDF."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def save(fig, path_png, path_pdf=None):
+    """Save a figure as PNG (and PDF: same stem if not given), then close it."""
+    path_png = Path(path_png)
+    path_pdf = Path(path_pdf) if path_pdf else path_png.with_suffix(".pdf")
+    path_png.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path_png, dpi=150, bbox_inches="tight")
+    fig.savefig(path_pdf, bbox_inches="tight", metadata={"CreationDate": None})
+    plt.close(fig)
+
+
+def _map(ax, t, s, values, title, unit, period, length, cmap="RdBu_r", symmetric=True, vmax=None):
+    v = np.asarray(values)
+    vmax = vmax if vmax is not None else (np.nanmax(np.abs(v)) or 1.0)
+    kw = dict(vmin=-vmax, vmax=vmax) if symmetric else {}
+    im = ax.pcolormesh(np.asarray(s) / length, (np.asarray(t) - t[0]) / period, v, shading="auto", cmap=cmap, **kw)
+    ax.set_title(title)
+    ax.set_xlabel("s / l")
+    ax.set_ylabel("t / T")
+    plt.colorbar(im, ax=ax, label=unit)
+    return im
+
+
+def cantilever_figure(sim, summary):
+    """Method Fig. S2A: the simulated beam over the static elastica."""
+    fig, ax = plt.subplots(figsize=(6, 4))
+    el = sim.elastica.values
+    ax.plot(el[:, 0] * 1e3, el[:, 1] * 1e3, color="k", lw=3, alpha=0.3, label="static elastica (solve_bvp)")
+    c = sim.centreline.values[-1]
+    ax.plot(c[:, 0] * 1e3, c[:, 1] * 1e3, "-", color="0.4", lw=1.5, label=f"simulated, n = {summary['n']}")
+    ax.plot(*(np.array(summary["elastica_tip"]) * 1e3), "o", mfc="none", color="g", label="elastica tip")
+    ax.annotate("", xy=(c[-1, 0] * 1e3, c[-1, 1] * 1e3 - 25), xytext=(c[-1, 0] * 1e3, c[-1, 1] * 1e3),
+                arrowprops=dict(arrowstyle="->", color="g", lw=2))
+    for x, y in c[::8]:
+        ax.annotate("", xy=(x * 1e3, y * 1e3 - 10), xytext=(x * 1e3, y * 1e3), arrowprops=dict(arrowstyle="->", color="r"))
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    ax.set_title(f"Cantilever: tip error {100 * summary['error_fraction_of_length']:.4f} % of l")
+    ax.legend(loc="lower left", fontsize=8)
+    return fig
+
+
+def swimmer_figures(ref, out):
+    """Method Figs. S2B-E: motion, selected cycle by phase, elastic and muscle moment."""
+    T = 1.0 / ref.attrs["frequency"]
+    L = float(ref.s[-1])
+    c = ref.centreline.values * 1e3
+    t = ref.time.values
+    mask = (t >= ref.attrs["cycle_start"] - 1e-12) & (t <= ref.attrs["cycle_end"] + 1e-12)
+    fig, axs = plt.subplots(2, 2, figsize=(11, 8))
+    ax = axs[0, 0]
+    for i in range(0, t.size, max(1, t.size // 25)):
+        ax.plot(c[i, :, 0], c[i, :, 1], color="0.6", lw=0.7)
+    ax.plot(c[:, 0, 0], c[:, 0, 1], color="g", label="head")
+    ax.plot(c[:, -1, 0], c[:, -1, 1], color="purple", label="tail")
+    ax.set_aspect("equal"); ax.set_title("B: motion"); ax.set_xlabel("x [mm]"); ax.set_ylabel("y [mm]"); ax.legend()
+    ax = axs[0, 1]
+    idx = np.flatnonzero(mask)
+    cmap = plt.get_cmap("twilight")
+    for j in idx[:: max(1, idx.size // 30)]:
+        phase = (t[j] - t[idx[0]]) / T
+        ax.plot(c[j, :, 0], c[j, :, 1], color=cmap(phase), lw=1)
+    ax.plot(c[idx, 0, 0], c[idx, 0, 1], "k", lw=1)
+    ax.set_aspect("equal"); ax.set_title("C: selected cycle, coloured by phase"); ax.set_xlabel("x [mm]")
+    _map(axs[1, 0], t[mask], ref.s.values, ref.elastic_moment.values[mask] * 1e9, "D: elastic moment", "nN m", T, L)
+    _map(axs[1, 1], t[mask], ref.s.values, ref.muscle_moment.values[mask] * 1e9, "E: muscle moment", "nN m", T, L)
+    fig.tight_layout()
+    return fig
+
+
+def reconstruction_figure(out, summary):
+    """Method Fig. S3: reference, reconstruction and difference for N, Q, M."""
+    T = 1.0 / summary["parameters"]["frequency"]
+    L = float(out.s[-1])
+    t = out.time.values
+    mask = (t >= out.attrs["cycle_start"] - 1e-12) & (t <= out.attrs["cycle_end"] + 1e-12)
+    fig, axs = plt.subplots(3, 3, figsize=(13, 10))
+    for col, (q, label, unit, k) in enumerate((("normal_force", "N", "uN", 1e6), ("shear_force", "Q", "uN", 1e6),
+                                               ("bending_moment", "M", "nN m", 1e9))):
+        ref = out[f"reference_{q}"].values[mask] * k
+        rec = out[f"reconstructed_{q}"].values[mask] * k
+        vmax = np.abs(ref).max()
+        _map(axs[0, col], t[mask], out.s.values, ref, f"reference {label}", unit, T, L, vmax=vmax)
+        _map(axs[1, col], t[mask], out.s.values, rec, f"reconstructed {label}", unit, T, L, vmax=vmax)
+        e = summary[q]["max_error_percent_of_peak"]
+        _map(axs[2, col], t[mask], out.s.values, ref - rec, f"difference {label} (max {e:.2f} % of peak)", unit, T, L)
+    fig.tight_layout()
+    return fig
+
+
+def trial_maps(kin_frame, internal, power, fluid, period, length):
+    """Per-trial colour maps over s/l and t/T: curvature, bending moment, power, fluid force."""
+    fig, axs = plt.subplots(2, 2, figsize=(12, 8))
+    t = internal.time.values
+    _map(axs[0, 0], t, internal.s.values, kin_frame.curvature.sel(time=internal.time).values * length,
+         "curvature", "kappa l [-]", period, length)
+    _map(axs[0, 1], t, internal.s.values, internal.bending_moment.values * 1e9, "bending moment M", "nN m", period, length)
+    _map(axs[1, 0], power.time.values, power.s.values, power.fluid_power.values * 1e6, "power to the fluid (S17)",
+         "uW m-1", period, length)
+    _map(axs[1, 1], fluid.time.values, fluid.s.values, fluid.force.sel(component="y").values * 1e3,
+         "lateral fluid force (head frame)", "mN m-1", period, length)
+    fig.tight_layout()
+    return fig
+
+
+def offset_figure(table, chosen):
+    """Method Fig. S4A: net-force error against surface offset, chosen offset marked."""
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    off = np.array([r["offset"] for r in table]) * 1e6
+    err = np.array([r["error_percent"] for r in table])
+    ax.plot(off, err, "o-k")
+    i = int(np.argmin(np.abs(off - chosen * 1e6)))
+    ax.plot(off[i], err[i], "o", ms=14, mfc="none", mec="r", mew=2)
+    ax.set_xlabel("surface offset [um]")
+    ax.set_ylabel("net force error [% of exact]")
+    ax.set_yscale("log")
+    ax.set_title("Surface offset (Fig. S4A, Stokeslet body)")
+    return fig
+
+
+def comparison_figure(a, b, label_a, label_b, period, length, title):
+    """Method Fig. S5: two bending-moment maps side by side, and slices at one time and place."""
+    fig, axs = plt.subplots(2, 2, figsize=(12, 8))
+    vmax = max(np.abs(a.values).max(), np.abs(b.values).max()) * 1e9
+    _map(axs[0, 0], a.time.values, a.s.values, a.values * 1e9, label_a, "nN m", period, length, vmax=vmax)
+    _map(axs[0, 1], b.time.values, b.s.values, b.values * 1e9, label_b, "nN m", period, length, vmax=vmax)
+    i = a.sizes["time"] // 2
+    j = a.sizes["s"] // 2
+    axs[1, 0].plot(a.s / length, a.values[i] * 1e9, "k", label=label_a)
+    axs[1, 0].plot(b.s / length, b.values[i] * 1e9, "r--", label=label_b)
+    axs[1, 0].set_xlabel("s / l"); axs[1, 0].set_ylabel("M [nN m]"); axs[1, 0].legend(); axs[1, 0].set_title("one time")
+    axs[1, 1].plot((a.time - a.time[0]) / period, a.values[:, j] * 1e9, "k", label=label_a)
+    axs[1, 1].plot((b.time - b.time[0]) / period, b.values[:, j] * 1e9, "r--", label=label_b)
+    axs[1, 1].set_xlabel("t / T"); axs[1, 1].set_title("s = l/2")
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig

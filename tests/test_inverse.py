@@ -1,0 +1,118 @@
+"""Head frame (S13-S15), inverse dynamics (section 3) and power (S17-S19)."""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from fishbeam.derivatives import time_derivatives
+from fishbeam.frames import head_frame, world_to_head
+from fishbeam.inverse import reconstruct
+from fishbeam.morphology import make_morphology
+from fishbeam.power import power
+from fishbeam.splines import ControlSpline
+from fishbeam.validation import cycle_mask, max_error_percent, reconstruct_reference
+
+
+def _rotation(axis, angle):
+    axis = np.asarray(axis, float) / np.linalg.norm(axis)
+    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
+
+
+def test_reconstruction_of_reference_swimmer_within_bars(swimmer):
+    p, ref = swimmer
+    frame, rec = reconstruct_reference(ref, scheme="backward")
+    mask = cycle_mask(ref)
+    assert max_error_percent(ref.normal_force, rec.normal_force, mask) < 2.0
+    assert max_error_percent(ref.shear_force, rec.shear_force, mask) < 2.0
+    assert max_error_percent(ref.bending_moment, rec.bending_moment, mask) < 0.3
+
+
+def test_frame_invariance_under_rotation_and_uniform_motion(swimmer):
+    p, ref = swimmer
+    frame0, rec0 = reconstruct_reference(ref)
+    R = _rotation([0.3, -0.5, 1.0], 0.8)  # keeps the plane normal pointing up
+    assert (R @ [0, 0, 1])[2] > 0
+    U = np.array([0.01, -0.02, 0.005])  # m/s
+    t = ref.time.values
+    moved = ref.copy()
+    moved["centreline"] = (ref.centreline.dims, ref.centreline.values @ R.T + U * t[:, None, None], ref.centreline.attrs)
+    moved["force_world"] = (ref.force_world.dims, ref.force_world.values @ R.T, ref.force_world.attrs)
+    frame1, rec1 = reconstruct_reference(moved)
+    for q in ("normal_force", "shear_force", "bending_moment"):
+        scale = np.abs(rec0[q].values).max()
+        np.testing.assert_allclose(rec1[q].values, rec0[q].values, atol=1e-7 * scale)
+    np.testing.assert_allclose(frame1.force.values, frame0.force.values, atol=1e-7 * np.abs(frame0.force.values).max())
+
+
+def test_lm_and_linear_solvers_agree(swimmer):
+    p, ref = swimmer
+    sub = ref.isel(time=slice(100, 130))
+    kin, morph = sub[["centreline"]], sub[["width", "height", "density", "area", "second_moment"]]
+    fr = head_frame(kin, morph, scheme="backward")
+    f = world_to_head(fr, sub.force_world.values)[..., :2] + fr.force.values
+    a = reconstruct(fr, morph, f, fr.moment.values, solver="linear")
+    b = reconstruct(fr, morph, f, fr.moment.values, solver="lm")
+    for q in ("normal_force", "shear_force", "bending_moment"):
+        np.testing.assert_allclose(b[q].values, a[q].values, atol=1e-8 * np.abs(a[q].values).max())
+
+
+def test_fictitious_acceleration_completes_the_world_acceleration():
+    # rotating, accelerating frame with analytic motion: R^T x_hat_tt = a_rel - a_add (S14)
+    t = np.linspace(0, 0.05, 801)
+    s = np.linspace(0, 4e-3, 41)
+    phi = 3.0 * t**2 + 2.0 * t  # heading angle
+    origin = np.stack([0.02 * t + 0.5 * 4.0 * t**2, 0.01 * np.sin(40 * t), 0 * t], -1)
+    body = np.stack([s[None, :] + 0 * t[:, None], 2e-4 * np.sin(2 * np.pi * (s[None, :] / 4e-3 - 50 * t[:, None])) * (s / 4e-3) ** 2, 0 * t[:, None] + 0 * s], -1)
+    c, sn = np.cos(phi), np.sin(phi)
+    Rz = np.zeros((t.size, 3, 3)); Rz[:, 0, 0] = c; Rz[:, 0, 1] = -sn; Rz[:, 1, 0] = sn; Rz[:, 1, 1] = c; Rz[:, 2, 2] = 1
+    world = origin[:, None, :] + np.einsum("tij,tsj->tsi", Rz, body)
+    kin = xr.Dataset({"centreline": (("time", "s", "component"), world), "head_orientation": (("time", "component", "axis"), Rz)},
+                     coords={"time": t, "s": s, "component": ["x", "y", "z"], "axis": ["x", "y", "z"]})
+    morph = make_morphology(s, np.full(s.size, 4e-4), np.full(s.size, 5e-4), 1000.0)
+    fr = head_frame(kin, morph)
+    _, a_world = time_derivatives(world, t)
+    lhs = np.einsum("tji,tsj->tsi", Rz, a_world)[..., :2]
+    rhs = fr.acceleration.values - fr.fictitious_acceleration.values
+    inner = slice(5, -5)
+    np.testing.assert_allclose(rhs[inner], lhs[inner], atol=2e-3 * np.abs(lhs).max())
+    assert np.allclose(fr.angular_velocity.values[inner, 2], 6.0 * t[inner] + 2.0, rtol=1e-6)
+
+
+def test_spline_basis_interpolates_and_fixes_ends():
+    sp = ControlSpline(2.0, 12, 5, True)
+    B = sp.basis(sp.s_control)
+    np.testing.assert_allclose(B, np.eye(12)[:, 1:-1], atol=1e-12)
+    # quintic spline reproduces a quintic polynomial vanishing at both ends exactly
+    s = np.linspace(0, 2, 57)
+    f = lambda x: x * (2 - x) * (x - 0.7) * (x + 1.3) * (x - 1.9)
+    c = f(sp.s_control[1:-1])
+    np.testing.assert_allclose(sp.basis(s) @ c, f(s), atol=1e-12)
+
+
+def test_power_of_rigid_translation():
+    # S17-S19: uniform translation at U against a drag force -D U: power D U^2 per length, constant energy
+    t = np.linspace(0, 1e-2, 51)
+    s = np.linspace(0, 4e-3, 21)
+    U = np.array([0.03, 0.0, 0.0])
+    x = np.stack([s[None, :] + U[0] * t[:, None], 0 * t[:, None] + 0 * s, 0 * t[:, None] + 0 * s], -1)
+    kin = xr.Dataset({"centreline": (("time", "s", "component"), x)}, coords={"time": t, "s": s, "component": ["x", "y", "z"]})
+    morph = make_morphology(s, np.full(s.size, 4e-4), np.full(s.size, 5e-4), 1000.0)
+    D = 0.2
+    f = np.broadcast_to(-D * U, x.shape)
+    pw = power(kin, morph, f)
+    np.testing.assert_allclose(pw.fluid_power.values, D * U[0] ** 2, rtol=1e-10)
+    rho_A = 1000 * np.pi * 4e-4 * 5e-4 / 4
+    np.testing.assert_allclose(pw.kinetic_energy.values, 0.5 * rho_A * U[0] ** 2, rtol=1e-10)
+    np.testing.assert_allclose(pw.total_kinetic_power.values, 0.0, atol=1e-15)
+    np.testing.assert_allclose(pw.total_fluid_power.values, D * U[0] ** 2 * 4e-3, rtol=1e-10)
+
+
+def test_kinetic_power_is_rate_of_kinetic_energy(swimmer):
+    p, ref = swimmer
+    morph = ref[["width", "height", "density", "area", "second_moment"]]
+    pw = power(ref[["centreline"]], morph, ref.force_world.values)
+    e = pw.total_kinetic_energy.values
+    t = pw.time.values
+    integrated = np.concatenate([[0], np.cumsum(0.5 * (pw.total_kinetic_power.values[1:] + pw.total_kinetic_power.values[:-1]) * np.diff(t))])
+    np.testing.assert_allclose(integrated, e - e[0], atol=2e-3 * np.ptp(e))
