@@ -1,0 +1,19 @@
+# fishbeam: from fish kinematics and CFD flow fields to internal bending moments.
+# `snakemake --cores 2` makes every per-trial output and the validation summaries.
+
+from snakemake.utils import min_version
+
+min_version("8.0")
+
+
+configfile: "config/config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/reference.smk"
+
+
+rule all:
+    input:
+        validation_targets(),
+    default_target: True

@@ -1,0 +1,51 @@
+# fishbeam workflow configuration. Every key is explained in config/README.md and validated
+# against workflow/schemas/config.schema.yaml when the workflow starts.
+
+# the trial manifest (paths inside it are relative to its own folder)
+trials: config/trials.tsv
+
+# head frame and time derivatives of the kinematics (S13-S15)
+frames:
+  head_fraction: 0.1          # head axis from the snout to s = head_fraction * l
+  plane: global               # deformation-plane normal: global | per_frame
+  derivative_scheme: central  # central | spline | backward
+  smoothing: 0.0              # smoothing-spline penalty (derivative_scheme: spline)
+
+# inverse dynamics (section 3)
+inverse:
+  n_control: 12
+  spline_degree: 5
+  fixed_ends: true
+  solver: linear              # linear (batched least squares) | lm (the method's Levenberg-Marquardt)
+
+# fluid forces from IBAMR dumps (section 1)
+fluid:
+  offset: 2.0e-5              # m, surface offset outward from the skin (method: 20 um)
+  n_segments: 40              # body segments forces are grouped into
+  rings_per_segment: 3        # surface mesh stations per segment
+  points_per_ring: 24         # surface mesh points around each section
+  pressure_variable: P
+  velocity_variable: U
+  dumps_per_chunk: 4          # fluid-force jobs per trial group this many dumps
+
+# validation targets (method sections 5 and 6)
+validation:
+  cantilever:
+    n: 41
+    refinement: [11, 21, 41, 81]
+    time_step: 0.05           # s
+  swimmer:
+    length: 3.8e-3            # m
+    n_nodes: 81
+    max_width: 4.5e-4         # m
+    max_height: 5.5e-4        # m
+    density: 1000.0           # kg m-3
+    youngs_modulus: 2.0e+4    # Pa
+    frequency: 50.0           # Hz
+    force_x: 2.0e-3           # A_x of S34, N m-1
+    force_y: 1.0e-3           # A_y of S35, N m-1
+    muscle_amplitude: 6.0e-10 # A_m of S36, N m
+    spinup_cycles: 11
+    spinup_steps_per_cycle: 50
+    steps_per_cycle: 1000
+    derivative_scheme: backward  # consistent with the backward-Euler reference data

@@ -1,0 +1,38 @@
+# Validation targets of the method's section 5: the cantilever (Fig. S2A) and the reference
+# swimmer with its reconstruction (Figs. S2B-E, S3).
+
+
+rule cantilever:
+    output:
+        nc="results/validation/cantilever.nc",
+        json="results/validation/cantilever.json",
+        png=report("results/validation/cantilever.png", caption="../report/cantilever.rst", category="Validation"),
+        pdf="results/validation/cantilever.pdf",
+    params:
+        cfg=config["validation"]["cantilever"],
+        lib=lib_hash("forward.py", "beam.py", "reference/beams.py", "validation.py", "plots.py"),
+    log:
+        "logs/validation/cantilever.log",
+    script:
+        "../scripts/cantilever.py"
+
+
+rule reference_swimmer:
+    output:
+        ref="results/validation/reference_swimmer.nc",
+        rec="results/validation/reconstruction.nc",
+        json="results/validation/reconstruction.json",
+        s2=report("results/validation/reference_swimmer.png", caption="../report/swimmer.rst", category="Validation"),
+        s2pdf="results/validation/reference_swimmer.pdf",
+        png=report("results/validation/reconstruction.png", caption="../report/reconstruction.rst", category="Validation"),
+        pdf="results/validation/reconstruction.pdf",
+    params:
+        cfg=config["validation"]["swimmer"],
+        frames=config["frames"],
+        inverse=config["inverse"],
+        lib=lib_hash("forward.py", "beam.py", "reference/swimmer.py", "morphology.py", "frames.py", "derivatives.py",
+                     "inverse.py", "splines.py", "validation.py", "plots.py"),
+    log:
+        "logs/validation/reference_swimmer.log",
+    script:
+        "../scripts/reference_swimmer.py"

@@ -1,0 +1,68 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: fishbeam workflow configuration
+type: object
+additionalProperties: false
+required: [trials, frames, inverse, fluid, validation]
+properties:
+  trials: {type: string, description: path of the trial manifest}
+  frames:
+    type: object
+    additionalProperties: false
+    required: [head_fraction, plane, derivative_scheme, smoothing]
+    properties:
+      head_fraction: {type: number, exclusiveMinimum: 0, maximum: 1}
+      plane: {enum: [global, per_frame]}
+      derivative_scheme: {enum: [central, spline, backward]}
+      smoothing: {type: number, minimum: 0}
+  inverse:
+    type: object
+    additionalProperties: false
+    required: [n_control, spline_degree, fixed_ends, solver]
+    properties:
+      n_control: {type: integer, minimum: 4}
+      spline_degree: {type: integer, enum: [1, 3, 5]}
+      fixed_ends: {type: boolean}
+      solver: {enum: [linear, lm]}
+  fluid:
+    type: object
+    additionalProperties: false
+    required: [offset, n_segments, rings_per_segment, points_per_ring, pressure_variable, velocity_variable, dumps_per_chunk]
+    properties:
+      offset: {type: number, minimum: 0}
+      n_segments: {type: integer, minimum: 2}
+      rings_per_segment: {type: integer, minimum: 1}
+      points_per_ring: {type: integer, minimum: 6}
+      pressure_variable: {type: string}
+      velocity_variable: {type: string}
+      dumps_per_chunk: {type: integer, minimum: 1}
+  validation:
+    type: object
+    additionalProperties: false
+    required: [cantilever, swimmer]
+    properties:
+      cantilever:
+        type: object
+        additionalProperties: false
+        required: [n, refinement, time_step]
+        properties:
+          n: {type: integer, minimum: 3}
+          refinement: {type: array, items: {type: integer, minimum: 3}, minItems: 3}
+          time_step: {type: number, exclusiveMinimum: 0}
+      swimmer:
+        type: object
+        additionalProperties: false
+        properties:
+          length: {type: number, exclusiveMinimum: 0}
+          n_nodes: {type: integer, minimum: 12}
+          max_width: {type: number, exclusiveMinimum: 0}
+          max_height: {type: number, exclusiveMinimum: 0}
+          density: {type: number, exclusiveMinimum: 0}
+          youngs_modulus: {type: number, exclusiveMinimum: 0}
+          frequency: {type: number, exclusiveMinimum: 0}
+          force_x: {type: number}
+          force_y: {type: number}
+          muscle_amplitude: {type: number}
+          spinup_cycles: {type: integer, minimum: 0}
+          spinup_steps_per_cycle: {type: integer, minimum: 4}
+          steps_per_cycle: {type: integer, minimum: 20}
+          derivative_scheme: {enum: [central, spline, backward]}

@@ -1,0 +1,17 @@
+"""Cantilever validation (method Fig. S2A): simulate, compare with the elastica, plot."""
+
+from _common import setup_logging
+
+from fishbeam import plots
+from fishbeam.io import save_dataset, write_json
+from fishbeam.reference.beams import Cantilever
+from fishbeam.validation import cantilever_study
+
+log = setup_logging(snakemake)
+cfg = snakemake.params.cfg
+sim, summary = cantilever_study(Cantilever(), n_default=cfg["n"], refinement=cfg["refinement"],
+                                dt=cfg["time_step"], progress=log.info)
+log.info("tip error %.3e of the length", summary["error_fraction_of_length"])
+save_dataset(sim, snakemake.output.nc, "cantilever", cfg)
+write_json(summary, snakemake.output.json)
+plots.save(plots.cantilever_figure(sim, summary), snakemake.output.png, snakemake.output.pdf)

@@ -1,0 +1,25 @@
+"""Reference swimmer (method section 5.2): simulate, reconstruct through the head frame, score."""
+
+from _common import setup_logging
+
+from fishbeam import plots
+from fishbeam.io import save_dataset, write_json
+from fishbeam.reference.swimmer import SwimmerParameters
+from fishbeam.validation import swimmer_study
+
+log = setup_logging(snakemake)
+cfg = dict(snakemake.params.cfg)
+scheme = cfg.pop("derivative_scheme", "backward")
+frames, inverse = snakemake.params.frames, snakemake.params.inverse
+p = SwimmerParameters(**cfg)
+ref, rec, summary = swimmer_study(p, scheme=scheme, head_fraction=frames["head_fraction"],
+                                  n_control=inverse["n_control"], degree=inverse["spline_degree"],
+                                  progress=log.info)
+for q in ("normal_force", "shear_force", "bending_moment"):
+    log.info("%s: max error %.3f %% of peak", q, summary[q]["max_error_percent_of_peak"])
+params = {**snakemake.params.cfg, "head_fraction": frames["head_fraction"], **inverse}
+save_dataset(ref, snakemake.output.ref, "reference_swimmer", params)
+save_dataset(rec, snakemake.output.rec, "reconstruction", params)
+write_json(summary, snakemake.output.json)
+plots.save(plots.swimmer_figures(ref, rec), snakemake.output.s2, snakemake.output.s2pdf)
+plots.save(plots.reconstruction_figure(rec, summary), snakemake.output.png, snakemake.output.pdf)
