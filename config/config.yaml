@@ -22,8 +22,8 @@ inverse:
 fluid:
   offset: 2.0e-5              # m, surface offset outward from the skin (method: 20 um)
   n_segments: 40              # body segments forces are grouped into
-  rings_per_segment: 3        # surface mesh stations per segment
-  points_per_ring: 24         # surface mesh points around each section
+  rings_per_segment: 6        # surface mesh stations per segment
+  points_per_ring: 48         # surface mesh points around each section
   pressure_variable: P
   velocity_variable: U
   dumps_per_chunk: 4          # fluid-force jobs per trial group this many dumps

@@ -1,0 +1,219 @@
+"""Reading IBAMR dumps, AMR sampling and fluid-force extraction against exact answers."""
+
+import shutil
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+import xarray as xr
+
+from fishbeam.amr import Sampler
+from fishbeam.fluidforces import CFDUnits, SurfaceParameters, fluid_forces
+from fishbeam.ibamr import VisItDump, list_dumps
+from fishbeam.io import InputError
+from fishbeam.morphology import make_morphology
+from fishbeam.reference import flows
+from fishbeam.reference.dumps import uniform_hierarchy, write_visit_dump
+from fishbeam.reference.stokeslet_body import StokesletBody
+
+REAL = Path(__file__).parent / "data" / "eel3d"
+FINE = SurfaceParameters(offset=2e-5, n_segments=80, rings_per_segment=6, points_per_ring=96)
+
+
+# -- real IBAMR output ----------------------------------------------------------------------
+def test_real_dump_metadata():
+    dumps = list_dumps(REAL)
+    assert [d.name for d in dumps] == ["visit_dump.00000", "visit_dump.00200"]
+    d = VisItDump.open(dumps[1])
+    assert d.time == pytest.approx(0.2) and d.iteration == 200 and d.dim == 3 and d.n_levels == 3
+    assert [len(d.patches_at(L)) for L in range(3)] == [2, 2, 2]
+    np.testing.assert_allclose(d.dx[0], [0.25, 0.25, 0.125])
+    np.testing.assert_array_equal(d.ratios[1:], 4)
+    np.testing.assert_allclose(d.dx[1:] * d.ratios[1:], d.dx[:-1])
+    assert d.variables["U"].depth == 3 and not d.variables["U"].cell_centred
+    assert d.variables["Div U"].cell_centred  # a name with a space
+    # nesting: every fine patch lies inside the union of the coarser level's patches
+    for L in (1, 2):
+        for p in d.patches_at(L):
+            corners = np.array(np.meshgrid(*zip(p.xlo, p.xup), indexing="ij")).reshape(3, -1).T
+            inner = corners + 1e-9 * np.sign(np.mean(corners, 0) - corners)
+            for c in inner:
+                assert any(np.all((np.array(q.xlo) <= c) & (c <= np.array(q.xup))) for q in d.patches_at(L - 1))
+    # patch boxes are consistent with the physical extents: xlo = XLO + dx * lower
+    for p in d.patches:
+        np.testing.assert_allclose(p.xlo, d.xlo + d.dx[p.level] * np.array(p.lower))
+
+
+def test_real_dump_samples_equal_stored_values_and_extents():
+    d = VisItDump.open(REAL / "visit_dump.00200")
+    sp = Sampler(d, "P")
+    for L in range(3):
+        for p in d.patches_at(L):
+            data = d.read(p, "P")[..., 0]
+            lo, hi = d.extents["P"]
+            assert lo - 1e-7 <= data.min() and data.max() <= hi + 1e-7
+            rng = np.random.default_rng(L)
+            idx = np.stack([rng.integers(1, n - 1, 30) for n in data.shape], -1)
+            pts = d.xlo + (np.array(p.lower) + idx) * d.dx[L]
+            vals, _, lev = sp.sample(pts)
+            # points sampled on this level reproduce the stored node values exactly
+            on = lev == L
+            np.testing.assert_allclose(vals[on, 0], data[tuple(idx[on].T)], rtol=1e-6, atol=1e-7)
+
+
+def test_real_dump_step0_is_zero_and_far_field_is_quiet():
+    d0 = VisItDump.open(REAL / "visit_dump.00000")
+    v, g, _ = Sampler(d0, "U").sample(np.array([[6.0, 0.0, 0.0], [0.0, -2.0, 0.2]]), gradient=True)
+    assert np.all(v == 0) and np.all(g == 0)
+    d = VisItDump.open(REAL / "visit_dump.00200")
+    near = np.random.default_rng(1).uniform([5.4, -0.2, -0.15], [6.6, 0.3, 0.15], (2000, 3))
+    far = np.random.default_rng(2).uniform([-0.4, -2.4, -0.4], [3.0, -1.5, 0.4], (2000, 3))
+    su = Sampler(d, "U")
+    un = np.linalg.norm(su.sample(near)[0], axis=1).max()
+    uf, gf, lf = su.sample(far, gradient=True)
+    assert np.all(lf == 0)
+    assert np.linalg.norm(uf, axis=1).max() < 0.05 * un
+    # smooth: the gradient-based first-order prediction between two nearby far points is good
+    a = far[:200]
+    b = a + 0.05
+    ua = su.sample(a, True)
+    ub = su.sample(b)[0]
+    pred = ua[0] + np.einsum("pvd,d->pv", ua[1], np.full(3, 0.05))
+    assert np.abs(pred - ub).max() < 0.2 * np.abs(ub - ua[0]).max() + 1e-9
+
+
+def test_lazy_reading_touches_only_needed_patches():
+    d = VisItDump.open(REAL / "visit_dump.00200")
+    pts = np.random.default_rng(3).uniform([5.4, -0.2, -0.15], [5.9, 0.3, 0.15], (500, 3))
+    Sampler(d, "U").sample(pts, gradient=True)
+    read = {d.patches[i].level for i in d.patches_read}
+    assert read == {2} and len(d.patches_read) == 1  # the x < 6 fine patch only
+    assert d.bytes_read == 3 * 4 * np.prod(d.data_shape(d.patches_at(2)[0], "U"))
+
+
+def test_real_dump_bad_input(tmp_path):
+    with pytest.raises(InputError, match="summary.samrai: missing"):
+        VisItDump.open(tmp_path)
+    broken = tmp_path / "visit_dump.00200"
+    shutil.copytree(REAL / "visit_dump.00200", broken)
+    f = broken / "processor_cluster.00001.samrai"
+    f.chmod(0o644)
+    f.write_bytes(f.read_bytes()[:5000])  # truncated
+    d = VisItDump.open(broken)
+    with pytest.raises(InputError, match="processor_cluster.00001.samrai"):
+        Sampler(d, "P").sample(np.array([[6.5, 0.0, 0.0]]))
+    with pytest.raises(InputError, match="variable 'Q' is not in the dump"):
+        Sampler(d, "Q")
+    with pytest.raises(InputError, match="outside every patch"):
+        Sampler(VisItDump.open(REAL / "visit_dump.00200"), "P").sample(np.array([[100.0, 0.0, 0.0]]))
+
+
+# -- exact flow fields ----------------------------------------------------------------------
+def _sphere_case(tmp_path, flow, ncell_coarse=(10, 6, 6)):
+    a = 1e-3
+    s = np.linspace(0, 2 * a, 201)
+    w = 2 * np.sqrt(np.clip(a * a - (s - a) ** 2, 0, None))
+    morph = make_morphology(s, w, w, 1000.0)
+    cl = np.stack([s, 0 * s, 0 * s], -1)
+    kin = xr.Dataset({"centreline": (("time", "s", "component"), np.stack([cl, cl]))},
+                     coords={"time": [0.0, 1.0], "s": s, "component": ["x", "y", "z"]})
+    xlo, levels = uniform_hierarchy([-4 * a, -3 * a, -3 * a], [6 * a, 3 * a, 3 * a], ncell_coarse,
+                                    [((-1.5 * a,) * 3, (3.5 * a, 1.5 * a, 1.5 * a)), ((-0.5 * a, -1.2 * a, -1.2 * a), (2.5 * a, 1.2 * a, 1.2 * a))])
+    folder = write_visit_dump(tmp_path / "visit_dump.00001", 0.5, 1, xlo, levels,
+                              {"P": (lambda x: flow(x)[0][:, None], False), "U": (lambda x: flow(x)[1], False)})
+    return a, kin, morph, folder
+
+
+def test_uniform_pressure_gives_zero_force(tmp_path):
+    a, kin, morph, folder = _sphere_case(tmp_path, lambda x: flows.uniform(x, 1e3))
+    ff = fluid_forces([folder], kin, morph, CFDUnits(), 1e-3, SurfaceParameters(offset=1e-4))
+    assert np.abs(ff.total_force.values).max() < 1e-12 * 1e3 * 4 * np.pi * a**2
+
+
+def test_hydrostatic_pressure_gives_buoyancy_of_mesh_volume(tmp_path):
+    from fishbeam.surface import body_surface
+    a, kin, morph, folder = _sphere_case(tmp_path, lambda x: flows.hydrostatic(x, 1000.0, 9.81))
+    sp = SurfaceParameters(offset=1e-4)
+    ff = fluid_forces([folder], kin, morph, CFDUnits(), 1e-3, sp)
+    surf = body_surface(kin.centreline.values[0], kin.s.values, morph.width.values, morph.height.values, [0, 0, 1],
+                        sp.n_segments, sp.rings_per_segment, sp.points_per_ring, sp.offset)
+    assert surf.mesh.is_watertight
+    F = ff.total_force.values[0]
+    assert F[2] == pytest.approx(1000.0 * 9.81 * surf.mesh.volume, rel=1e-5)  # float32 dumps
+    assert np.abs(F[:2]).max() < 1e-6 * F[2]
+
+
+def test_stokes_sphere_drag_and_its_split(tmp_path):
+    mu, U = 1e-3, np.array([1e-3, 0, 0])
+    a = 1e-3
+    flow = lambda x: flows.stokes_sphere(x, np.array([a, 0, 0]), a, U, mu)
+    a, kin, morph, folder = _sphere_case(tmp_path, flow)
+    drag = -6 * np.pi * mu * a * U[0]
+    skin = fluid_forces([folder], kin, morph, CFDUnits(), mu, SurfaceParameters(offset=0.0, n_segments=20, rings_per_segment=4, points_per_ring=48))
+    assert skin.total_force.values[0, 0] == pytest.approx(drag, rel=0.01)
+    assert skin.pressure_force.values[0, 0] / drag == pytest.approx(1 / 3, abs=0.01)
+    assert skin.friction_force.values[0, 0] / drag == pytest.approx(2 / 3, abs=0.01)
+    off = fluid_forces([folder], kin, morph, CFDUnits(), mu, SurfaceParameters(offset=1e-4, n_segments=20, rings_per_segment=4, points_per_ring=48))
+    assert off.total_force.values[0, 0] == pytest.approx(drag, rel=0.01)  # any enclosing surface
+
+
+@pytest.fixture(scope="module")
+def stokeslet_dumps(tmp_path_factory):
+    root = tmp_path_factory.mktemp("stokeslets")
+    out = {}
+    for ca in (4, 8, 16):
+        b = StokesletBody(cells_across=ca)
+        out[ca] = (b, b.write_dump(root / f"c{ca}" / "visit_dump.00000"))
+    return out
+
+
+def _err(b, folder, surface=FINE, units=CFDUnits()):
+    ff = fluid_forces([folder], b.kinematics([-1e-3, 1e-3]), b.morphology(), units, b.viscosity, surface)
+    F, ex = ff.total_force.values[0], b.net_force()
+    return np.linalg.norm(F - ex) / np.linalg.norm(ex), ff
+
+
+def test_stokeslet_body_net_force_and_segments(stokeslet_dumps):
+    b, folder = stokeslet_dumps[16]
+    err, ff = _err(b, folder, SurfaceParameters())  # the workflow's default surface
+    assert err < 0.01
+    ds = np.diff(np.linspace(0, b.length, ff.sizes["s"] + 1))
+    np.testing.assert_allclose((ff.force_world.values[0] * ds[:, None]).sum(0), ff.total_force.values[0],
+                               atol=1e-12 * np.abs(ff.total_force.values).max())
+    # the force distribution follows the line density's shape: peak near it, same sign
+    fy = ff.force_world.values[0, :, 1]
+    g = -b.line_density(ff.s.values)[:, 1]
+    assert abs(ff.s.values[np.argmin(fy)] - ff.s.values[np.argmin(g)]) < 0.1 * b.length
+    assert np.corrcoef(fy, g)[0, 1] > 0.95
+
+
+def test_stokeslet_body_converges_with_grid_and_surface(stokeslet_dumps):
+    errs = [_err(*stokeslet_dumps[ca])[0] for ca in (4, 8, 16)]
+    assert errs[0] > 5 * errs[1] and errs[2] <= errs[1]
+    b, folder = stokeslet_dumps[16]
+    mesh_errs = [_err(b, folder, SurfaceParameters(2e-5, ns, r, p))[0] for ns, r, p in ((40, 3, 24), (40, 6, 48), (80, 6, 96))]
+    assert mesh_errs[0] > mesh_errs[1] > mesh_errs[2]
+
+
+def test_cfd_units_are_converted(tmp_path):
+    b = StokesletBody(cells_across=8)
+    si = b.write_dump(tmp_path / "si" / "visit_dump.00000")
+    mm = b.write_dump(tmp_path / "mm" / "visit_dump.00000", units_length=1e-3, units_time=1e-3, units_mass=1e-6)
+    e_si, f_si = _err(b, si, SurfaceParameters())
+    e_mm, f_mm = _err(b, mm, SurfaceParameters(), CFDUnits(1e-3, 1e-3, 1e-6))
+    np.testing.assert_allclose(f_mm.total_force.values, f_si.total_force.values, rtol=1e-5)
+
+
+def test_dump_time_outside_kinematics_is_refused(stokeslet_dumps):
+    b, folder = stokeslet_dumps[4]
+    with pytest.raises(InputError, match="outside the kinematics"):
+        fluid_forces([folder], b.kinematics([1.0, 2.0]), b.morphology(), CFDUnits(), b.viscosity)
+
+
+def test_surface_leaving_the_hierarchy_is_refused(stokeslet_dumps):
+    b, folder = stokeslet_dumps[4]
+    kin = b.kinematics([-1e-3, 1e-3])
+    kin["centreline"] = kin.centreline + xr.DataArray([0.1, 0, 0], dims="component")
+    with pytest.raises(InputError, match="outside every patch"):
+        fluid_forces([folder], kin, b.morphology(), CFDUnits(), b.viscosity)
