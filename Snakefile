@@ -10,10 +10,17 @@ configfile: "config/config.yaml"
 
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/bundled.smk"
+include: "workflow/rules/fluid.smk"
+include: "workflow/rules/frames.smk"
+include: "workflow/rules/inverse.smk"
+include: "workflow/rules/power.smk"
+include: "workflow/rules/figures.smk"
 include: "workflow/rules/reference.smk"
 
 
 rule all:
     input:
+        trial_targets(),
         validation_targets(),
     default_target: True

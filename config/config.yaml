@@ -26,7 +26,7 @@ fluid:
   points_per_ring: 48         # surface mesh points around each section
   pressure_variable: P
   velocity_variable: U
-  dumps_per_chunk: 4          # fluid-force jobs per trial group this many dumps
+  chunks: 2                   # fluid-force jobs per trial (dumps split into this many blocks)
 
 # validation targets (method sections 5 and 6)
 validation:
@@ -49,3 +49,11 @@ validation:
     spinup_steps_per_cycle: 50
     steps_per_cycle: 1000
     derivative_scheme: backward  # consistent with the backward-Euler reference data
+
+# the bundled default trial (results/bundled/larva), written by the workflow itself
+bundled:
+  larva:
+    samples_per_cycle: 200    # kinematics samples per beat
+    cycles: 1.2
+    dumps_per_cycle: 24       # IBAMR-format dumps per beat
+    cells_across: 10.0        # finest cells across the body's maximum width

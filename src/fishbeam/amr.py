@@ -24,11 +24,20 @@ from .io import InputError
 class Sampler:
     """Samples one variable of a :class:`VisItDump` (coordinates in the dump's units)."""
 
-    def __init__(self, dump: VisItDump, variable: str):
+    def __init__(self, dump: VisItDump, variable: str, read_all: bool = False):
+        """``read_all`` loads every patch of a level instead of only those the points need
+        (the whole-field baseline of benchmarks/fluid_forces.py; same results)."""
+        self.read_all = read_all
         self.dump = dump
         self.var = dump.variable(variable)
         self.offset = 0.5 if self.var.cell_centred else 0.0
         self.extra = 0 if self.var.cell_centred else 1
+        self._cache = {}
+
+    def _read(self, patch):
+        if patch.index not in self._cache:
+            self._cache[patch.index] = self.dump.read(patch, self.var.name)
+        return self._cache[patch.index]
 
     def _level_array(self, level, patches):
         """Dense array (with a NaN border of 3) over the union of the patches' data boxes.
@@ -40,7 +49,7 @@ class Sampler:
         lo, hi = lows.min(axis=0) - 3, highs.max(axis=0) + 3
         arr = np.full(tuple(hi - lo + 1) + (self.var.depth,), np.nan)
         for p in patches:
-            data = self.dump.read(p, self.var.name)
+            data = self._read(p)
             start = np.array(p.lower) - lo
             sl = tuple(slice(a, a + n) for a, n in zip(start, data.shape[:-1]))
             arr[sl] = data
@@ -61,6 +70,9 @@ class Sampler:
         grads = np.full((P, depth, dim), np.nan) if gradient else None
         level_of = np.full(P, -1)
         todo = np.arange(P)
+        if self.read_all:  # whole-field loading: every patch of every level, up front
+            for p in self.dump.patches:
+                self._read(p)
         corners = np.array(list(itertools.product((0, 1), repeat=dim)))  # (2^d, d)
         for L in range(self.dump.n_levels - 1, -1, -1):
             if todo.size == 0:
@@ -79,14 +91,14 @@ class Sampler:
             cell = np.floor((x - self.dump.xlo) / dx).astype(int)
             inside = np.all((cell[:, None, :] >= plo[None]) & (cell[:, None, :] < phi[None]), axis=2)
             cand = inside.any(axis=1)
-            if not cand.any():
+            if not cand.any() and not self.read_all:
                 continue
             reach = 1 if gradient else 0
             wlo, whi = i0[cand] - reach, i0[cand] + 1 + reach
             dlo = plo
             dhi = np.array([p.upper for p in patches]) + self.extra
             hit = np.all((wlo[:, None, :] <= dhi[None]) & (whi[:, None, :] >= dlo[None]), axis=2).any(axis=0)
-            needed = [p for p, h in zip(patches, hit) if h]
+            needed = patches if self.read_all else [p for p, h in zip(patches, hit) if h]
             arr, alo = self._level_array(L, needed)
             ci = np.flatnonzero(cand)
             loc = i0[ci] - alo  # index of the lower interpolation corner in arr
@@ -102,7 +114,8 @@ class Sampler:
             sel = ci[ok]
             values[todo[sel]] = np.einsum("nc,ncv->nv", w[ok], cv[ok])
             if gradient:
-                cg = self._corner_gradients(arr, corner_idx[ok], dx)  # (n, 2^d, depth, dim)
+                garr = self.grid_gradient(arr, dx)
+                cg = garr[tuple(corner_idx[ok][..., d] for d in range(dim))]  # (n, 2^d, depth, dim)
                 grads[todo[sel]] = np.einsum("nc,ncvd->nvd", w[ok], cg)
             level_of[todo[sel]] = L
             todo = np.delete(todo, sel)
@@ -116,27 +129,29 @@ class Sampler:
         return values, grads, level_of
 
     @staticmethod
-    def _corner_gradients(arr, idx, dx):
-        """Second-order differences at grid points idx (n, c, d) of arr -> (n, c, depth, d)."""
-        n, c, dim = idx.shape
-        depth = arr.shape[-1]
-        out = np.empty((n, c, depth, dim))
+    def grid_gradient(arr, dx):
+        """Second-order differences of a NaN-bordered level array (..., depth) -> (..., depth, dim).
 
-        def at(offset_axis, k):
-            j = idx.copy()
-            j[..., offset_axis] += k
-            return arr[tuple(j[..., d] for d in range(dim))]
-
+        Central where both neighbours exist, second-order one-sided where the level's data end,
+        first order where only one neighbour exists; NaN where none does.
+        """
+        dim = arr.ndim - 1
+        out = np.full(arr.shape + (dim,), np.nan)
         for a in range(dim):
-            v0, vp, vm = at(a, 0), at(a, 1), at(a, -1)
-            vp2, vm2 = at(a, 2), at(a, -2)
-            central = (vp - vm) / (2 * dx[a])
-            fwd = (-3 * v0 + 4 * vp - vp2) / (2 * dx[a])
-            bwd = (3 * v0 - 4 * vm + vm2) / (2 * dx[a])
-            fwd1 = (vp - v0) / dx[a]
-            bwd1 = (v0 - vm) / dx[a]
-            g = central
-            for alt in (fwd, bwd, fwd1, bwd1):
+            def sh(k):  # arr shifted by k along axis a, NaN outside
+                res = np.full_like(arr, np.nan)
+                src = [slice(None)] * arr.ndim
+                dst = [slice(None)] * arr.ndim
+                if k > 0:
+                    src[a], dst[a] = slice(k, None), slice(None, -k)
+                else:
+                    src[a], dst[a] = slice(None, k), slice(-k, None)
+                res[tuple(dst)] = arr[tuple(src)]
+                return res
+            vp, vm, vp2, vm2 = sh(1), sh(-1), sh(2), sh(-2)
+            g = (vp - vm) / (2 * dx[a])
+            for alt in ((-3 * arr + 4 * vp - vp2) / (2 * dx[a]), (3 * arr - 4 * vm + vm2) / (2 * dx[a]),
+                        (vp - arr) / dx[a], (arr - vm) / dx[a]):
                 g = np.where(np.isfinite(g), g, alt)
             out[..., a] = g
         return out

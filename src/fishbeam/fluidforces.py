@@ -88,7 +88,7 @@ class KinematicsInterpolator:
         return u @ vt
 
 
-def loads_from_dump(dump: VisItDump, surface, units: CFDUnits, viscosity, pressure="P", velocity="U"):
+def loads_from_dump(dump: VisItDump, surface, units: CFDUnits, viscosity, pressure="P", velocity="U", read_all=False):
     """Traction-based loads of one dump on one surface (SI in and out).
 
     Returns a dict with segment ``force`` (n_seg, 3), ``moment`` (n_seg,), ``total_force``,
@@ -98,8 +98,8 @@ def loads_from_dump(dump: VisItDump, surface, units: CFDUnits, viscosity, pressu
         raise InputError(f"{dump.path}: a {dump.dim}-D dump; fluid forces on a body surface need 3-D flow fields")
     mesh = surface.mesh
     centres = mesh.triangles_center / units.length
-    p, _, lp = Sampler(dump, pressure).sample(centres, gradient=False)
-    _, gu, lu = Sampler(dump, velocity).sample(centres, gradient=True)
+    p, _, lp = Sampler(dump, pressure, read_all).sample(centres, gradient=False)
+    _, gu, lu = Sampler(dump, velocity, read_all).sample(centres, gradient=True)
     p = p[:, 0] * units.pressure
     grad = gu * units.velocity_gradient
     t_p, t_f = traction(p, grad, mesh.face_normals, viscosity)
@@ -112,8 +112,10 @@ def loads_from_dump(dump: VisItDump, surface, units: CFDUnits, viscosity, pressu
 
 def fluid_forces(dump_paths, kin: xr.Dataset, morph: xr.Dataset, units: CFDUnits, viscosity: float,
                  surface: SurfaceParameters = SurfaceParameters(), head_fraction=0.1, plane="global",
-                 pressure="P", velocity="U", progress=None) -> xr.Dataset:
-    """``fluid_forces.nc`` for a list of dump folders (see docs/data-formats.md)."""
+                 pressure="P", velocity="U", progress=None, read_all=False) -> xr.Dataset:
+    """``fluid_forces.nc`` for a list of dump folders (see docs/data-formats.md).
+
+    ``read_all`` reads every patch instead of only those the surface needs (for benchmarks)."""
     if not (np.isfinite(viscosity) and viscosity > 0):
         raise InputError(f"viscosity must be a positive number of Pa s, got {viscosity!r}")
     ki = KinematicsInterpolator(kin, head_fraction, plane)
@@ -127,7 +129,7 @@ def fluid_forces(dump_paths, kin: xr.Dataset, morph: xr.Dataset, units: CFDUnits
             R = ki.orientation(t)
             surf = body_surface(ki.centreline(t), ki.s, width, height, R[:, 2], surface.n_segments,
                                 surface.rings_per_segment, surface.points_per_ring, surface.offset)
-            out = loads_from_dump(dump, surf, units, viscosity, pressure, velocity)
+            out = loads_from_dump(dump, surf, units, viscosity, pressure, velocity, read_all)
             out.update(time=t, R=R, iteration=dump.iteration, patches_read=len(dump.patches_read),
                        patches_total=len(dump.patches), bytes_read=dump.bytes_read, s=surf.segment_centres,
                        finest_level=int(out["face_level"].max()), coarsest_level=int(out["face_level"].min()))

@@ -156,3 +156,29 @@ def swimmer_study(p: SwimmerParameters, scheme="backward", head_fraction=0.1, n_
         out[v] = ref[v]
     out.attrs.update({k: ref.attrs[k] for k in ("cycle_start", "cycle_end")})
     return ref, out, summary
+
+
+def offset_study(body, offsets, chosen, folder, surface_kw=None):
+    """Method Fig. S4A on the Stokeslet body: net-force error against surface offset.
+
+    ``body.interior = "rest"`` gives the field the non-physical interior of an immersed-boundary
+    solution (fluid at rest inside the skin), so that surfaces whose sampling stencils reach
+    into the body are penalised as in the method.
+    """
+    from .fluidforces import CFDUnits, SurfaceParameters, fluid_forces
+
+    dump = body.write_dump(folder)
+    kin, morph = body.kinematics([-1e-3, 1e-3]), body.morphology()
+    exact = body.net_force()
+    table = []
+    for off in sorted(set(list(offsets) + [chosen])):
+        sp = SurfaceParameters(offset=off, **(surface_kw or {}))
+        ff = fluid_forces([dump], kin, morph, CFDUnits(), body.viscosity, sp)
+        F = ff.total_force.values[0]
+        table.append({"offset": off, "error_percent": float(100 * np.linalg.norm(F - exact) / np.linalg.norm(exact)),
+                      "force": F.tolist()})
+    fine_dx = float(body.max_width / body.cells_across)
+    summary = {"exact_force": exact.tolist(), "table": table, "chosen_offset": chosen, "finest_cell": fine_dx,
+               "interior": body.interior,
+               "chosen_error_percent": next(r["error_percent"] for r in table if r["offset"] == chosen)}
+    return summary

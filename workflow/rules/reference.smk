@@ -36,3 +36,37 @@ rule reference_swimmer:
         "logs/validation/reference_swimmer.log",
     script:
         "../scripts/reference_swimmer.py"
+
+
+rule offset_study:
+    output:
+        json="results/validation/offset.json",
+        png=report("results/validation/offset.png", caption="../report/offset.rst", category="Validation"),
+        pdf="results/validation/offset.pdf",
+    params:
+        chosen=config["fluid"]["offset"],
+        surface={k: v for k, v in surface_params().items() if k != "offset"},
+        lib=lib_hash("validation.py", "reference/stokeslet_body.py", "reference/dumps.py", "reference/flows.py",
+                     "fluidforces.py", "amr.py", "ibamr.py", "surface.py", "traction.py", "plots.py"),
+    log:
+        "logs/validation/offset.log",
+    script:
+        "../scripts/offset_study.py"
+
+
+rule larva_comparison:
+    input:
+        cfd="results/larva/internal_forces.nc",
+        truth="results/larva-truth/internal_forces.nc",
+        cfd_fluid="results/larva/fluid_forces.nc",
+        truth_fluid="results/larva-truth/fluid_forces.nc",
+    output:
+        json="results/validation/larva_comparison.json",
+        png=report("results/validation/larva_comparison.png", caption="../report/larva_comparison.rst", category="Validation"),
+        pdf="results/validation/larva_comparison.pdf",
+    params:
+        lib=lib_hash("plots.py", "validation.py"),
+    log:
+        "logs/validation/larva_comparison.log",
+    script:
+        "../scripts/larva_comparison.py"

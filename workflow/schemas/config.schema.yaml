@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: fishbeam workflow configuration
 type: object
 additionalProperties: false
-required: [trials, frames, inverse, fluid, validation]
+required: [trials, frames, inverse, fluid, validation, bundled]
 properties:
   trials: {type: string, description: path of the trial manifest}
   frames:
@@ -26,7 +26,7 @@ properties:
   fluid:
     type: object
     additionalProperties: false
-    required: [offset, n_segments, rings_per_segment, points_per_ring, pressure_variable, velocity_variable, dumps_per_chunk]
+    required: [offset, n_segments, rings_per_segment, points_per_ring, pressure_variable, velocity_variable, chunks]
     properties:
       offset: {type: number, minimum: 0}
       n_segments: {type: integer, minimum: 2}
@@ -34,7 +34,7 @@ properties:
       points_per_ring: {type: integer, minimum: 6}
       pressure_variable: {type: string}
       velocity_variable: {type: string}
-      dumps_per_chunk: {type: integer, minimum: 1}
+      chunks: {type: integer, minimum: 1}
   validation:
     type: object
     additionalProperties: false
@@ -66,3 +66,16 @@ properties:
           spinup_steps_per_cycle: {type: integer, minimum: 4}
           steps_per_cycle: {type: integer, minimum: 20}
           derivative_scheme: {enum: [central, spline, backward]}
+  bundled:
+    type: object
+    additionalProperties: false
+    required: [larva]
+    properties:
+      larva:
+        type: object
+        additionalProperties: false
+        properties:
+          samples_per_cycle: {type: integer, minimum: 20}
+          cycles: {type: number, exclusiveMinimum: 0.5}
+          dumps_per_cycle: {type: integer, minimum: 4}
+          cells_across: {type: number, minimum: 2}

@@ -36,6 +36,12 @@ class StokesletBody:
     eps: float = 2e-5  # m, blob size
     cells_across: float = 10.0  # finest cells across the maximum width
     margin: float = 3e-4  # m, fine-level margin around the body
+    domain_lengths: float = 1.5  # domain size in body lengths (at least)
+    patches_per_level: int = 2  # patches each level is split into along x
+    wake_lengths: float = 0.0  # fine levels also cover a wake this many body lengths behind the tail
+    interior: str = "flow"  # "flow": the analytic field inside the body too; "skin": inside the
+    # skin, the value at the skin point on the same section ray (continuous, gradient kinked at the
+    # skin), like the non-physical interior of an immersed-boundary solution
 
     def morphology(self, n=101) -> xr.Dataset:
         return larva_morphology(self.length, n, self.max_width, self.max_height)
@@ -82,12 +88,15 @@ class StokesletBody:
         ratio = 4
         # domain: a few body lengths; level 0 coarse enough that two refinements reach `fine`
         dx0 = fine * ratio**2
-        centre = 0.5 * (lo + hi)
-        half = np.maximum((hi - lo) / 2 + 4 * dx0 * ratio, 1.5 * self.length / 2)
+        hi[0] += self.wake_lengths * self.length  # refined wake, as IBAMR's vorticity tagging makes
+        mid_lo, mid_hi = lo - 2 * dx0, hi + 2 * dx0
+        mid_hi[0] += self.wake_lengths * self.length
+        centre = 0.5 * (mid_lo + mid_hi)
+        half = np.maximum((mid_hi - mid_lo) / 2 + 4 * dx0 * ratio, self.domain_lengths * self.length / 2)
         n0 = np.ceil(2 * half / dx0).astype(int)
         xlo = centre - n0 * dx0 / 2
-        mid_lo, mid_hi = lo - 2 * dx0, hi + 2 * dx0
-        return uniform_hierarchy(xlo, xlo + n0 * dx0, n0, [(mid_lo, mid_hi), (lo, hi)], ratio=ratio, split=2)
+        return uniform_hierarchy(xlo, xlo + n0 * dx0, n0, [(mid_lo, mid_hi), (lo, hi)], ratio=ratio,
+                                 split=self.patches_per_level)
 
     def write_dump(self, folder, time=0.0, iteration=0, phase=0.0, units_length=1.0, units_time=1.0, units_mass=1.0):
         """One dump in CFD units (SI sizes ``units_*`` of one CFD unit)."""
@@ -97,7 +106,14 @@ class StokesletBody:
         v_unit = units_length / units_time
 
         def field(x_cfd):
-            return flows.regularized_stokeslets(x_cfd * units_length, pos, f, self.eps, self.viscosity)
+            x = x_cfd * units_length
+            if self.interior == "skin":
+                inside, skin_point = self.inside(x, phase)
+                x = x.copy()
+                x[inside] = skin_point[inside]
+            elif self.interior != "flow":
+                raise ValueError(f"interior must be 'flow' or 'skin', not {self.interior!r}")
+            return flows.regularized_stokeslets(x, pos, f, self.eps, self.viscosity)
 
         cache = {}
 
@@ -119,6 +135,30 @@ class StokesletBody:
             lev.dx = lev.dx / units_length
         return write_visit_dump(folder, time / units_time, iteration, xlo / units_length, levels,
                                 {"P": (P, False), "U": (U, False)})
+
+    def inside(self, x, phase=0.0):
+        """Which points (N, 3) lie inside the skin (elliptical sections about the centreline), and
+        for each the skin point on the ray from the centreline through it, in its section."""
+        from scipy.spatial import cKDTree
+
+        s = np.linspace(0, self.length, 2001)
+        c = self.centreline(s, phase)
+        t = np.gradient(c, s, axis=0)
+        t /= np.linalg.norm(t, axis=1, keepdims=True)
+        lat = np.cross([0.0, 0.0, 1.0], t)
+        m = self.morphology(401)
+        w = np.interp(s, m.s.values, m.width.values) / 2
+        h = np.interp(s, m.s.values, m.height.values) / 2
+        _, j = cKDTree(c).query(x)
+        r = x - c[j]
+        along = np.sum(r * t[j], 1)
+        inside_s = (j > 0) & (j < s.size - 1)
+        a, b = np.sum(r * lat[j], 1), r[:, 2]
+        q = (a / w[j]) ** 2 + (b / h[j]) ** 2
+        inside = inside_s & (q < 1.0)
+        scale = 1.0 / np.sqrt(np.maximum(q, 1e-300))
+        skin = c[j] + (a * scale)[:, None] * lat[j] + (b * scale)[:, None] * np.array([0.0, 0.0, 1.0])
+        return inside, skin
 
     def net_force(self, phase=0.0):
         """Exact net fluid force on the body: minus the sum of the Stokeslet strengths [N]."""

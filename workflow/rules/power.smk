@@ -1,0 +1,21 @@
+# Power per trial (S17-S19).
+
+
+rule power:
+    input:
+        kinematics=trial_file("kinematics"),
+        morphology=trial_file("morphology"),
+        fluid="results/{trial}/fluid_forces.nc",
+    output:
+        "results/{trial}/power.nc",
+    params:
+        derivative_scheme=config["frames"]["derivative_scheme"],
+        smoothing=config["frames"]["smoothing"],
+        lib=lib_hash("power.py", "derivatives.py", "loads.py", "morphology.py", "stages.py"),
+    log:
+        "logs/{trial}/power.log",
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    script:
+        "../scripts/power.py"

@@ -1,0 +1,16 @@
+"""Inverse dynamics of a trial: N, Q, M."""
+
+import xarray as xr
+from _common import setup_logging
+
+from fishbeam.io import save_dataset
+from fishbeam.morphology import open_morphology
+from fishbeam.stages import internal_forces
+
+log = setup_logging(snakemake)
+inv = snakemake.params.inverse
+with xr.open_dataset(snakemake.input.fictitious) as fr, xr.open_dataset(snakemake.input.fluid) as fl:
+    ds = internal_forces(fr.load(), fl.load(), open_morphology(snakemake.input.morphology), inv["n_control"],
+                         inv["spline_degree"], inv["fixed_ends"], inv["solver"])
+log.info("reconstructed %d time steps; max |M| = %.3g N m", ds.sizes["time"], float(abs(ds.bending_moment).max()))
+save_dataset(ds, snakemake.output[0], "internal_forces", inv)

@@ -1,0 +1,16 @@
+"""Power of a trial (S17-S19)."""
+
+import xarray as xr
+from _common import setup_logging
+
+from fishbeam.io import save_dataset
+from fishbeam.morphology import open_morphology
+from fishbeam.stages import open_kinematics, power
+
+log = setup_logging(snakemake)
+p = snakemake.params
+with xr.open_dataset(snakemake.input.fluid) as fl:
+    ds = power(open_kinematics(snakemake.input.kinematics), open_morphology(snakemake.input.morphology), fl.load(),
+               p.derivative_scheme, p.smoothing)
+log.info("mean power to the fluid: %.3g W", float(ds.total_fluid_power.mean()))
+save_dataset(ds, snakemake.output[0], "power", {"derivative_scheme": p.derivative_scheme, "smoothing": p.smoothing})
