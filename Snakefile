@@ -10,6 +10,11 @@ configfile: "config/config.yaml"
 
 
 include: "workflow/rules/common.smk"
+wildcard_constraints:
+    trial="|".join(map(__import__("re").escape, TRIALS)),
+    chunk=r"\d+",
+
+
 include: "workflow/rules/bundled.smk"
 include: "workflow/rules/fluid.smk"
 include: "workflow/rules/frames.smk"

@@ -11,6 +11,8 @@ rule bundled_larva:
     params:
         cfg=config["bundled"]["larva"],
         lib=lib_hash("reference/larva.py", "reference/dumps.py", "reference/flows.py", "morphology.py"),
+    conda:
+        "../envs/fishbeam.yaml"
     log:
         "logs/bundled/larva.log",
     resources:

@@ -5,13 +5,17 @@ import math
 import os
 from pathlib import Path
 
+import jsonschema
 import pandas as pd
+import yaml
 from snakemake.utils import validate
 
 validate(config, schema="../schemas/config.schema.yaml")
 
 BASE = Path(workflow.basedir)
 LIB = BASE / "src" / "fishbeam"
+with open(BASE / "workflow" / "schemas" / "trials.schema.yaml") as fh:
+    TRIAL_SCHEMA = jsonschema.Draft202012Validator(yaml.safe_load(fh))
 NUMERIC = ["fluid_density", "viscosity", "cfd_length_unit", "cfd_time_unit", "cfd_mass_unit"]
 PATH_COLUMNS = {"kinematics": "always", "morphology": "always", "dumps": "ibamr", "fluid_forces": "precomputed"}
 
@@ -57,10 +61,9 @@ def load_manifest(path):
                 raise ValueError(f"trial manifest {path}: trial '{t}', column '{col}': '{row[col]}' is not a number")
             if not (math.isfinite(row[col]) and row[col] > 0):
                 raise ValueError(f"trial manifest {path}: trial '{t}', column '{col}': {row[col]} must be a positive number (SI)")
-        try:
-            validate({k: (v if v != "" else None) for k, v in row.items()}, schema="../schemas/trials.schema.yaml")
-        except Exception as exc:
-            raise ValueError(f"trial manifest {path}: trial '{t}': {str(exc).splitlines()[0]}")
+        for err in TRIAL_SCHEMA.iter_errors({k: (v if v != "" else None) for k, v in row.items()}):
+            col = err.path[0] if err.path else "?"
+            raise ValueError(f"trial manifest {path}: trial '{t}', column '{col}': {err.message}")
         for col, when in PATH_COLUMNS.items():
             if when != "always" and row["fluid_source"] != when:
                 continue
@@ -80,11 +83,6 @@ def load_manifest(path):
 TRIALS = load_manifest(config["trials"])
 
 
-wildcard_constraints:
-    trial="|".join(map(__import__("re").escape, TRIALS)),
-    chunk=r"\d+",
-
-
 def trial(wildcards):
     return TRIALS[wildcards.trial]
 
@@ -96,6 +94,17 @@ def trial_file(column):
 def surface_params():
     f = config["fluid"]
     return {k: f[k] for k in ("offset", "n_segments", "rings_per_segment", "points_per_ring")}
+
+
+def fluid_inputs(w):
+    """Inputs of the fluid_forces step: the chunks of an ibamr trial, or the files other sources need."""
+    row = TRIALS[w.trial]
+    if row["fluid_source"] == "ibamr":
+        n = config["fluid"]["chunks"]
+        return {"chunks": expand("results/{trial}/fluid_chunks/chunk{chunk}.nc", trial=w.trial, chunk=range(n))}
+    if row["fluid_source"] == "precomputed":
+        return {"precomputed": row["fluid_forces"], "kinematics": row["kinematics"]}
+    return {"kinematics": row["kinematics"], "morphology": row["morphology"]}
 
 
 def validation_targets():

@@ -12,6 +12,8 @@ rule trial_maps:
         pdf="results/{trial}/maps.pdf",
     params:
         lib=lib_hash("plots.py"),
+    conda:
+        "../envs/fishbeam.yaml"
     log:
         "logs/{trial}/maps.log",
     script:

@@ -19,6 +19,8 @@ rule fluid_forces_chunk:
         plane=config["frames"]["plane"],
         trial=lambda w: {k: TRIALS[w.trial][k] for k in ("viscosity", "cfd_length_unit", "cfd_time_unit", "cfd_mass_unit")},
         lib=lib_hash("fluidforces.py", "amr.py", "ibamr.py", "surface.py", "traction.py", "frames.py", "morphology.py", "stages.py"),
+    conda:
+        "../envs/fishbeam.yaml"
     log:
         "logs/{trial}/fluid_chunk{chunk}.log",
     resources:
@@ -26,15 +28,6 @@ rule fluid_forces_chunk:
         runtime=120,
     script:
         "../scripts/fluid_forces_chunk.py"
-
-
-def fluid_inputs(w):
-    row = TRIALS[w.trial]
-    if row["fluid_source"] == "ibamr":
-        return {"chunks": expand("results/{trial}/fluid_chunks/chunk{chunk}.nc", trial=w.trial, chunk=range(CHUNKS))}
-    if row["fluid_source"] == "precomputed":
-        return {"precomputed": row["fluid_forces"], "kinematics": row["kinematics"]}
-    return {"kinematics": row["kinematics"], "morphology": row["morphology"]}
 
 
 rule fluid_forces:
@@ -47,6 +40,8 @@ rule fluid_forces:
         head_fraction=config["frames"]["head_fraction"],
         plane=config["frames"]["plane"],
         lib=lib_hash("loads.py", "fluidforces.py", "frames.py"),
+    conda:
+        "../envs/fishbeam.yaml"
     log:
         "logs/{trial}/fluid_forces.log",
     resources:

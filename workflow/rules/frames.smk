@@ -10,6 +10,8 @@ rule fictitious_forces:
     params:
         frames=config["frames"],
         lib=lib_hash("frames.py", "derivatives.py", "morphology.py", "stages.py"),
+    conda:
+        "../envs/fishbeam.yaml"
     log:
         "logs/{trial}/fictitious_forces.log",
     resources:

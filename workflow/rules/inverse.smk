@@ -11,6 +11,8 @@ rule internal_forces:
     params:
         inverse=config["inverse"],
         lib=lib_hash("inverse.py", "splines.py", "beam.py", "loads.py", "morphology.py", "stages.py"),
+    conda:
+        "../envs/fishbeam.yaml"
     log:
         "logs/{trial}/internal_forces.log",
     resources:

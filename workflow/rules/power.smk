@@ -12,6 +12,8 @@ rule power:
         derivative_scheme=config["frames"]["derivative_scheme"],
         smoothing=config["frames"]["smoothing"],
         lib=lib_hash("power.py", "derivatives.py", "loads.py", "morphology.py", "stages.py"),
+    conda:
+        "../envs/fishbeam.yaml"
     log:
         "logs/{trial}/power.log",
     resources:

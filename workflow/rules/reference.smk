@@ -11,6 +11,8 @@ rule cantilever:
     params:
         cfg=config["validation"]["cantilever"],
         lib=lib_hash("forward.py", "beam.py", "reference/beams.py", "validation.py", "plots.py"),
+    conda:
+        "../envs/fishbeam.yaml"
     log:
         "logs/validation/cantilever.log",
     script:
@@ -28,10 +30,12 @@ rule reference_swimmer:
         pdf="results/validation/reconstruction.pdf",
     params:
         cfg=config["validation"]["swimmer"],
-        frames=config["frames"],
-        inverse=config["inverse"],
+        head_fraction=config["frames"]["head_fraction"],
+        spline={k: config["inverse"][k] for k in ("n_control", "spline_degree")},
         lib=lib_hash("forward.py", "beam.py", "reference/swimmer.py", "morphology.py", "frames.py", "derivatives.py",
                      "inverse.py", "splines.py", "validation.py", "plots.py"),
+    conda:
+        "../envs/fishbeam.yaml"
     log:
         "logs/validation/reference_swimmer.log",
     script:
@@ -48,6 +52,8 @@ rule offset_study:
         surface={k: v for k, v in surface_params().items() if k != "offset"},
         lib=lib_hash("validation.py", "reference/stokeslet_body.py", "reference/dumps.py", "reference/flows.py",
                      "fluidforces.py", "amr.py", "ibamr.py", "surface.py", "traction.py", "plots.py"),
+    conda:
+        "../envs/fishbeam.yaml"
     log:
         "logs/validation/offset.log",
     script:
@@ -66,6 +72,8 @@ rule larva_comparison:
         pdf="results/validation/larva_comparison.pdf",
     params:
         lib=lib_hash("plots.py", "validation.py"),
+    conda:
+        "../envs/fishbeam.yaml"
     log:
         "logs/validation/larva_comparison.log",
     script:

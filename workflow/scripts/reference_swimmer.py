@@ -10,14 +10,13 @@ from fishbeam.validation import swimmer_study
 log = setup_logging(snakemake)
 cfg = dict(snakemake.params.cfg)
 scheme = cfg.pop("derivative_scheme", "backward")
-frames, inverse = snakemake.params.frames, snakemake.params.inverse
+head_fraction, spline = snakemake.params.head_fraction, snakemake.params.spline
 p = SwimmerParameters(**cfg)
-ref, rec, summary = swimmer_study(p, scheme=scheme, head_fraction=frames["head_fraction"],
-                                  n_control=inverse["n_control"], degree=inverse["spline_degree"],
-                                  progress=log.info)
+ref, rec, summary = swimmer_study(p, scheme=scheme, head_fraction=head_fraction, n_control=spline["n_control"],
+                                  degree=spline["spline_degree"], progress=log.info)
 for q in ("normal_force", "shear_force", "bending_moment"):
     log.info("%s: max error %.3f %% of peak", q, summary[q]["max_error_percent_of_peak"])
-params = {**snakemake.params.cfg, "head_fraction": frames["head_fraction"], **inverse}
+params = {**snakemake.params.cfg, "head_fraction": head_fraction, **spline}
 save_dataset(ref, snakemake.output.ref, "reference_swimmer", params)
 save_dataset(rec, snakemake.output.rec, "reconstruction", params)
 write_json(summary, snakemake.output.json)

@@ -1,0 +1,164 @@
+"""The Snakemake workflow end to end, in a temporary copy of the project."""
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = str(Path(sys.executable).parent / "snakemake")
+pytestmark = pytest.mark.slow
+
+
+def smk(cwd, *args, check=True):
+    r = subprocess.run([SNAKEMAKE, *args], cwd=cwd, capture_output=True, text=True)
+    if check and r.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed ({r.returncode}):\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}")
+    return r
+
+
+def planned_rules(cwd, *args):
+    """Rule names of the jobs a dry run plans (from its job-stats table)."""
+    r = smk(cwd, "-n", "--cores", "2", *args)
+    out = r.stdout + r.stderr
+    if "Nothing to be done" in out:
+        return set()
+    table = out.split("Job stats:")[1].split("total")[0]
+    return {m.group(1) for m in re.finditer(r"^(\w+)\s+\d+\s*$", table, re.M)} - {"job"}
+
+
+@pytest.fixture(scope="session")
+def project(tmp_path_factory):
+    dst = tmp_path_factory.mktemp("project")
+    for name in ("Snakefile", "config", "workflow", "src", "profiles"):
+        src = ROOT / name
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, dst / name)
+    return dst
+
+
+@pytest.fixture(scope="session")
+def ran(project):
+    t0 = time.time()
+    smk(project, "--cores", "2")
+    return project, time.time() - t0
+
+
+def test_dry_run_plans_the_whole_dag(project):
+    rules = planned_rules(project)
+    assert {"bundled_larva", "fluid_forces_chunk", "fluid_forces", "fictitious_forces", "internal_forces", "power",
+            "trial_maps", "cantilever", "reference_swimmer", "offset_study", "larva_comparison", "all"} <= rules
+
+
+def test_full_default_run_within_time_and_bars(ran):
+    project, elapsed = ran
+    assert elapsed < 300, f"default run took {elapsed:.0f} s"
+    res = project / "results"
+    for trial in ("larva", "larva-truth"):
+        for f in ("fluid_forces.nc", "fictitious_forces.nc", "internal_forces.nc", "power.nc", "maps.png", "maps.pdf"):
+            assert (res / trial / f).stat().st_size > 0
+    cant = json.loads((res / "validation/cantilever.json").read_text())
+    assert cant["error_fraction_of_length"] < 0.002 and len(cant["refinement"]) >= 3
+    rec = json.loads((res / "validation/reconstruction.json").read_text())
+    assert rec["normal_force"]["max_error_percent_of_peak"] < 2.0
+    assert rec["shear_force"]["max_error_percent_of_peak"] < 2.0
+    assert rec["bending_moment"]["max_error_percent_of_peak"] < 0.3
+    off = json.loads((res / "validation/offset.json").read_text())
+    assert off["smallest_offset_below_1_percent"] is not None
+    cmp_ = json.loads((res / "validation/larva_comparison.json").read_text())
+    assert cmp_["bending_moment"]["rms_difference_percent_of_truth_peak"] < 5.0
+    for name in ("cantilever", "reference_swimmer", "reconstruction", "offset", "larva_comparison"):
+        assert (res / "validation" / f"{name}.png").exists() and (res / "validation" / f"{name}.pdf").exists()
+
+
+def test_second_run_has_nothing_to_do(ran):
+    project, _ = ran
+    assert planned_rules(project) == set()
+
+
+def test_parameter_edit_reruns_only_its_dependents(ran):
+    project, _ = ran
+    cfg = project / "config/config.yaml"
+    text = cfg.read_text()
+    try:
+        cfg.write_text(text.replace("solver: linear", "solver: lm"))
+        assert planned_rules(project) == {"internal_forces", "trial_maps", "larva_comparison", "all"}
+        cfg.write_text(text.replace("smoothing: 0.0 ", "smoothing: 0.5 "))
+        assert planned_rules(project) == {"fictitious_forces", "internal_forces", "power", "trial_maps",
+                                          "larva_comparison", "all"}
+    finally:
+        cfg.write_text(text)
+    assert planned_rules(project) == set()
+
+
+def test_library_edit_reruns_the_rules_it_affects(ran):
+    project, _ = ran
+    lib = project / "src/fishbeam/power.py"
+    text = lib.read_text()
+    try:
+        lib.write_text(text + "\n# an edit\n")
+        assert planned_rules(project) == {"power", "trial_maps", "all"}
+    finally:
+        lib.write_text(text)
+
+
+def test_single_stage_single_trial_is_one_command(ran):
+    project, _ = ran
+    r = smk(project, "-n", "--cores", "1", "--forcerun", "results/larva/power.nc", "--until", "power",
+            "results/larva/power.nc")
+    assert "power" in r.stdout and "larva-truth" not in r.stdout
+
+
+def test_manifest_elsewhere_with_relative_paths(project, tmp_path):
+    other = tmp_path / "elsewhere"
+    other.mkdir()
+    rows = (project / "config/trials.tsv").read_text().splitlines()
+    header, line = rows[0], rows[1]
+    rel = os.path.relpath(project / "results", other)
+    line = line.replace("../results", rel)
+    (other / "trials.tsv").write_text(header + "\n" + line.replace("larva\t", "moved\t", 1) + "\n")
+    rules = planned_rules(project, "--config", f"trials={other / 'trials.tsv'}")
+    assert "internal_forces" in rules and "larva_comparison" not in rules
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda r: r.replace("ibamr", "lbm", 1), r"trial 'larva'.*fluid_source"),
+    (lambda r: r.replace("../results/bundled/larva/morphology.nc", "/nowhere/morph.nc", 1), r"trial 'larva', column 'morphology'.*does not exist"),
+    (lambda r: r.replace("\t0.001\t0.001\t", "\t-0.001\t0.001\t", 1), r"trial 'larva', column 'cfd_length_unit'.*positive"),
+    (lambda r: r.replace("larva\t", "lar va\t", 1), r"trial 'lar va'"),
+])
+def test_bad_manifest_stops_before_any_job(project, tmp_path, edit, message):
+    rows = (project / "config/trials.tsv").read_text().splitlines()
+    bad = tmp_path / "trials.tsv"
+    bad.write_text(rows[0] + "\n" + edit(rows[1]) + "\n")
+    # the manifest's paths are relative to its own folder: put it beside the original
+    target = project / "config" / "bad_trials.tsv"
+    target.write_text(bad.read_text())
+    try:
+        r = smk(project, "-n", "--cores", "1", "--config", f"trials={target}", check=False)
+    finally:
+        target.unlink()
+    assert r.returncode != 0
+    assert re.search(message, r.stdout + r.stderr), r.stdout[-2000:] + r.stderr[-2000:]
+
+
+def test_bad_config_value_names_the_key(project):
+    r = smk(project, "-n", "--cores", "1", "--config", "inverse={'n_control': 2, 'spline_degree': 5, 'fixed_ends': True, 'solver': 'linear'}", check=False)
+    assert r.returncode != 0 and "n_control" in (r.stdout + r.stderr)
+
+
+def test_lint_is_clean(project):
+    r = smk(project, "--lint")
+    assert "good condition" in r.stdout + r.stderr
+
+
+def test_report(ran):
+    project, _ = ran
+    smk(project, "--report", "report.html")
+    html = (project / "report.html").read_text(errors="ignore")
+    assert "cantilever" in html.lower()
