@@ -3,54 +3,16 @@
 import json
 import os
 import re
-import shutil
-import subprocess
-import sys
-import time
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-SNAKEMAKE = str(Path(sys.executable).parent / "snakemake")
+from conftest import copy_project, planned_rules, smk
+
 pytestmark = pytest.mark.slow
 
 
-def smk(cwd, *args, check=True):
-    r = subprocess.run([SNAKEMAKE, *args], cwd=cwd, capture_output=True, text=True)
-    if check and r.returncode != 0:
-        raise AssertionError(f"snakemake {' '.join(args)} failed ({r.returncode}):\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}")
-    return r
-
-
-def planned_rules(cwd, *args):
-    """Rule names of the jobs a dry run plans (from its job-stats table)."""
-    r = smk(cwd, "-n", "--cores", "2", *args)
-    out = r.stdout + r.stderr
-    if "Nothing to be done" in out:
-        return set()
-    table = out.split("Job stats:")[1].split("total")[0]
-    return {m.group(1) for m in re.finditer(r"^(\w+)\s+\d+\s*$", table, re.M)} - {"job"}
-
-
-@pytest.fixture(scope="session")
-def project(tmp_path_factory):
-    dst = tmp_path_factory.mktemp("project")
-    for name in ("Snakefile", "config", "workflow", "src", "profiles"):
-        src = ROOT / name
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, dst / name)
-    return dst
-
-
-@pytest.fixture(scope="session")
-def ran(project):
-    t0 = time.time()
-    smk(project, "--cores", "2")
-    return project, time.time() - t0
-
-
-def test_dry_run_plans_the_whole_dag(project):
-    rules = planned_rules(project)
+def test_dry_run_plans_the_whole_dag(tmp_path):
+    rules = planned_rules(copy_project(tmp_path))
     assert {"bundled_larva", "fluid_forces_chunk", "fluid_forces", "fictitious_forces", "internal_forces", "power",
             "trial_maps", "cantilever", "reference_swimmer", "offset_study", "larva_comparison", "all"} <= rules
 

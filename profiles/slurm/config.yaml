@@ -1,0 +1,37 @@
+# Run the workflow on a SLURM cluster:  snakemake --profile profiles/slurm
+# Edit the settings marked EDIT for your cluster. Requires snakemake-executor-plugin-slurm
+# (in environment.txt) and a shared file system between the login node and the compute nodes.
+executor: slurm
+jobs: 50                      # jobs in the queue at once
+latency-wait: 60              # s to wait for outputs to appear on a shared file system
+retries: 1
+rerun-incomplete: true
+printshellcmds: true
+
+default-resources:
+  slurm_account: "my_account"  # EDIT: your account (sbatch -A)
+  slurm_partition: "debug"     # EDIT: your partition (sbatch -p)
+  runtime: 30                  # minutes
+  mem_mb: 2000
+  cpus_per_task: 1
+
+# per-rule resources: fluid-force extraction is the heavy, memory-bound stage (it holds the
+# finest AMR patches the body touches); raise `fluid.chunks` in config.yaml to spread a trial's
+# dumps over more jobs
+set-resources:
+  fluid_forces_chunk:
+    mem_mb: 8000
+    runtime: 240
+  bundled_larva:
+    mem_mb: 2000
+    runtime: 60
+  reference_swimmer:
+    runtime: 30
+  offset_study:
+    mem_mb: 4000
+    runtime: 30
+
+# Job status: without SLURM accounting storage `sacct` fails and Snakemake waits forever;
+# squeue works everywhere. On clusters with accounting, delete these two lines to use sacct.
+slurm-status-command: squeue
+slurm-init-seconds-before-status-checks: 5
