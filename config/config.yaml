@@ -28,6 +28,13 @@ fluid:
   velocity_variable: U
   chunks: 2                   # fluid-force jobs per trial (dumps split into this many blocks)
 
+# reduced-order fluid forces (fluid_source rft or ebt in the manifest)
+reduced_order:
+  resistive_model: drag       # gray_hancock (viscous, Re << 1) | drag (inertial) | none
+  wavelength: 1.0             # body lengths, in the Gray-Hancock coefficients
+  normal_drag: 1.0            # C_dn of the drag model (lateral: on the section height)
+  tangential_drag: 0.05       # C_dt of the drag model (on the section perimeter)
+
 # validation targets (method sections 5 and 6)
 validation:
   cantilever:

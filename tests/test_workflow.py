@@ -21,7 +21,7 @@ def test_full_default_run_within_time_and_bars(ran):
     project, elapsed = ran
     assert elapsed < 300, f"default run took {elapsed:.0f} s"
     res = project / "results"
-    for trial in ("larva", "larva-truth"):
+    for trial in ("larva", "larva-truth", "larva-rft", "larva-ebt"):
         for f in ("fluid_forces.nc", "fictitious_forces.nc", "internal_forces.nc", "power.nc", "maps.png", "maps.pdf"):
             assert (res / trial / f).stat().st_size > 0
     cant = json.loads((res / "validation/cantilever.json").read_text())
@@ -34,7 +34,9 @@ def test_full_default_run_within_time_and_bars(ran):
     assert off["smallest_offset_below_1_percent"] is not None
     cmp_ = json.loads((res / "validation/larva_comparison.json").read_text())
     assert cmp_["bending_moment"]["rms_difference_percent_of_truth_peak"] < 5.0
-    for name in ("cantilever", "reference_swimmer", "reconstruction", "offset", "larva_comparison"):
+    red = json.loads((res / "validation/reduced_comparison.json").read_text())
+    assert set(red) == {"RFT", "EBT"}
+    for name in ("cantilever", "reference_swimmer", "reconstruction", "offset", "larva_comparison", "reduced_comparison"):
         assert (res / "validation" / f"{name}.png").exists() and (res / "validation" / f"{name}.pdf").exists()
 
 
@@ -49,10 +51,13 @@ def test_parameter_edit_reruns_only_its_dependents(ran):
     text = cfg.read_text()
     try:
         cfg.write_text(text.replace("solver: linear", "solver: lm"))
-        assert planned_rules(project) == {"internal_forces", "trial_maps", "larva_comparison", "all"}
+        assert planned_rules(project) == {"internal_forces", "trial_maps", "larva_comparison", "reduced_comparison", "all"}
         cfg.write_text(text.replace("smoothing: 0.0 ", "smoothing: 0.5 "))
         assert planned_rules(project) == {"fictitious_forces", "internal_forces", "power", "trial_maps",
-                                          "larva_comparison", "all"}
+                                          "larva_comparison", "reduced_comparison", "all"}
+        cfg.write_text(text.replace("normal_drag: 1.0 ", "normal_drag: 1.2 "))  # only the rft/ebt trials use it
+        assert planned_rules(project) == {"fluid_forces", "internal_forces", "power", "trial_maps",
+                                          "reduced_comparison", "all"}
     finally:
         cfg.write_text(text)
     assert planned_rules(project) == set()

@@ -64,7 +64,10 @@ def derive_orientation(centreline, s, origin, head_fraction=0.1, plane="global")
     plane : {"global", "per_frame"}
     """
     rel = centreline - origin[:, None, :]
-    n_global, _ = _plane_normal(rel)
+    n_global, sv = _plane_normal(rel)
+    if sv[1] <= 1e-9 * sv[0]:
+        raise InputError("kinematics: the body is straight and keeps one direction in every frame, so its "
+                         "deformation plane is undefined; give 'head_orientation' in kinematics.nc")
     n_global = _orient_up(n_global)
     nt = centreline.shape[0]
     if plane == "global":

@@ -148,3 +148,28 @@ def comparison_figure(a, b, label_a, label_b, period, length, title):
     fig.suptitle(title)
     fig.tight_layout()
     return fig
+
+
+def model_comparison_figure(datasets, period, length):
+    """Lateral fluid force and bending moment maps of several fluid-force models, side by side,
+    with each model's difference from the first."""
+    labels = list(datasets)
+    ref = datasets[labels[0]]
+    fig, axs = plt.subplots(len(labels), 3, figsize=(15, 4 * len(labels)), squeeze=False)
+    fmax = max(float(np.abs(d.fluid_force.sel(component="y")).max()) for d in datasets.values()) * 1e3
+    mmax = max(float(np.abs(d.bending_moment).max()) for d in datasets.values()) * 1e9
+    for i, lab in enumerate(labels):
+        d = datasets[lab].sel(time=np.intersect1d(ref.time.values, datasets[lab].time.values))
+        r = ref.sel(time=d.time)
+        _map(axs[i, 0], d.time.values, d.s.values, d.fluid_force.sel(component="y").values * 1e3,
+             f"{lab}: lateral fluid force", "mN m-1", period, length, vmax=fmax)
+        _map(axs[i, 1], d.time.values, d.s.values, d.bending_moment.values * 1e9, f"{lab}: bending moment", "nN m",
+             period, length, vmax=mmax)
+        if i == 0:
+            axs[i, 2].axis("off")
+            axs[i, 2].text(0.5, 0.5, f"{lab}: the reference", ha="center", va="center", transform=axs[i, 2].transAxes)
+            continue
+        _map(axs[i, 2], d.time.values, d.s.values, (d.bending_moment - r.bending_moment).values * 1e9,
+             f"{lab} - {labels[0]}: bending moment", "nN m", period, length, vmax=mmax)
+    fig.tight_layout()
+    return fig

@@ -182,3 +182,22 @@ def offset_study(body, offsets, chosen, folder, surface_kw=None):
                "interior": body.interior,
                "chosen_error_percent": next(r["error_percent"] for r in table if r["offset"] == chosen)}
     return summary
+
+
+def map_differences(reference, others, names=("fluid_force", "bending_moment")):
+    """Max and rms difference of each dataset in ``others`` from ``reference`` over their common
+    times, as a percentage of the reference's peak, for the lateral fluid force and M."""
+    out = {}
+    for label, ds in others.items():
+        common = np.intersect1d(reference.time.values, ds.time.values)
+        a, b = reference.sel(time=common), ds.sel(time=common)
+        row = {}
+        for q in names:
+            va = a[q].sel(component="y").values if "component" in a[q].dims else a[q].values
+            vb = b[q].sel(component="y").values if "component" in b[q].dims else b[q].values
+            peak = float(np.abs(va).max())
+            row[q] = {"max_difference_percent_of_reference_peak": float(100 * np.abs(va - vb).max() / peak),
+                      "rms_difference_percent_of_reference_peak": float(100 * np.sqrt(np.mean((va - vb) ** 2)) / peak),
+                      "reference_peak": peak}
+        out[label] = row
+    return out

@@ -116,7 +116,9 @@ def validation_targets():
         "results/validation/offset.json",
         "results/validation/offset.png",
     ] + (["results/validation/larva_comparison.json", "results/validation/larva_comparison.png"]
-         if {"larva", "larva-truth"} <= set(TRIALS) else [])
+         if {"larva", "larva-truth"} <= set(TRIALS) else []) + (
+        ["results/validation/reduced_comparison.json", "results/validation/reduced_comparison.png"]
+        if {"larva", "larva-rft", "larva-ebt"} <= set(TRIALS) else [])
 
 
 def trial_targets():

@@ -11,7 +11,7 @@ rule trial_maps:
         png=report("results/{trial}/maps.png", caption="../report/maps.rst", category="Trials", subcategory="{trial}"),
         pdf="results/{trial}/maps.pdf",
     params:
-        lib=lib_hash("plots.py"),
+        lib=lib_hash("plots.py", "signals.py"),
     conda:
         "../envs/fishbeam.yaml"
     log:

@@ -37,9 +37,12 @@ rule fluid_forces:
         "results/{trial}/fluid_forces.nc",
     params:
         source=lambda w: TRIALS[w.trial]["fluid_source"],
+        fluid=lambda w: {k: TRIALS[w.trial][k] for k in ("fluid_density", "viscosity")},
+        reduced=lambda w: config["reduced_order"] if TRIALS[w.trial]["fluid_source"] in ("rft", "ebt") else {},
+        derivative_scheme=config["frames"]["derivative_scheme"],
         head_fraction=config["frames"]["head_fraction"],
         plane=config["frames"]["plane"],
-        lib=lib_hash("loads.py", "fluidforces.py", "frames.py"),
+        lib=lib_hash("loads.py", "fluidforces.py", "frames.py", "reduced.py", "derivatives.py"),
     conda:
         "../envs/fishbeam.yaml"
     log:

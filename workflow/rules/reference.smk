@@ -78,3 +78,22 @@ rule larva_comparison:
         "logs/validation/larva_comparison.log",
     script:
         "../scripts/larva_comparison.py"
+
+
+rule reduced_comparison:
+    input:
+        cfd="results/larva/internal_forces.nc",
+        rft="results/larva-rft/internal_forces.nc",
+        ebt="results/larva-ebt/internal_forces.nc",
+    output:
+        json="results/validation/reduced_comparison.json",
+        png=report("results/validation/reduced_comparison.png", caption="../report/reduced_comparison.rst", category="Validation"),
+        pdf="results/validation/reduced_comparison.pdf",
+    params:
+        lib=lib_hash("plots.py", "validation.py", "signals.py"),
+    conda:
+        "../envs/fishbeam.yaml"
+    log:
+        "logs/validation/reduced_comparison.log",
+    script:
+        "../scripts/reduced_comparison.py"

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: fishbeam workflow configuration
 type: object
 additionalProperties: false
-required: [trials, frames, inverse, fluid, validation, bundled]
+required: [trials, frames, inverse, fluid, reduced_order, validation, bundled]
 properties:
   trials: {type: string, description: path of the trial manifest}
   frames:
@@ -35,6 +35,15 @@ properties:
       pressure_variable: {type: string}
       velocity_variable: {type: string}
       chunks: {type: integer, minimum: 1}
+  reduced_order:
+    type: object
+    additionalProperties: false
+    required: [resistive_model, wavelength, normal_drag, tangential_drag]
+    properties:
+      resistive_model: {enum: [gray_hancock, drag, none]}
+      wavelength: {type: number, exclusiveMinimum: 0}
+      normal_drag: {type: number, minimum: 0}
+      tangential_drag: {type: number, minimum: 0}
   validation:
     type: object
     additionalProperties: false
