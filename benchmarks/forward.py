@@ -18,22 +18,15 @@ import time
 
 import numpy as np
 
-from fishbeam.forward import BeamModel, Loads, simulate
+from fishbeam.forward import simulate
 from fishbeam.reference.beams import Cantilever
+from fishbeam.reference.swimmer import SwimmerParameters
 
 
 def driven(n):
-    L = 3.8e-3
-    model = BeamModel.from_sections(L, n, 1.9e-7, 2.5e-15, 1000.0, 2e4)
-
-    def loads(t):
-        ld = Loads.zeros(n)
-        ld.f[:, 0] = 2e-3 * np.sin(2 * np.pi * 50 * t)
-        ld.f[:, 1] = 1e-3 * np.cos(2 * np.pi * 50 * t)
-        ld.muscle_moment[:] = 6e-10 * np.sin(2 * np.pi * 50 * t) * (1 - np.cos(2 * np.pi * model.s / L))
-        return ld
-
-    return model, loads
+    """The reference swimmer's beam and loads (S34-S36) at n nodes."""
+    p = SwimmerParameters(n_nodes=n)
+    return p.model(), p.loads()
 
 
 def per_step(n, jacobian, steps=20):

@@ -116,8 +116,10 @@ def _sphere_case(tmp_path, flow, ncell_coarse=(10, 6, 6)):
     w = 2 * np.sqrt(np.clip(a * a - (s - a) ** 2, 0, None))
     morph = make_morphology(s, w, w, 1000.0)
     cl = np.stack([s, 0 * s, 0 * s], -1)
-    kin = xr.Dataset({"centreline": (("time", "s", "component"), np.stack([cl, cl]))},
-                     coords={"time": [0.0, 1.0], "s": s, "component": ["x", "y", "z"]})
+    # a straight body has no deformation plane of its own: the head frame is given
+    kin = xr.Dataset({"centreline": (("time", "s", "component"), np.stack([cl, cl])),
+                      "head_orientation": (("time", "component", "axis"), np.stack([np.eye(3)] * 2))},
+                     coords={"time": [0.0, 1.0], "s": s, "component": ["x", "y", "z"], "axis": ["x", "y", "z"]})
     xlo, levels = uniform_hierarchy([-4 * a, -3 * a, -3 * a], [6 * a, 3 * a, 3 * a], ncell_coarse,
                                     [((-1.5 * a,) * 3, (3.5 * a, 1.5 * a, 1.5 * a)), ((-0.5 * a, -1.2 * a, -1.2 * a), (2.5 * a, 1.2 * a, 1.2 * a))])
     folder = write_visit_dump(tmp_path / "visit_dump.00001", 0.5, 1, xlo, levels,

@@ -5,6 +5,7 @@ import pytest
 
 from fishbeam import beam
 from fishbeam.forward import BeamModel, ConvergenceError, Loads, State, Stepper, simulate
+from fishbeam.reference.swimmer import SwimmerParameters
 from fishbeam.reference.beams import (Cantilever, clamped_free_frequency, clamped_free_mode,
                                       elastica_cantilever)
 
@@ -80,16 +81,9 @@ def test_clamped_free_frequencies_match_euler_bernoulli(k):
 
 
 def _driven_free_free(n):
-    L = 3.8e-3
-    model = BeamModel.from_sections(L, n, 1e-7, 1e-15, 1000.0, 5e3)
-
-    def loads(t):
-        ld = Loads.zeros(n)
-        ld.f[:, 1] = 1e-3 * np.cos(2 * np.pi * 50 * t)
-        ld.muscle_moment[:] = 2e-9 * np.sin(2 * np.pi * 50 * t) * (1 - np.cos(2 * np.pi * model.s / L))
-        return ld
-
-    return model, loads
+    """The reference swimmer's beam and loads (S34-S36) at n nodes."""
+    p = SwimmerParameters(n_nodes=n)
+    return p.model(), p.loads()
 
 
 def test_fast_and_method_jacobians_agree():
