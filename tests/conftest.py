@@ -5,7 +5,6 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from fishbeam.reference.swimmer import SwimmerParameters, reference_dataset, simulate_swimmer

@@ -3,7 +3,6 @@
 import shutil
 from pathlib import Path
 
-import h5py
 import numpy as np
 import pytest
 import xarray as xr
@@ -170,8 +169,8 @@ def stokeslet_dumps(tmp_path_factory):
     return out
 
 
-def _err(b, folder, surface=FINE, units=CFDUnits()):
-    ff = fluid_forces([folder], b.kinematics([-1e-3, 1e-3]), b.morphology(), units, b.viscosity, surface)
+def _err(b, folder, surface=FINE, units=None):
+    ff = fluid_forces([folder], b.kinematics([-1e-3, 1e-3]), b.morphology(), units or CFDUnits(), b.viscosity, surface)
     F, ex = ff.total_force.values[0], b.net_force()
     return np.linalg.norm(F - ex) / np.linalg.norm(ex), ff
 
@@ -219,3 +218,36 @@ def test_surface_leaving_the_hierarchy_is_refused(stokeslet_dumps):
     kin["centreline"] = kin.centreline + xr.DataArray([0.1, 0, 0], dims="component")
     with pytest.raises(InputError, match="outside every patch"):
         fluid_forces([folder], kin, b.morphology(), CFDUnits(), b.viscosity)
+
+
+@pytest.mark.parametrize("dim, cell", [(2, False), (2, True), (3, True)])
+def test_sampling_is_exact_for_linear_fields_in_2d_and_3d_node_and_cell(tmp_path, dim, cell):
+    # multilinear interpolation and second-order differences reproduce a linear field exactly,
+    # across patch and level boundaries, for node- and cell-centred data
+    a = np.array([0.3, -0.7, 0.2][:dim])
+    field = lambda x: (1.0 + x @ a)[:, None] * np.array([[1.0, -2.0]])
+    lo, hi = np.zeros(dim), np.ones(dim)
+    xlo, levels = uniform_hierarchy(lo, hi, [8] * dim, [(np.full(dim, 0.3), np.full(dim, 0.7))], ratio=2, split=3)
+    folder = write_visit_dump(tmp_path / "visit_dump.00000", 0.0, 0, xlo, levels, {"V": (field, cell)})
+    d = VisItDump.open(folder)
+    assert d.dim == dim and d.variables["V"].cell_centred == cell and d.variables["V"].depth == 2
+    pts = np.random.default_rng(0).uniform(0.1, 0.9, (400, dim))
+    v, g, lev = Sampler(d, "V").sample(pts, gradient=True)
+    np.testing.assert_allclose(v, field(pts), rtol=1e-6, atol=1e-6)
+    np.testing.assert_allclose(g[:, 0], np.broadcast_to(a, (400, dim)), atol=1e-5)
+    np.testing.assert_allclose(g[:, 1], np.broadcast_to(-2 * a, (400, dim)), atol=1e-5)
+    assert set(lev) == {0, 1}
+
+
+def test_inspect_dump_command(capsys):
+    from fishbeam.cli import main
+
+    assert main(["inspect-dump", str(REAL / "visit_dump.00200")]) == 0
+    out = capsys.readouterr().out
+    assert "iteration 200" in out and "Div U" in out and "0.015625" in out
+    assert main(["inspect-dump", str(REAL), "--json"]) == 0
+    info = __import__("json").loads(capsys.readouterr().out)
+    assert [i["iteration"] for i in info] == [0, 200]
+    lv = info[1]["levels"]
+    assert [L["patches"] for L in lv] == [2, 2, 2] and lv[2]["ratio_to_coarser"] == [4, 4, 4]
+    assert main(["inspect-dump", "/nonexistent/folder"]) == 2

@@ -1,7 +1,6 @@
 """Head frame (S13-S15), inverse dynamics (section 3) and power (S17-S19)."""
 
 import numpy as np
-import pytest
 import xarray as xr
 
 from fishbeam.derivatives import time_derivatives

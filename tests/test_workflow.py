@@ -114,9 +114,17 @@ def test_bad_manifest_stops_before_any_job(project, tmp_path, edit, message):
     assert re.search(message, r.stdout + r.stderr), r.stdout[-2000:] + r.stderr[-2000:]
 
 
-def test_bad_config_value_names_the_key(project):
-    r = smk(project, "-n", "--cores", "1", "--config", "inverse={'n_control': 2, 'spline_degree': 5, 'fixed_ends': True, 'solver': 'linear'}", check=False)
-    assert r.returncode != 0 and "n_control" in (r.stdout + r.stderr)
+@pytest.mark.parametrize("override, key", [
+    ("inverse:\n  n_control: 2\n", "n_control"),          # out of range
+    ("validation:\n  swimmer:\n    length: -1.0\n", "length"),  # a negative length
+    ("bogus_key: 1\n", "bogus_key"),                      # an unknown key
+    ("fluid:\n  offset: twenty\n", "offset"),             # a wrong type
+])
+def test_bad_config_value_names_the_key(project, tmp_path, override, key):
+    extra = tmp_path / "override.yaml"
+    extra.write_text(override)
+    r = smk(project, "-n", "--cores", "1", "--configfile", "config/config.yaml", str(extra), check=False)
+    assert r.returncode != 0 and key in (r.stdout + r.stderr)
 
 
 def test_lint_is_clean(project):

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import sys
 import time as _time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np

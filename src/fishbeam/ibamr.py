@@ -15,7 +15,6 @@ float32 (either byte order; h5py converts), x fastest; names may hold spaces (``
 
 from __future__ import annotations
 
-import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path

@@ -13,7 +13,7 @@ from .fluidforces import CFDUnits, SurfaceParameters, fluid_forces
 from .ibamr import list_dumps
 from .io import InputError, attrs, open_checked
 from .loads import on_kinematics_grid, overlap
-from .morphology import on_grid, open_morphology
+from .morphology import on_grid
 
 
 def open_kinematics(path) -> xr.Dataset:

@@ -10,10 +10,8 @@ shuffle and deflate.
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
 import h5py
 import numpy as np
@@ -157,7 +155,7 @@ def write_visit_dump(folder, time, iteration, xlo, levels, fields: dict, n_clust
                       dtype=[("processor_number", "<i4"), ("file_cluster_number", "<i4"), ("level_number", "<i4"), ("patch_number", "<i4")])
         e.create_dataset("patch_map", data=pm)
         pe = np.zeros(len(patch_rows), dtype=[("lower", "<i4", (3,)), ("upper", "<i4", (3,)), ("xlo", "<f8", (3,)), ("xup", "<f8", (3,))])
-        for i, (L, pn, proc, lo, hi) in enumerate(patch_rows):
+        for i, (L, _pn, _proc, lo, hi) in enumerate(patch_rows):
             dx = levels[L].dx
             pe[i]["lower"][:dim], pe[i]["upper"][:dim] = lo, hi
             pe[i]["xlo"][:dim] = xlo + dx * lo

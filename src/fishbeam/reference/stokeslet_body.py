@@ -151,7 +151,6 @@ class StokesletBody:
         h = np.interp(s, m.s.values, m.height.values) / 2
         _, j = cKDTree(c).query(x)
         r = x - c[j]
-        along = np.sum(r * t[j], 1)
         inside_s = (j > 0) & (j < s.size - 1)
         a, b = np.sum(r * lat[j], 1), r[:, 2]
         q = (a / w[j]) ** 2 + (b / h[j]) ** 2
