@@ -423,14 +423,13 @@ class Stepper:
                     self._lu = self.jacobian_fast(xs, old, loads, F)
                     fresh = True
                 dx = self._lu.solve(-F)
-            # a diverging update is refused: a stale Jacobian is refreshed, a fresh one backtracks
+            # full Newton steps; only a diverging update (non-finite, or growing the residual tenfold)
+            # is refused: a stale factorisation is then refreshed, a fresh one backtracks
             lam = 1.0
             while True:
                 x_try = xs + lam * dx
                 F_try = self.residual(x_try, old, loads)
                 res_try = np.max(np.abs(F_try))
-                # full Newton steps; only a diverging update (non-finite, or growing the residual
-                # tenfold) is refused
                 ok = np.isfinite(res_try) and (res_try < 10.0 * res or res_try <= self.tol)
                 if ok:
                     break
