@@ -115,3 +115,32 @@ def test_kinetic_power_is_rate_of_kinetic_energy(swimmer):
     t = pw.time.values
     integrated = np.concatenate([[0], np.cumsum(0.5 * (pw.total_kinetic_power.values[1:] + pw.total_kinetic_power.values[:-1]) * np.diff(t))])
     np.testing.assert_allclose(integrated, e - e[0], atol=2e-3 * np.ptp(e))
+
+
+def test_derivative_schemes_against_analytic_derivatives():
+    t = np.linspace(0, 0.02, 201)
+    w = 2 * np.pi * 50
+    x = np.sin(w * t)[:, None] * np.array([1.0, 2.0])
+    d1x, d2x = w * np.cos(w * t)[:, None] * [1.0, 2.0], -w**2 * x
+    inner = slice(3, -3)
+    for scheme, tol in (("central", 2e-3), ("spline", 1e-5)):
+        d1, d2 = time_derivatives(x, t, scheme)
+        assert np.abs(d1 - d1x)[inner].max() < tol * w * 2
+        assert np.abs(d2 - d2x)[inner].max() < 10 * tol * w**2 * 2
+    # a smoothing spline lowers the error of noisy data's second derivative
+    noisy = x + 1e-4 * np.random.default_rng(0).standard_normal(x.shape)
+    e_raw = np.abs(time_derivatives(noisy, t, "central")[1] - d2x)[inner].max()
+    e_smooth = np.abs(time_derivatives(noisy, t, "spline", smoothing=1e-12)[1] - d2x)[inner].max()
+    assert e_smooth < 0.2 * e_raw
+
+
+def test_per_frame_plane_equals_global_for_planar_motion(swimmer):
+    p, ref = swimmer
+    R = _rotation([0.2, 1.0, 0.4], 0.5)
+    kin = ref[["centreline"]].copy()
+    kin["centreline"] = (ref.centreline.dims, ref.centreline.values @ R.T)
+    morph = ref[["width", "height", "density", "area", "second_moment"]]
+    a = head_frame(kin, morph, plane="global")
+    b = head_frame(kin, morph, plane="per_frame")
+    np.testing.assert_allclose(b.head_orientation.values, a.head_orientation.values, atol=1e-9)
+    np.testing.assert_allclose(a.head_orientation.values[:, :, 2], np.broadcast_to(R[:, 2], (ref.sizes["time"], 3)), atol=1e-9)
