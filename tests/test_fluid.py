@@ -251,3 +251,11 @@ def test_inspect_dump_command(capsys):
     lv = info[1]["levels"]
     assert [L["patches"] for L in lv] == [2, 2, 2] and lv[2]["ratio_to_coarser"] == [4, 4, 4]
     assert main(["inspect-dump", "/nonexistent/folder"]) == 2
+
+
+def test_offset_below_one_and_a_half_cells_warns(stokeslet_dumps):
+    b, folder = stokeslet_dumps[16]  # finest cell 28 um
+    with pytest.warns(UserWarning, match="finest cells"):
+        ff = fluid_forces([folder], b.kinematics([-1e-3, 1e-3]), b.morphology(), CFDUnits(), b.viscosity,
+                          SurfaceParameters(offset=2e-5))
+    assert ff.attrs["surface_offset_in_finest_cells"] == pytest.approx(2e-5 / (b.max_width / 16))

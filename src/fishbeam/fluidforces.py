@@ -10,6 +10,7 @@ segments.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -129,8 +130,16 @@ def fluid_forces(dump_paths, kin: xr.Dataset, morph: xr.Dataset, units: CFDUnits
             R = ki.orientation(t)
             surf = body_surface(ki.centreline(t), ki.s, width, height, R[:, 2], surface.n_segments,
                                 surface.rings_per_segment, surface.points_per_ring, surface.offset)
+            finest = float(np.min(dump.dx[-1])) * units.length
+            if k == 0 and surface.offset < 1.5 * finest:
+                msg = (f"{dump.path}: surface offset {surface.offset:.3g} m is {surface.offset / finest:.2f} finest cells; "
+                       "on immersed-boundary data the sampling stencils then reach into the body (use >= 1.5 cells, "
+                       "see results/validation/offset.json)")
+                warnings.warn(msg, stacklevel=2)
+                if progress:
+                    progress("WARNING: " + msg)
             out = loads_from_dump(dump, surf, units, viscosity, pressure, velocity, read_all)
-            out.update(time=t, R=R, iteration=dump.iteration, patches_read=len(dump.patches_read),
+            out.update(offset_cells=surface.offset / finest, time=t, R=R, iteration=dump.iteration, patches_read=len(dump.patches_read),
                        patches_total=len(dump.patches), bytes_read=dump.bytes_read, s=surf.segment_centres,
                        finest_level=int(out["face_level"].max()), coarsest_level=int(out["face_level"].min()))
             rows.append(out)
@@ -167,6 +176,7 @@ def _dataset(rows, surface) -> xr.Dataset:
         coords={"time": ("time", t, attrs("s", "time")), "s": ("s", rows[0]["s"], attrs("m", "arc length of segment centres")),
                 "component": ["x", "y"], "component_world": ["x", "y", "z"], "world": ["x", "y", "z"], "axis": ["x", "y", "z"]},
     )
-    ds.attrs.update({"surface_offset": surface.offset, "n_segments": surface.n_segments,
+    ds.attrs.update({"surface_offset": surface.offset, "surface_offset_in_finest_cells": float(min(r["offset_cells"] for r in rows)),
+                     "n_segments": surface.n_segments,
                      "rings_per_segment": surface.rings_per_segment, "points_per_ring": surface.points_per_ring})
     return ds

@@ -116,9 +116,11 @@ def trial_maps(kin_frame, internal, power, fluid, period, length):
     return fig
 
 
-def offset_figure(table, chosen):
-    """Method Fig. S4A: net-force error against surface offset, chosen offset marked."""
-    fig, ax = plt.subplots(figsize=(5, 3.5))
+def offset_figure(table, chosen, grid=None):
+    """Method Fig. S4: (A) net-force error against surface offset, chosen offset marked;
+    (B) with ``grid``, the error against the finest cell size."""
+    fig, axs = plt.subplots(1, 2 if grid else 1, figsize=(10 if grid else 5, 3.5), squeeze=False)
+    ax = axs[0, 0]
     off = np.array([r["offset"] for r in table]) * 1e6
     err = np.array([r["error_percent"] for r in table])
     ax.plot(off, err, "o-k")
@@ -127,7 +129,16 @@ def offset_figure(table, chosen):
     ax.set_xlabel("surface offset [um]")
     ax.set_ylabel("net force error [% of exact]")
     ax.set_yscale("log")
-    ax.set_title("Surface offset (Fig. S4A, Stokeslet body)")
+    ax.set_title("A: surface offset (Stokeslet body, IB-like interior)")
+    if grid:
+        ax = axs[0, 1]
+        h = np.array([r["finest_cell"] for r in grid]) * 1e6
+        e = np.array([r["error_percent"] for r in grid])
+        ax.loglog(h, e, "o-k")
+        ax.set_xlabel("finest cell [um]")
+        ax.set_ylabel("net force error [% of exact]")
+        ax.set_title("B: grid refinement (smooth interior, fine surface)")
+    fig.tight_layout()
     return fig
 
 

@@ -201,3 +201,23 @@ def map_differences(reference, others, names=("fluid_force", "bending_moment")):
                       "reference_peak": peak}
         out[label] = row
     return out
+
+
+def grid_study(cells_across, offset, folder, surface_kw=None):
+    """Method Fig. S4B analogue: net-force error of the Stokeslet body (smooth interior) against
+    the finest cell size, at a fixed surface offset and a fine surface mesh."""
+    from pathlib import Path
+
+    from .fluidforces import CFDUnits, SurfaceParameters, fluid_forces
+    from .reference.stokeslet_body import StokesletBody
+
+    table = []
+    for c in cells_across:
+        body = StokesletBody(cells_across=c)
+        dump = body.write_dump(Path(folder) / f"cells{c}" / "visit_dump.00000")
+        ff = fluid_forces([dump], body.kinematics([-1e-3, 1e-3]), body.morphology(), CFDUnits(), body.viscosity,
+                          SurfaceParameters(offset=offset, **(surface_kw or {})))
+        exact = body.net_force()
+        err = np.linalg.norm(ff.total_force.values[0] - exact) / np.linalg.norm(exact)
+        table.append({"cells_across": c, "finest_cell": body.max_width / c, "error_percent": float(100 * err)})
+    return table
