@@ -63,7 +63,12 @@ def main():
     ns = np.array(sorted(rows))
     for k, name in ((0, "method"), (1, "fast")):
         slope = np.polyfit(np.log(ns), np.log([rows[n][k] for n in ns]), 1)[0]
-        print(f"   cost per step grows as n^{slope:.2f} ({name} Jacobian)")
+        print(f"   cost per step grows as n^{slope:.2f} from n = 50 to 200 ({name} Jacobian)")
+    # at these sizes the fast path is dominated by per-call overhead; larger n show its growth
+    big = {n: per_step(n, "fast")[0] for n in (200, 400, 800, 1600)}
+    print("   fast Jacobian alone: " + ", ".join(f"n = {n}: {t:.5f} s" for n, t in big.items()))
+    slope = np.polyfit(np.log(list(big)), np.log(list(big.values())), 1)[0]
+    print(f"   cost per step grows as n^{slope:.2f} from n = 200 to 1600 (fast Jacobian)")
 
     print("\n2. cantilever protocol (ramp 5 s, hold 5 s): CPU seconds to a tip error <= 0.05 % of l")
     r = fishbeam_cantilever()
