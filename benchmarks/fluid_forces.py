@@ -2,8 +2,10 @@
 
 A Stokeslet body in a domain of several body lengths, each level split into many patches, so
 that the body's surface touches a small part of the hierarchy. The lazy path (fishbeam) opens
-only the patches that some sample point's stencil needs; the baseline reads every patch of the
-dump (as a whole-field loader does) and then samples. Both compute the same forces.
+only the patches that some sample point's stencil needs and differentiates only around the
+sample points; the baseline is the whole-field algorithm (load every patch of the dump, form the
+gradient fields on all of it, then interpolate to the surface). Both compute the same forces
+(asserted), with the same code apart from those two choices (``Sampler(read_all=True)``).
 
 Best of 3 CPU times per path. Last line: ``speedup <baseline time / lazy time>``.
 Run: .venv/bin/python benchmarks/fluid_forces.py

@@ -25,8 +25,10 @@ class Sampler:
     """Samples one variable of a :class:`VisItDump` (coordinates in the dump's units)."""
 
     def __init__(self, dump: VisItDump, variable: str, read_all: bool = False):
-        """``read_all`` loads every patch of a level instead of only those the points need
-        (the whole-field baseline of benchmarks/fluid_forces.py; same results)."""
+        """``read_all`` is the whole-field algorithm, the baseline of benchmarks/fluid_forces.py:
+        load every patch and form gradient fields on all loaded data, then interpolate (same
+        results; the default reads only the patches the points need and differentiates only
+        around them)."""
         self.read_all = read_all
         self.dump = dump
         self.var = dump.variable(variable)
@@ -114,8 +116,15 @@ class Sampler:
             sel = ci[ok]
             values[todo[sel]] = np.einsum("nc,ncv->nv", w[ok], cv[ok])
             if gradient:
-                garr = self.grid_gradient(arr, dx)
-                cg = garr[tuple(corner_idx[ok][..., d] for d in range(dim))]  # (n, 2^d, depth, dim)
+                # differences only over the box the stencils span (+2 for one-sided differences);
+                # every corner lies >= 2 inside it, so its values equal those of the whole array
+                ci_ok = corner_idx[ok]
+                blo = ci_ok.min(axis=(0, 1)) - 2
+                bhi = ci_ok.max(axis=(0, 1)) + 3
+                if self.read_all:  # the whole-field algorithm: gradient fields on all loaded data
+                    blo, bhi = np.zeros(dim, int), np.array(arr.shape[:-1])
+                garr = self.grid_gradient(arr[tuple(slice(a, b) for a, b in zip(blo, bhi))], dx)
+                cg = garr[tuple(ci_ok[..., d] - blo[d] for d in range(dim))]  # (n, 2^d, depth, dim)
                 grads[todo[sel]] = np.einsum("nc,ncvd->nvd", w[ok], cg)
             level_of[todo[sel]] = L
             todo = np.delete(todo, sel)
