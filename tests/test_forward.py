@@ -93,7 +93,10 @@ def test_fast_and_method_jacobians_agree():
     x = st.pack(old) + 1e-3 * np.random.default_rng(0).standard_normal(st.layout.size)
     Jm = st.jacobian_method(x, old, loads(1e-4))
     Jf = st.jacobian_fast(x, old, loads(1e-4)).toarray()
-    assert np.array_equal(Jm != 0, (Jf != 0) | (Jm != 0))  # nothing outside the band
+    # the full Jacobian has no entry outside the pattern the column grouping assumes
+    pattern = np.zeros_like(Jm, dtype=bool)
+    pattern[st.layout.pattern_rows, st.layout.pattern_cols] = True
+    assert np.count_nonzero(Jm[~pattern]) == 0 and np.count_nonzero(Jm[pattern]) > 0
     np.testing.assert_allclose(Jf, Jm, rtol=0, atol=1e-12 * np.abs(Jm).max())
 
 

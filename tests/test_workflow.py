@@ -33,7 +33,7 @@ def test_full_default_run_within_time_and_bars(ran):
     off = json.loads((res / "validation/offset.json").read_text())
     assert off["smallest_offset_below_1_percent"] is not None
     cmp_ = json.loads((res / "validation/larva_comparison.json").read_text())
-    assert cmp_["bending_moment"]["rms_difference_percent_of_truth_peak"] < 5.0
+    assert cmp_["bending_moment"]["rms_difference_percent_of_reference_peak"] < 5.0
     red = json.loads((res / "validation/reduced_comparison.json").read_text())
     assert set(red) == {"RFT", "EBT"}
     for name in ("cantilever", "reference_swimmer", "reconstruction", "offset", "larva_comparison", "reduced_comparison"):

@@ -77,6 +77,10 @@ def moment_balance_residual(rho_I, theta_tt, dM_ds, Q, m):
     return rho_I * theta_tt + dM_ds + Q - m
 
 
-def elastic_energy(YA, YI, strain, dtheta_ds, ds):
-    """Elastic energy [J] of a Hookean beam: sum of (YA eps^2 + YI theta_s^2)/2 ds."""
-    return 0.5 * np.sum((YA * strain**2 + YI * dtheta_ds**2) * ds, axis=-1)
+def elastic_energy(YA, strain, ds_axial, YI, dtheta_ds, ds_bending):
+    """Elastic energy [J] of a Hookean beam (S20-S21): sum of YA eps^2 / 2 ds + YI theta_s^2 / 2 ds.
+
+    Axial and bending terms may live on different grids (segments and nodes in
+    :mod:`fishbeam.forward`), hence their own lengths ``ds_axial`` and ``ds_bending`` [m].
+    """
+    return 0.5 * np.sum(YA * strain**2 * ds_axial, axis=-1) + 0.5 * np.sum(YI * dtheta_ds**2 * ds_bending, axis=-1)

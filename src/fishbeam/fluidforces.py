@@ -93,7 +93,8 @@ def loads_from_dump(dump: VisItDump, surface, units: CFDUnits, viscosity, pressu
     """Traction-based loads of one dump on one surface (SI in and out).
 
     Returns a dict with segment ``force`` (n_seg, 3), ``moment`` (n_seg,), ``total_force``,
-    ``pressure_force``, ``friction_force`` (3,) and the face fields.
+    ``pressure_force``, ``friction_force`` (3,) and ``face_level``, the level each face was
+    sampled on.
     """
     if dump.dim != 3:
         raise InputError(f"{dump.path}: a {dump.dim}-D dump; fluid forces on a body surface need 3-D flow fields")
@@ -108,7 +109,7 @@ def loads_from_dump(dump: VisItDump, surface, units: CFDUnits, viscosity, pressu
     f_p, f_f = t_p * area, t_f * area
     force, moment = segment_loads(surface, f_p + f_f)
     return {"force": force, "moment": moment, "total_force": (f_p + f_f).sum(0), "pressure_force": f_p.sum(0),
-            "friction_force": f_f.sum(0), "face_pressure": p, "face_level": np.minimum(lp, lu)}
+            "friction_force": f_f.sum(0), "face_level": np.minimum(lp, lu)}
 
 
 def fluid_forces(dump_paths, kin: xr.Dataset, morph: xr.Dataset, units: CFDUnits, viscosity: float,

@@ -25,7 +25,6 @@ well. Both build exactly the same finite differences.
 
 from __future__ import annotations
 
-import sys
 import time as _time
 from dataclasses import dataclass
 from typing import Callable
@@ -33,7 +32,6 @@ from typing import Callable
 import numpy as np
 import scipy.linalg
 import scipy.linalg.lapack as lapack
-import scipy.sparse
 import xarray as xr
 
 from . import beam
@@ -236,9 +234,6 @@ class BandedJacobian:
         out = np.zeros((self.size, self.size))
         out[self.rows, self.cols] = self.vals
         return out
-
-    def tocsc(self):
-        return scipy.sparse.csc_matrix((self.vals, (self.rows, self.cols)), shape=(self.size, self.size))
 
 
 class Stepper:
@@ -485,7 +480,7 @@ def node_fields(model: BeamModel, st: State) -> dict:
         "normal_force": to_nodes(st.N, free0, 0.0),
         "shear_force": to_nodes(st.Q, free0, 0.0),
         "bending_moment": st.M.copy(),
-        "curvature": _curvature(model, st.theta) if model.n > 2 else np.zeros(n),
+        "curvature": _curvature(model, st.theta),
     }
 
 
@@ -498,9 +493,8 @@ def energies(model: BeamModel, st: State) -> dict:
     )
     dx = (ds + np.diff(st.xi)) / ds
     dy = np.diff(st.eta) / ds
-    strain = beam.axial_strain(dx, dy)
-    kappa = _curvature(model, st.theta)
-    elastic = 0.5 * np.sum(model.midpoint(model.YA) * strain**2 * ds) + 0.5 * np.sum(model.YI * kappa**2 * w)
+    elastic = beam.elastic_energy(model.midpoint(model.YA), beam.axial_strain(dx, dy), ds,
+                                  model.YI, _curvature(model, st.theta), w)
     return {"kinetic": float(kinetic), "elastic": float(elastic)}
 
 
@@ -650,8 +644,3 @@ def final_state(ds: xr.Dataset, model: BeamModel) -> State:
         N=last.normal_force_segment.values.copy(), Q=last.shear_force_segment.values.copy(),
         omega=last.angular_velocity_segment.values.copy(),
     )
-
-
-def stderr_progress(msg: str) -> None:
-    """Progress callback writing one line to stderr (captured in Snakemake logs)."""
-    print(msg, file=sys.stderr, flush=True)

@@ -135,10 +135,6 @@ class VisItDump:
         extra = 0 if self.variables[variable].cell_centred else 1
         return tuple(u - l + 1 + extra for l, u in zip(patch.lower, patch.upper))
 
-    def data_lower(self, patch: Patch, variable: str):
-        """Index (of the level's node or cell grid) of the patch array's first entry."""
-        return np.array(patch.lower)
-
     def variable(self, name) -> Variable:
         if name not in self.variables:
             raise InputError(f"{self.path / 'summary.samrai'}: variable '{name}' is not in the dump "

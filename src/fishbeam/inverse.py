@@ -61,8 +61,9 @@ class _System:
         self.dB = spline.basis(s, 1)
         self.length = spline.length
         nt = body.theta.shape[0]
-        scale = np.sqrt(np.mean(np.sum(body.force**2, -1)) + np.mean(np.sum((body.rho_A[:, None] * body.acceleration).reshape(-1, 2) ** 2, -1)))
-        self.F = max(scale, 1e-300) * self.length  # force scale [N]
+        inertia = body.rho_A[None, :, None] * body.acceleration
+        scale = np.sqrt(np.mean(np.sum(body.force**2, -1)) + np.mean(np.sum(inertia**2, -1)))
+        self.F = max(scale, 1e-300) * self.length  # force scale [N]; the solution does not depend on it
         self.nt, self.ns, self.nk = nt, s.size, self.B.shape[1]
 
     def split(self, c):

@@ -35,14 +35,12 @@ def _interp_time(values, t_src, t_dst):
 
 
 def _interp_s(values, s_src, s_dst):
-    """Interpolate along axis 1 (s) with the end values held."""
-    v = np.moveaxis(values, 1, -1)
-    out = np.empty(v.shape[:-1] + (s_dst.size,))
-    flat_v = v.reshape(-1, v.shape[-1])
-    flat_o = out.reshape(-1, s_dst.size)
-    for i in range(flat_v.shape[0]):
-        flat_o[i] = np.interp(s_dst, s_src, flat_v[i])
-    return np.moveaxis(out, -1, 1)
+    """Linear interpolation along axis 1 (s) with the end values held (weights computed once)."""
+    x = np.clip(s_dst, s_src[0], s_src[-1])
+    i = np.clip(np.searchsorted(s_src, x) - 1, 0, s_src.size - 2)
+    w = (x - s_src[i]) / (s_src[i + 1] - s_src[i])
+    shape = (1, -1) + (1,) * (values.ndim - 2)
+    return values[:, i] * (1 - w.reshape(shape)) + values[:, i + 1] * w.reshape(shape)
 
 
 def on_kinematics_grid(fluid: xr.Dataset, times, s):

@@ -101,11 +101,6 @@ def on_grid(morph: xr.Dataset, s) -> xr.Dataset:
     return morph.interp(s=s_clip).assign_coords(s=s)
 
 
-def body_length(morph: xr.Dataset) -> float:
-    """Body length l [m] (the last arc-length coordinate)."""
-    return float(morph.s[-1])
-
-
 def larva_profile(u, tip_fraction=0.1, widest=0.2, snout_fraction=0.5):
     """Fish-like section profile g(u), u = s/l, with maximum 1 at ``u = widest``.
 

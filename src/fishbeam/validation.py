@@ -98,8 +98,7 @@ def swimmer_study(p: SwimmerParameters, scheme="backward", head_fraction=0.1, n_
     """
     sim = simulate_swimmer(p, progress=progress)
     ref = reference_dataset(p, sim)
-    ref.attrs["frequency"] = p.frequency
-    frame, rec = reconstruct_reference(ref, scheme, head_fraction, n_control, degree)
+    _, rec = reconstruct_reference(ref, scheme, head_fraction, n_control, degree)
     mask = cycle_mask(ref)
     names = ("normal_force", "shear_force", "bending_moment")
     bars = {"normal_force": 2.0, "shear_force": 2.0, "bending_moment": 0.3}
@@ -114,7 +113,6 @@ def swimmer_study(p: SwimmerParameters, scheme="backward", head_fraction=0.1, n_
     for spc in (p.steps_per_cycle, 2 * p.steps_per_cycle):
         pp = SwimmerParameters(**{**p.__dict__, "steps_per_cycle": spc})
         r2 = ref if spc == p.steps_per_cycle else reference_dataset(pp, simulate_swimmer(pp))
-        r2.attrs["frequency"] = p.frequency
         _, rc = reconstruct_reference(r2, "central", head_fraction, n_control, degree)
         m2 = cycle_mask(r2)
         central[str(spc)] = {q: max_error_percent(r2[q], rc[q], m2) for q in names}
@@ -124,7 +122,6 @@ def swimmer_study(p: SwimmerParameters, scheme="backward", head_fraction=0.1, n_
     pl = SwimmerParameters(**{**p.__dict__, "muscle": "distributed",
                               "muscle_amplitude": p.muscle_amplitude / p.length})
     ref_l = reference_dataset(pl, simulate_swimmer(pl))
-    ref_l.attrs["frequency"] = p.frequency
     _, rec_l = reconstruct_reference(ref_l, scheme, head_fraction, n_control, degree)
     ml = cycle_mask(ref_l)
     summary["literal_S36"] = {
@@ -186,7 +183,8 @@ def offset_study(body, offsets, chosen, folder, surface_kw=None):
 
 def map_differences(reference, others, names=("fluid_force", "bending_moment")):
     """Max and rms difference of each dataset in ``others`` from ``reference`` over their common
-    times, as a percentage of the reference's peak, for the lateral fluid force and M."""
+    times, as a percentage of the reference's peak, for each variable in ``names`` (the lateral,
+    y, component of vectors)."""
     out = {}
     for label, ds in others.items():
         common = np.intersect1d(reference.time.values, ds.time.values)

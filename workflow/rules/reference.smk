@@ -64,14 +64,12 @@ rule larva_comparison:
     input:
         cfd="results/larva/internal_forces.nc",
         truth="results/larva-truth/internal_forces.nc",
-        cfd_fluid="results/larva/fluid_forces.nc",
-        truth_fluid="results/larva-truth/fluid_forces.nc",
     output:
         json="results/validation/larva_comparison.json",
         png=report("results/validation/larva_comparison.png", caption="../report/larva_comparison.rst", category="Validation"),
         pdf="results/validation/larva_comparison.pdf",
     params:
-        lib=lib_hash("plots.py", "validation.py"),
+        lib=lib_hash("plots.py", "validation.py", "signals.py"),
     conda:
         "../envs/fishbeam.yaml"
     log:

@@ -17,9 +17,7 @@ if p.source == "ibamr":
         with xr.open_dataset(path) as ds:
             chunks.append(ds.load())
     chunks = [c for c in chunks if "time" in c.dims]
-    ds = concat_chunks(chunks)
-    for key in ("fishbeam_stage", "fishbeam_parameters", "fishbeam_version", "Conventions"):
-        ds.attrs.pop(key, None)
+    ds = concat_chunks(chunks)  # save_dataset replaces the chunks' provenance with this stage's
 elif p.source == "precomputed":
     ds = from_precomputed(snakemake.input.precomputed, open_kinematics(snakemake.input.kinematics), p.head_fraction, p.plane)
 else:  # rft, ebt: reduced-order models from the kinematics alone

@@ -16,6 +16,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 import xarray as xr
+from scipy.integrate import cumulative_trapezoid
 
 from ..forward import BeamModel, Loads, final_state, simulate
 from ..io import attrs
@@ -98,18 +99,17 @@ def simulate_swimmer(p: SwimmerParameters, progress=None) -> xr.Dataset:
     return fine
 
 
-def reference_dataset(p: SwimmerParameters, sim: xr.Dataset, plane_rotation=None) -> xr.Dataset:
+def reference_dataset(p: SwimmerParameters, sim: xr.Dataset) -> xr.Dataset:
     """The ``reference_swimmer.nc`` content: world kinematics (3-D, in the layout of
     ``kinematics.nc``), morphology (layout of ``morphology.nc``), external loads and the true
     N, Q, M with the elastic and muscle parts of M apart."""
-    R = np.eye(3) if plane_rotation is None else np.asarray(plane_rotation)
     t = sim.time.values
     s = sim.s.values
     c2 = sim.centreline.values
-    c3 = np.concatenate([c2, np.zeros(c2.shape[:-1] + (1,))], axis=-1) @ R.T
+    c3 = np.concatenate([c2, np.zeros(c2.shape[:-1] + (1,))], axis=-1)  # the xy plane of the world
     loads = p.loads()
     F = np.stack([loads(ti).f for ti in t])
-    F3 = np.concatenate([F, np.zeros(F.shape[:-1] + (1,))], axis=-1) @ R.T
+    F3 = np.concatenate([F, np.zeros(F.shape[:-1] + (1,))], axis=-1)
     w = 2 * np.pi * p.frequency
     muscle = (p.muscle_amplitude * np.sin(w * t)[:, None] * p.muscle_profile(s)[None, :]
               if p.muscle == "bending_moment" else np.zeros((t.size, s.size)))
@@ -119,7 +119,6 @@ def reference_dataset(p: SwimmerParameters, sim: xr.Dataset, plane_rotation=None
     M = sim.bending_moment.values
     if p.muscle == "distributed":
         # S16: dM*/ds = dM/ds - m_muscle, M*(0) = 0 -> M* = M - int_0^s m_muscle
-        from scipy.integrate import cumulative_trapezoid
         M_star = M - cumulative_trapezoid(m_dist, s, axis=1, initial=0.0)
     else:
         M_star = M
