@@ -16,8 +16,8 @@ wildcard_constraints:
 
 
 include: "workflow/rules/bundled.smk"
-include: "workflow/rules/fluid.smk"
 include: "workflow/rules/frames.smk"
+include: "workflow/rules/fluid.smk"
 include: "workflow/rules/inverse.smk"
 include: "workflow/rules/power.smk"
 include: "workflow/rules/figures.smk"

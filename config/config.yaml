@@ -20,13 +20,17 @@ inverse:
 
 # fluid forces from IBAMR dumps (section 1)
 fluid:
-  offset: 2.0e-5              # m, surface offset outward from the skin (method: 20 um)
+  offset: 3.0                 # surface offset outward from the skin, in offset_unit
+  offset_unit: cells          # cells (largest spacing of the trial's finest level) | m
   n_segments: 40              # body segments forces are grouped into
   rings_per_segment: 6        # surface mesh stations per segment
   points_per_ring: 48         # surface mesh points around each section
   pressure_variable: P
   velocity_variable: U
   chunks: 2                   # fluid-force jobs per trial (dumps split into this many blocks)
+  control_volume:             # forces on the body, not on the offset surface (moving control volume)
+    enabled: true             # default for ibamr trials; the manifest's control_volume column overrides
+    points_per_cell: 2.0      # quadrature points of the enclosed volume per finest cell and direction
 
 # reduced-order fluid forces (fluid_source rft or ebt in the manifest)
 reduced_order:
@@ -56,6 +60,16 @@ validation:
     spinup_steps_per_cycle: 50
     steps_per_cycle: 1000
     derivative_scheme: backward  # consistent with the backward-Euler reference data
+  offset_study:
+    cells_across: 10.0        # finest cells across the Stokeslet body's width
+    offsets_in_cells: [0, 0.25, 0.5, 1.0, 1.5, 2.0, 3.0]
+    grid_cells_across: [4, 8, 16]
+  ibamr_eel3d:
+    offsets: [1.5, 2.0, 3.0]  # surface offsets compared with IBAMR's own force, finest cells
+    window: [0.04, 0.2]       # dumps compared (the step-0 dump is the fluid at rest)
+    bars:                     # largest |F - F_IBAMR| / max |F_IBAMR| accepted per offset
+      2.0: 0.4
+      3.0: 0.35
 
 # the bundled default trial (results/bundled/larva), written by the workflow itself
 bundled:

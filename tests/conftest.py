@@ -41,7 +41,7 @@ def planned_rules(cwd, *args):
 
 
 def copy_project(dst):
-    for name in ("Snakefile", "config", "workflow", "src", "profiles"):
+    for name in ("Snakefile", "config", "workflow", "src", "profiles", "data"):
         src = ROOT / name
         (shutil.copytree if src.is_dir() else shutil.copy)(src, dst / name)
     return dst

@@ -16,15 +16,15 @@ from fishbeam.reference import flows
 from fishbeam.reference.dumps import uniform_hierarchy, write_visit_dump
 from fishbeam.reference.stokeslet_body import StokesletBody
 
-REAL = Path(__file__).parent / "data" / "eel3d"
-FINE = SurfaceParameters(offset=2e-5, n_segments=80, rings_per_segment=6, points_per_ring=96)
+REAL = Path(__file__).parents[1] / "data" / "ibamr-eel3d" / "viz_eel3d"
+FINE = SurfaceParameters(offset=2e-5, offset_unit="m", n_segments=80, rings_per_segment=6, points_per_ring=96)
 
 
 # -- real IBAMR output ----------------------------------------------------------------------
 def test_real_dump_metadata():
     dumps = list_dumps(REAL)
-    assert [d.name for d in dumps] == ["visit_dump.00000", "visit_dump.00200"]
-    d = VisItDump.open(dumps[1])
+    assert [d.name for d in dumps] == [f"visit_dump.{i:05d}" for i in range(0, 201, 40)]
+    d = VisItDump.open(dumps[-1])
     assert d.time == pytest.approx(0.2) and d.iteration == 200 and d.dim == 3 and d.n_levels == 3
     assert [len(d.patches_at(L)) for L in range(3)] == [2, 2, 2]
     np.testing.assert_allclose(d.dx[0], [0.25, 0.25, 0.125])
@@ -128,14 +128,14 @@ def _sphere_case(tmp_path, flow, ncell_coarse=(10, 6, 6)):
 
 def test_uniform_pressure_gives_zero_force(tmp_path):
     a, kin, morph, folder = _sphere_case(tmp_path, lambda x: flows.uniform(x, 1e3))
-    ff = fluid_forces([folder], kin, morph, CFDUnits(), 1e-3, SurfaceParameters(offset=1e-4))
+    ff = fluid_forces([folder], kin, morph, CFDUnits(), 1e-3, SurfaceParameters(offset=1e-4, offset_unit="m"))
     assert np.abs(ff.total_force.values).max() < 1e-12 * 1e3 * 4 * np.pi * a**2
 
 
 def test_hydrostatic_pressure_gives_buoyancy_of_mesh_volume(tmp_path):
     from fishbeam.surface import body_surface
     a, kin, morph, folder = _sphere_case(tmp_path, lambda x: flows.hydrostatic(x, 1000.0, 9.81))
-    sp = SurfaceParameters(offset=1e-4)
+    sp = SurfaceParameters(offset=1e-4, offset_unit="m")
     ff = fluid_forces([folder], kin, morph, CFDUnits(), 1e-3, sp)
     surf = body_surface(kin.centreline.values[0], kin.s.values, morph.width.values, morph.height.values, [0, 0, 1],
                         sp.n_segments, sp.rings_per_segment, sp.points_per_ring, sp.offset)
@@ -151,11 +151,11 @@ def test_stokes_sphere_drag_and_its_split(tmp_path):
     flow = lambda x: flows.stokes_sphere(x, np.array([a, 0, 0]), a, U, mu)
     a, kin, morph, folder = _sphere_case(tmp_path, flow)
     drag = -6 * np.pi * mu * a * U[0]
-    skin = fluid_forces([folder], kin, morph, CFDUnits(), mu, SurfaceParameters(offset=0.0, n_segments=20, rings_per_segment=4, points_per_ring=48))
+    skin = fluid_forces([folder], kin, morph, CFDUnits(), mu, SurfaceParameters(offset=0.0, offset_unit="m", n_segments=20, rings_per_segment=4, points_per_ring=48))
     assert skin.total_force.values[0, 0] == pytest.approx(drag, rel=0.01)
     assert skin.pressure_force.values[0, 0] / drag == pytest.approx(1 / 3, abs=0.01)
     assert skin.friction_force.values[0, 0] / drag == pytest.approx(2 / 3, abs=0.01)
-    off = fluid_forces([folder], kin, morph, CFDUnits(), mu, SurfaceParameters(offset=1e-4, n_segments=20, rings_per_segment=4, points_per_ring=48))
+    off = fluid_forces([folder], kin, morph, CFDUnits(), mu, SurfaceParameters(offset=1e-4, offset_unit="m", n_segments=20, rings_per_segment=4, points_per_ring=48))
     assert off.total_force.values[0, 0] == pytest.approx(drag, rel=0.01)  # any enclosing surface
 
 
@@ -193,7 +193,7 @@ def test_stokeslet_body_converges_with_grid_and_surface(stokeslet_dumps):
     errs = [_err(*stokeslet_dumps[ca])[0] for ca in (4, 8, 16)]
     assert errs[0] > 5 * errs[1] and errs[2] <= errs[1]
     b, folder = stokeslet_dumps[16]
-    mesh_errs = [_err(b, folder, SurfaceParameters(2e-5, ns, r, p))[0] for ns, r, p in ((40, 3, 24), (40, 6, 48), (80, 6, 96))]
+    mesh_errs = [_err(b, folder, SurfaceParameters(2e-5, "m", ns, r, p))[0] for ns, r, p in ((40, 3, 24), (40, 6, 48), (80, 6, 96))]
     assert mesh_errs[0] > mesh_errs[1] > mesh_errs[2]
 
 
@@ -247,8 +247,8 @@ def test_inspect_dump_command(capsys):
     assert "iteration 200" in out and "Div U" in out and "0.015625" in out
     assert main(["inspect-dump", str(REAL), "--json"]) == 0
     info = __import__("json").loads(capsys.readouterr().out)
-    assert [i["iteration"] for i in info] == [0, 200]
-    lv = info[1]["levels"]
+    assert [i["iteration"] for i in info] == list(range(0, 201, 40))
+    lv = info[-1]["levels"]
     assert [L["patches"] for L in lv] == [2, 2, 2] and lv[2]["ratio_to_coarser"] == [4, 4, 4]
     assert main(["inspect-dump", "/nonexistent/folder"]) == 2
 
@@ -257,5 +257,5 @@ def test_offset_below_one_and_a_half_cells_warns(stokeslet_dumps):
     b, folder = stokeslet_dumps[16]  # finest cell 28 um
     with pytest.warns(UserWarning, match="finest cells"):
         ff = fluid_forces([folder], b.kinematics([-1e-3, 1e-3]), b.morphology(), CFDUnits(), b.viscosity,
-                          SurfaceParameters(offset=2e-5))
+                          SurfaceParameters(offset=2e-5, offset_unit="m"))
     assert ff.attrs["surface_offset_in_finest_cells"] == pytest.approx(2e-5 / (b.max_width / 16))

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from fishbeam.frames import orientation_dataset
 from fishbeam.io import InputError
 from fishbeam.morphology import make_morphology
 from fishbeam.reduced import (ResistiveCoefficients, added_mass, ellipse_perimeter, reduced_fluid_forces)
@@ -11,6 +12,12 @@ from fishbeam.reference.larva import LarvaTrial
 
 L, W, H = 4e-3, 4e-4, 5e-4
 RHO, MU = 1000.0, 1e-3
+
+
+def reduced(kin, morph, model, rho, mu, c=ResistiveCoefficients()):
+    """The reduced-order source with the head frame of the kinematics (as the workflow's
+    fictitious stage gives it)."""
+    return reduced_fluid_forces(kin, orientation_dataset(kin), morph, model, rho, mu, c)
 
 
 def straight(motion, t):
@@ -31,10 +38,10 @@ def test_steady_translation_gray_hancock_drag():
     lg = np.log(2 * L / a)
     U = 2e-3
     kin, morph = straight(lambda ti: np.array([U * ti, 0, 0]), t)
-    f = reduced_fluid_forces(kin, morph, "rft", RHO, MU, c).force_world.values
+    f = reduced(kin, morph, "rft", RHO, MU, c).force_world.values
     np.testing.assert_allclose(f[..., 0], -2 * np.pi * MU / (lg - 0.5) * U, rtol=1e-10)
     kin, morph = straight(lambda ti: np.array([0, U * ti, 0]), t)
-    f = reduced_fluid_forces(kin, morph, "rft", RHO, MU, c).force_world.values
+    f = reduced(kin, morph, "rft", RHO, MU, c).force_world.values
     np.testing.assert_allclose(f[..., 1], -4 * np.pi * MU / (lg + 0.5) * U, rtol=1e-10)
     np.testing.assert_allclose(f[..., 0], 0, atol=1e-12 * np.abs(f[..., 1]).max())
 
@@ -44,10 +51,10 @@ def test_steady_translation_quadratic_drag():
     c = ResistiveCoefficients("drag", normal_drag=1.2, tangential_drag=0.03)
     U = 0.05
     kin, morph = straight(lambda ti: np.array([0, -U * ti, 0]), t)
-    f = reduced_fluid_forces(kin, morph, "rft", RHO, MU, c).force_world.values
+    f = reduced(kin, morph, "rft", RHO, MU, c).force_world.values
     np.testing.assert_allclose(f[..., 1], 0.5 * RHO * 1.2 * H * U**2, rtol=1e-10)  # opposes -y motion
     kin, morph = straight(lambda ti: np.array([U * ti, 0, 0]), t)
-    f = reduced_fluid_forces(kin, morph, "rft", RHO, MU, c).force_world.values
+    f = reduced(kin, morph, "rft", RHO, MU, c).force_world.values
     np.testing.assert_allclose(f[..., 0], -0.5 * RHO * 0.03 * ellipse_perimeter(W, H) * U**2, rtol=1e-10)
 
 
@@ -64,7 +71,7 @@ def test_heaving_section_added_mass_force():
     A, om = 1e-4, 2 * np.pi * 50
     t = np.linspace(0, 0.04, 4001)
     kin, morph = straight(lambda ti: np.array([0, A * np.sin(om * ti), 0]), t)
-    f = reduced_fluid_forces(kin, morph, "ebt", RHO, MU, ResistiveCoefficients("none")).force_world.values
+    f = reduced(kin, morph, "ebt", RHO, MU, ResistiveCoefficients("none")).force_world.values
     exact = added_mass(H, RHO) * A * om**2 * np.sin(om * t)  # -m_a * y_tt
     inner = slice(2, -2)
     np.testing.assert_allclose(f[inner, :, 1], np.broadcast_to(exact[inner, None], f[inner, :, 1].shape),
@@ -76,15 +83,15 @@ def test_heaving_section_added_mass_force():
 def test_reflection_symmetry_and_rest(model):
     lt = LarvaTrial(plane_tilt=0.0, samples_per_cycle=100, cycles=1.0)
     kin, morph = lt.kinematics(), lt.morphology()
-    f = reduced_fluid_forces(kin, morph, model, RHO, MU).force_world.values
+    f = reduced(kin, morph, model, RHO, MU).force_world.values
     M = np.diag([1.0, -1.0, 1.0])
     mirrored = kin.copy()
     mirrored["centreline"] = (kin.centreline.dims, kin.centreline.values @ M)
-    fm = reduced_fluid_forces(mirrored, morph, model, RHO, MU).force_world.values
+    fm = reduced(mirrored, morph, model, RHO, MU).force_world.values
     np.testing.assert_allclose(fm, f @ M, atol=1e-12 * np.abs(f).max())
     rest = kin.copy()
     rest["centreline"] = (kin.centreline.dims, np.broadcast_to(kin.centreline.values[:1], kin.centreline.shape).copy())
-    f_rest = reduced_fluid_forces(rest, morph, model, RHO, MU).force_world.values
+    f_rest = reduced(rest, morph, model, RHO, MU).force_world.values
     assert np.abs(f_rest).max() < 1e-12 * np.abs(f).max()
 
 
@@ -92,13 +99,13 @@ def test_bad_model_and_parameters():
     t = np.linspace(0, 0.01, 11)
     kin, morph = straight(lambda ti: np.zeros(3), t)
     with pytest.raises(InputError, match="'rft' or 'ebt'"):
-        reduced_fluid_forces(kin, morph, "bem", RHO, MU)
+        reduced(kin, morph, "bem", RHO, MU)
     with pytest.raises(InputError, match="viscosity"):
-        reduced_fluid_forces(kin, morph, "rft", RHO, -1.0)
+        reduced(kin, morph, "rft", RHO, -1.0)
 
 
 def test_straight_unturning_body_needs_a_given_orientation():
     t = np.linspace(0, 0.01, 11)
     kin, morph = straight(lambda ti: np.array([0, 1e-3 * ti, 0]), t)
     with pytest.raises(InputError, match="deformation plane is undefined"):
-        reduced_fluid_forces(kin.drop_vars("head_orientation"), morph, "rft", RHO, MU)
+        reduced(kin.drop_vars("head_orientation"), morph, "rft", RHO, MU)

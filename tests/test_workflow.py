@@ -14,14 +14,15 @@ pytestmark = pytest.mark.slow
 def test_dry_run_plans_the_whole_dag(tmp_path):
     rules = planned_rules(copy_project(tmp_path))
     assert {"bundled_larva", "fluid_forces_chunk", "fluid_forces", "fictitious_forces", "internal_forces", "power",
-            "trial_maps", "cantilever", "reference_swimmer", "offset_study", "larva_comparison", "all"} <= rules
+            "trial_maps", "cantilever", "reference_swimmer", "offset_study", "larva_comparison", "eel3d_inputs",
+            "ibamr_eel3d", "all"} <= rules
 
 
 def test_full_default_run_within_time_and_bars(ran):
     project, elapsed = ran
     assert elapsed < 300, f"default run took {elapsed:.0f} s"
     res = project / "results"
-    for trial in ("larva", "larva-truth", "larva-rft", "larva-ebt"):
+    for trial in ("larva", "larva-truth", "larva-rft", "larva-ebt", "eel3d"):
         for f in ("fluid_forces.nc", "fictitious_forces.nc", "internal_forces.nc", "power.nc", "maps.png", "maps.pdf"):
             assert (res / trial / f).stat().st_size > 0
     cant = json.loads((res / "validation/cantilever.json").read_text())
@@ -36,7 +37,15 @@ def test_full_default_run_within_time_and_bars(ran):
     assert cmp_["bending_moment"]["rms_difference_percent_of_reference_peak"] < 5.0
     red = json.loads((res / "validation/reduced_comparison.json").read_text())
     assert set(red) == {"RFT", "EBT"}
-    for name in ("cantilever", "reference_swimmer", "reconstruction", "offset", "larva_comparison", "reduced_comparison"):
+    eel = json.loads((res / "validation/ibamr_eel3d.json").read_text())
+    by_offset = {r["offset_cells"]: r for r in eel["offsets"]}
+    assert by_offset[2.0]["max_corrected_error_over_peak"] <= 0.4
+    assert min(by_offset[3.0]["raw_over_ibamr_magnitude"]) > 1.4  # the raw traction is far off: the point
+    with __import__("xarray").open_dataset(res / "eel3d/fluid_forces.nc") as ff:
+        assert ff.attrs["unit_system"].startswith("nondimensional") and ff.attrs["control_volume"] == 1
+        assert {"total_surface_traction", "momentum_flux", "momentum_rate", "body_momentum"} <= set(ff.data_vars)
+    for name in ("cantilever", "reference_swimmer", "reconstruction", "offset", "larva_comparison", "reduced_comparison",
+                 "ibamr_eel3d"):
         assert (res / "validation" / f"{name}.png").exists() and (res / "validation" / f"{name}.pdf").exists()
 
 
@@ -53,8 +62,9 @@ def test_parameter_edit_reruns_only_its_dependents(ran):
         cfg.write_text(text.replace("solver: linear", "solver: lm"))
         assert planned_rules(project) == {"internal_forces", "trial_maps", "larva_comparison", "reduced_comparison", "all"}
         cfg.write_text(text.replace("smoothing: 0.0 ", "smoothing: 0.5 "))
-        assert planned_rules(project) == {"fictitious_forces", "internal_forces", "power", "trial_maps",
-                                          "larva_comparison", "reduced_comparison", "all"}
+        assert planned_rules(project) == {"fictitious_forces", "fluid_forces_chunk", "fluid_forces", "internal_forces",
+                                          "power", "trial_maps", "larva_comparison", "reduced_comparison",
+                                          "ibamr_eel3d", "all"}
         cfg.write_text(text.replace("normal_drag: 1.0 ", "normal_drag: 1.2 "))  # only the rft/ebt trials use it
         assert planned_rules(project) == {"fluid_forces", "internal_forces", "power", "trial_maps",
                                           "reduced_comparison", "all"}
@@ -63,15 +73,78 @@ def test_parameter_edit_reruns_only_its_dependents(ran):
     assert planned_rules(project) == set()
 
 
-def test_library_edit_reruns_the_rules_it_affects(ran):
+def _imported_modules(project, script):
+    """fishbeam modules a workflow script really imports: its import statements executed in a
+    fresh interpreter (an independent measurement of what the workflow derives from the source)."""
+    import ast
+    import subprocess
+    import sys
+
+    tree = ast.parse((project / "workflow/scripts" / script).read_text())
+    lines = [ast.unparse(n) for n in tree.body if isinstance(n, (ast.Import, ast.ImportFrom))]
+    code = ("import sys; sys.path.insert(0, 'workflow/scripts'); sys.path.insert(0, 'src'); " + "; ".join(lines)
+            + "; print(' '.join(sorted(getattr(m, '__file__', '') or '' for k, m in sys.modules.items() "
+            "if k.startswith('fishbeam'))))")
+    out = subprocess.run([sys.executable, "-c", code], cwd=project, capture_output=True, text=True, check=True).stdout
+    return {os.path.relpath(f, project / "src/fishbeam") for f in out.split() if f}
+
+
+def _rule_graph(project):
+    """Rule -> rules that take its outputs, from snakemake --rulegraph."""
+    dot = smk(project, "--rulegraph").stdout
+    names = dict(re.findall(r'^\s*(\d+)\[label = "(\w+)"', dot, re.M))
+    edges = {}
+    for a, b in re.findall(r"^\s*(\d+) -> (\d+)", dot, re.M):
+        edges.setdefault(names[a], set()).add(names[b])
+    return edges
+
+
+def test_library_edit_reruns_exactly_the_rules_that_import_it(ran):
+    """For every module of the library: editing it plans exactly the rules whose scripts import it
+    (measured by importing each script's imports) and everything downstream of them."""
     project, _ = ran
-    lib = project / "src/fishbeam/power.py"
-    text = lib.read_text()
+    scripts = {r: re.search(r'script:\s*"\.\./scripts/(\w+\.py)"', block).group(1)
+               for r, block in re.findall(r"^rule (\w+):(.*?)(?=^rule |\Z)", "\n".join(
+                   p.read_text() for p in sorted((project / "workflow/rules").glob("*.smk"))), re.M | re.S)
+               if "script:" in block}
+    imports = {r: _imported_modules(project, sc) for r, sc in scripts.items()}
+    graph = _rule_graph(project)
+
+    def downstream(rules):
+        out, todo = set(rules), list(rules)
+        while todo:
+            for nxt in graph.get(todo.pop(), ()):
+                if nxt not in out:
+                    out.add(nxt)
+                    todo.append(nxt)
+        return out
+
+    modules = sorted(set().union(*imports.values()))
+    assert {"kinematics.py", "controlvolume.py", "fluid.py", "stages.py", "eel3d.py"} <= set(modules)
+    for module in modules:
+        path = project / "src/fishbeam" / module
+        text = path.read_text()
+        try:
+            path.write_text(text + "\n# an edit\n")
+            direct = {r for r, mods in imports.items() if module in mods}
+            assert planned_rules(project) == downstream(direct) | {"all"}, module
+        finally:
+            path.write_text(text)
+    assert planned_rules(project) == set()
+
+
+def test_replacing_a_file_inside_a_dump_folder_reruns_its_trial(ran):
+    project, _ = ran
+    f = project / "data/ibamr-eel3d/viz_eel3d/visit_dump.00080/processor_cluster.00001.samrai"
+    data, st = f.read_bytes(), f.stat()
     try:
-        lib.write_text(text + "\n# an edit\n")
-        assert planned_rules(project) == {"power", "trial_maps", "all"}
+        f.write_bytes(data + b"\0")  # same name, other content
+        rules = planned_rules(project)
+        assert {"fluid_forces_chunk", "fluid_forces", "ibamr_eel3d"} <= rules and "bundled_larva" not in rules
     finally:
-        lib.write_text(text)
+        f.write_bytes(data)
+        os.utime(f, ns=(st.st_atime_ns, st.st_mtime_ns))
+    assert planned_rules(project) == set()
 
 
 def test_single_stage_single_trial_is_one_command(ran):

@@ -1,11 +1,17 @@
-"""The fluid-force stage (spec section 1): from IBAMR dumps and the body's kinematics to the force
-and in-plane moment per unit length along the body, in the world and the head frame.
+"""Fluid forces from IBAMR dumps (spec section 1), per dump and per chunk of dumps.
 
-For each dump: the kinematics are interpolated to the dump's time (never extrapolated), the
-offset body surface is built (:mod:`fishbeam.surface`), pressure and velocity gradients are
-sampled at the face centres on the AMR hierarchy (:mod:`fishbeam.amr`), converted to SI with the
-trial's CFD units, turned into traction (S1-S3, :mod:`fishbeam.traction`) and grouped into body
-segments.
+For each dump: the kinematics are evaluated at the dump's time (never extrapolated beyond the
+data's precision), the offset body surface is built (:mod:`fishbeam.surface`) with the
+deformation-plane normal of the head frame the fictitious-force stage wrote, pressure and
+velocity gradients are sampled at the face centres on the AMR hierarchy (:mod:`fishbeam.amr`),
+converted to SI with the trial's CFD units, turned into traction (S1-S3,
+:mod:`fishbeam.traction`) and grouped into body segments. With the control volume on
+(:mod:`fishbeam.controlvolume`), the same dump also gives the momentum flux through the moving
+surface, the Eulerian momentum inside it and the body's own momentum; their time derivative is
+taken across dumps when the chunks are gathered (:func:`fishbeam.fluid.gather_ibamr`), so the
+answer does not depend on how the dumps were split into chunks.
+
+Everything here is in the world frame; the head-frame rotation happens once, downstream.
 """
 
 from __future__ import annotations
@@ -15,169 +21,339 @@ from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
-from scipy.interpolate import make_interp_spline
 
+from . import controlvolume as cv
 from .amr import Sampler
-from .frames import derive_orientation
-from .ibamr import VisItDump
+from .ibamr import VisItDump, list_dumps
 from .io import InputError, attrs
+from .kinematics import FrameInterpolator, KinematicsInterpolator
 from .morphology import on_grid
 from .surface import body_surface
 from .traction import segment_loads, traction
 
+OFFSET_UNITS = ("cells", "m")
+
 
 @dataclass(frozen=True)
 class CFDUnits:
-    """SI size of one CFD unit of length [m], time [s] and mass [kg] (1, 1, 1 for SI)."""
+    """SI size of one CFD unit of length [m], time [s] and mass [kg] (1, 1, 1 for SI).
+
+    ``nondimensional`` says the CFD run has no physical units at all (for example IBAMR's eel3d
+    example, rho = 1 and L = 1): the numbers pass through unchanged and every output says so.
+    """
 
     length: float = 1.0
     time: float = 1.0
     mass: float = 1.0
+    nondimensional: bool = False
 
     def __post_init__(self):
         for name in ("length", "time", "mass"):
             v = getattr(self, name)
             if not (np.isfinite(v) and v > 0):
                 raise InputError(f"CFD unit '{name}' must be a positive number, got {v!r}")
+        if self.nondimensional and (self.length, self.time, self.mass) != (1.0, 1.0, 1.0):
+            raise InputError("a nondimensional CFD run needs CFD units 1, 1, 1 (there is nothing to convert)")
 
     @property
     def pressure(self):
         return self.mass / (self.length * self.time**2)
 
     @property
+    def velocity(self):
+        return self.length / self.time
+
+    @property
     def velocity_gradient(self):
         return 1.0 / self.time
+
+    @property
+    def label(self):
+        return "nondimensional (CFD units; unit strings give the dimension)" if self.nondimensional else "SI"
 
 
 @dataclass(frozen=True)
 class SurfaceParameters:
-    offset: float = 2e-5
+    """The offset surface: its offset from the skin and its mesh resolution.
+
+    ``offset`` is in metres (``offset_unit="m"``) or in finest grid cells of the trial's own
+    dumps (``offset_unit="cells"``, the largest spacing of the finest level, so that an offset of
+    one cell clears one cell in every direction).
+    """
+
+    offset: float = 3.0
+    offset_unit: str = "cells"
     n_segments: int = 40
     rings_per_segment: int = 6
     points_per_ring: int = 48
 
+    def __post_init__(self):
+        if self.offset_unit not in OFFSET_UNITS:
+            raise InputError(f"surface offset unit must be one of {OFFSET_UNITS}, not {self.offset_unit!r}")
+        if not (np.isfinite(self.offset) and self.offset >= 0):
+            raise InputError(f"surface offset must be a non-negative number, got {self.offset!r}")
 
-class KinematicsInterpolator:
-    """Centreline and head orientation at any time inside the kinematics' time range."""
-
-    def __init__(self, kin: xr.Dataset, head_fraction=0.1, plane="global"):
-        self.t = kin.time.values
-        self.s = kin.s.values
-        P = kin.centreline.transpose("time", "s", "component").sel(component=["x", "y", "z"]).values
-        origin = (kin.head_position.transpose("time", "component").sel(component=["x", "y", "z"]).values
-                  if "head_position" in kin else P[:, 0])
-        self.R = (kin.head_orientation.transpose("time", "component", "axis").values
-                  if "head_orientation" in kin else derive_orientation(P, self.s, origin, head_fraction, plane))
-        self._spl = make_interp_spline(self.t, P, k=3 if self.t.size > 3 else 1, axis=0)
-
-    def check(self, t, source):
-        lo, hi = self.t[0], self.t[-1]
-        tol = 1e-9 * max(abs(hi - lo), 1e-30)
-        if t < lo - tol or t > hi + tol:
-            raise InputError(f"{source}: time {t:.6g} s lies outside the kinematics ({lo:.6g} .. {hi:.6g} s); "
-                             "fishbeam does not extrapolate")
-
-    def centreline(self, t):
-        return self._spl(t)
-
-    def orientation(self, t):
-        """Head axes (columns) at t: linear interpolation, re-orthonormalised (polar factor)."""
-        i = int(np.clip(np.searchsorted(self.t, t) - 1, 0, self.t.size - 2))
-        w = (t - self.t[i]) / (self.t[i + 1] - self.t[i])
-        M = (1 - w) * self.R[i] + w * self.R[i + 1]
-        u, _, vt = np.linalg.svd(M)
-        return u @ vt
+    def offset_m(self, finest_cell):
+        """The offset in metres on a grid whose finest cell is ``finest_cell`` [m]."""
+        return self.offset * finest_cell if self.offset_unit == "cells" else self.offset
 
 
-def loads_from_dump(dump: VisItDump, surface, units: CFDUnits, viscosity, pressure="P", velocity="U", read_all=False):
-    """Traction-based loads of one dump on one surface (SI in and out).
+@dataclass(frozen=True)
+class ControlVolume:
+    """The moving control volume (:mod:`fishbeam.controlvolume`).
 
-    Returns a dict with segment ``force`` (n_seg, 3), ``moment`` (n_seg,), ``total_force``,
-    ``pressure_force``, ``friction_force`` (3,) and ``face_level``, the level each face was
-    sampled on.
+    enabled : correct the offset-surface traction to the force on the body
+    points_per_cell : quadrature points of the enclosed volume per finest grid cell, along each of
+        the three directions (the sampled field is piecewise trilinear on the grid, so the rule
+        must resolve the cells, not only the body)
+    body_volume : the CFD body's volume [m3] where it differs from the morphology's (IBAMR
+        prints it as "VOLUME OF THE STRUCTURE"); the body's momentum is scaled to it
+    """
+
+    enabled: bool = True
+    points_per_cell: float = 2.0
+    body_volume: float | None = None
+
+    def counts(self, morph: xr.Dataset, surface: SurfaceParameters, offset: float, finest: float):
+        """Gauss points per quadrature cell (axial, radial, angular) for this body and grid.
+
+        From the trial's own sizes only (morphology, surface resolution, offset, finest cell), so
+        every dump of a trial, in whatever chunk, is integrated with the same rule."""
+        length = float(morph.s.values[-1] - morph.s.values[0])
+        radius = 0.5 * float(max(morph.width.max(), morph.height.max())) + offset
+        station = length / (surface.n_segments * surface.rings_per_segment)
+        edge = 2 * np.pi * radius / surface.points_per_ring
+        k = self.points_per_cell / finest
+        return tuple(max(1, int(np.ceil(k * size))) for size in (station, radius, edge))
+
+
+def finest_cell(dump_paths, units: CFDUnits) -> float:
+    """Largest spacing of the finest level over all dumps [m] (one value for the whole trial, so
+    that every dump, in whatever chunk, gets the same surface)."""
+    cells = []
+    for path in dump_paths:
+        with VisItDump.open(path) as dump:
+            cells.append(float(np.max(dump.dx[-1])))
+    return max(cells) * units.length
+
+
+def dump_terms(dump: VisItDump, ki: KinematicsInterpolator, frame: FrameInterpolator, morph: xr.Dataset,
+               units: CFDUnits, fluid_density: float, viscosity: float, surface: SurfaceParameters,
+               offset: float, control: ControlVolume, counts=(1, 1, 1), pressure="P", velocity="U",
+               read_all=False) -> dict:
+    """Every per-dump integral of one dump (SI, world frame; nothing differentiated in time).
+
+    Returns a dict of per-segment loads (``surface_force`` (n_seg, 3) [N m-1],
+    ``surface_moment`` (n_seg,) [N]), totals and, with the control volume, the per-unit-length
+    ``momentum_flux``, ``flux_moment``, ``enclosed_momentum``, ``enclosed_angular_momentum``,
+    ``enclosed_transport``, ``body_momentum``, ``body_angular_momentum``, ``body_transport``.
     """
     if dump.dim != 3:
         raise InputError(f"{dump.path}: a {dump.dim}-D dump; fluid forces on a body surface need 3-D flow fields")
-    mesh = surface.mesh
+    source = f"{dump.path / 'summary.samrai'}"
+    t = ki.check(dump.time * units.time, source)
+    if t < frame.t[0] - frame.tolerance or t > frame.t[-1] + frame.tolerance:
+        raise InputError(f"{source}: time {t:.9g} s lies outside the head frame's times "
+                         f"({frame.t[0]:.9g} .. {frame.t[-1]:.9g} s)")
+    width, height = morph.width.values, morph.height.values
+
+    def build(tt):
+        return body_surface(ki.centreline(tt), ki.s, width, height, frame.normal(tt), surface.n_segments,
+                            surface.rings_per_segment, surface.points_per_ring, offset,
+                            section_axis=ki.section_axis(tt))
+
+    surf = build(t)
+    mesh = surf.mesh
     centres = mesh.triangles_center / units.length
     p, _, lp = Sampler(dump, pressure, read_all).sample(centres, gradient=False)
-    _, gu, lu = Sampler(dump, velocity, read_all).sample(centres, gradient=True)
+    u_sampler = Sampler(dump, velocity, read_all)
+    u_f, gu, lu = u_sampler.sample(centres, gradient=True)
     p = p[:, 0] * units.pressure
-    grad = gu * units.velocity_gradient
-    t_p, t_f = traction(p, grad, mesh.face_normals, viscosity)
+    t_p, t_f = traction(p, gu * units.velocity_gradient, mesh.face_normals, viscosity)
     area = mesh.area_faces[:, None]
     f_p, f_f = t_p * area, t_f * area
-    force, moment = segment_loads(surface, f_p + f_f)
-    return {"force": force, "moment": moment, "total_force": (f_p + f_f).sum(0), "pressure_force": f_p.sum(0),
-            "friction_force": f_f.sum(0), "face_level": np.minimum(lp, lu)}
+    force, moment = segment_loads(surf, f_p + f_f)
+    ds = np.diff(surf.segment_edges)
+    out = {"time": t, "iteration": dump.iteration, "s": surf.segment_centres, "surface_force": force,
+           "surface_moment": moment, "pressure_force": f_p.sum(0), "friction_force": f_f.sum(0),
+           "face_level": np.minimum(lp, lu), "surface_volume": float(mesh.volume)}
+    if control.enabled:
+        n_seg = ds.size
+        normal = surf.normal
+        dt = 1e-3 * float(np.min(np.diff(ki.t)))
+        u_S = cv.surface_velocity(build, t, dt)
+        u_f = u_f * units.velocity
+        flux, flux_m = cv.momentum_flux(surf, u_f, u_S, fluid_density)
+        quad = cv.enclosed_quadrature(surf, *counts)
+        u_q, _, _ = u_sampler.sample(quad["points"] / units.length, gradient=False)
+        vel = ki.velocity(t)
+        x_c = ki.centreline(t)
+        station = _station_functions(ki.s, x_c, vel)
+        P_in, L_in, T_in = cv.enclosed_momentum(quad, u_q * units.velocity, fluid_density, *station, normal, n_seg)
+        rho_A = (morph.density * morph.area).values
+        rho_I = (morph.density * morph.second_moment).values
+        volume_morph = float(np.trapezoid(morph.area.values, ki.s))
+        scale = control.body_volume / volume_morph if control.body_volume else 1.0
+        P_b, L_b, T_b = cv.body_momentum(x_c, vel, ki.s, scale * rho_A, scale * rho_I, normal, surf.segment_edges)
+        out.update(momentum_flux=flux / ds[:, None], flux_moment=flux_m / ds,
+                   enclosed_momentum=P_in / ds[:, None], enclosed_angular_momentum=L_in / ds,
+                   enclosed_transport=T_in / ds, body_momentum=P_b / ds[:, None], body_angular_momentum=L_b / ds,
+                   body_transport=T_b / ds, enclosed_volume=float(quad["weights"].sum()),
+                   min_jacobian_ratio=quad["min_jacobian_ratio"], body_volume_morphology=volume_morph,
+                   body_volume_used=control.body_volume or volume_morph)
+    return out
 
 
-def fluid_forces(dump_paths, kin: xr.Dataset, morph: xr.Dataset, units: CFDUnits, viscosity: float,
-                 surface: SurfaceParameters = SurfaceParameters(), head_fraction=0.1, plane="global",
-                 pressure="P", velocity="U", progress=None, read_all=False) -> xr.Dataset:
-    """``fluid_forces.nc`` for a list of dump folders (see docs/data-formats.md).
+def _station_functions(s, centreline, velocity):
+    """Centreline point, velocity and unit tangent at any arc length (cubic splines in s)."""
+    from scipy.interpolate import make_interp_spline
 
-    ``read_all`` reads every patch instead of only those the surface needs (for benchmarks)."""
-    if not (np.isfinite(viscosity) and viscosity > 0):
-        raise InputError(f"viscosity must be a positive number of Pa s, got {viscosity!r}")
-    ki = KinematicsInterpolator(kin, head_fraction, plane)
+    k = 3 if s.size > 3 else 1
+    cs = make_interp_spline(s, centreline, k=k, axis=0)
+    vs = make_interp_spline(s, velocity, k=k, axis=0)
+    ts = cs.derivative()
+
+    def tangent(q):
+        d = ts(np.clip(q, s[0], s[-1]))
+        return d / np.linalg.norm(d, axis=1, keepdims=True)
+
+    return (lambda q: cs(np.clip(q, s[0], s[-1]))), (lambda q: vs(np.clip(q, s[0], s[-1]))), tangent
+
+
+def ibamr_chunk(dump_paths, kin: xr.Dataset, frame: xr.Dataset, morph: xr.Dataset, units: CFDUnits,
+                fluid_density: float, viscosity: float, surface: SurfaceParameters = SurfaceParameters(),
+                control: ControlVolume = ControlVolume(), finest: float | None = None, pressure="P", velocity="U",
+                progress=None, read_all=False) -> xr.Dataset:
+    """Per-dump fluid-force terms of a list of dump folders, ordered by time.
+
+    Parameters
+    ----------
+    dump_paths : dump folders (``visit_dump.NNNNN``)
+    kin, frame, morph : the trial's kinematics, the fictitious-force stage's output (for its
+        head frame; any dataset with ``head_orientation`` (time, world, axis) works) and morphology
+    units : the CFD's units; fluid_density [kg m-3], viscosity [Pa s] (SI)
+    surface, control : the offset surface and the control volume
+    finest : the finest cell of the trial [m] (default: of these dumps), for offsets in cells
+    read_all : read every patch (the whole-field baseline of benchmarks/fluid_forces.py)
+    """
+    for name, val in (("viscosity", viscosity), ("fluid_density", fluid_density)):
+        if not (np.isfinite(val) and val > 0):
+            raise InputError(f"{name} must be a positive number (SI), got {val!r}")
+    ki = KinematicsInterpolator(kin)
+    fi = FrameInterpolator(frame)
     morph = on_grid(morph, ki.s)
-    width, height = morph.width.values, morph.height.values
+    finest = finest if finest is not None else finest_cell(dump_paths, units)
+    offset = surface.offset_m(finest)
+    if offset < 1.5 * finest:
+        msg = (f"surface offset {offset:.3g} m is {offset / finest:.2f} finest cells; on immersed-boundary data the "
+               "sampling stencils then reach into the body (use >= 1.5 cells, see results/validation/offset.json)")
+        warnings.warn(msg, stacklevel=2)
+        if progress:
+            progress("WARNING: " + msg)
+    counts = control.counts(morph, surface, offset, finest)
     rows = []
     for k, path in enumerate(dump_paths):
         with VisItDump.open(path) as dump:
-            t = dump.time * units.time
-            ki.check(t, f"{dump.path / 'summary.samrai'}")
-            R = ki.orientation(t)
-            surf = body_surface(ki.centreline(t), ki.s, width, height, R[:, 2], surface.n_segments,
-                                surface.rings_per_segment, surface.points_per_ring, surface.offset)
-            finest = float(np.min(dump.dx[-1])) * units.length
-            if k == 0 and surface.offset < 1.5 * finest:
-                msg = (f"{dump.path}: surface offset {surface.offset:.3g} m is {surface.offset / finest:.2f} finest cells; "
-                       "on immersed-boundary data the sampling stencils then reach into the body (use >= 1.5 cells, "
-                       "see results/validation/offset.json)")
-                warnings.warn(msg, stacklevel=2)
-                if progress:
-                    progress("WARNING: " + msg)
-            out = loads_from_dump(dump, surf, units, viscosity, pressure, velocity, read_all)
-            out.update(offset_cells=surface.offset / finest, time=t, R=R, iteration=dump.iteration, patches_read=len(dump.patches_read),
-                       patches_total=len(dump.patches), bytes_read=dump.bytes_read, s=surf.segment_centres,
-                       finest_level=int(out["face_level"].max()), coarsest_level=int(out["face_level"].min()))
-            rows.append(out)
+            row = dump_terms(dump, ki, fi, morph, units, fluid_density, viscosity, surface, offset, control,
+                             counts, pressure, velocity, read_all)
+            row.update(patches_read=len(dump.patches_read), patches_total=len(dump.patches),
+                       bytes_read=dump.bytes_read)
+        rows.append(row)
         if progress:
-            progress(f"fluid forces: dump {k + 1}/{len(dump_paths)} (t = {t:.6g} s): read "
-                     f"{rows[-1]['patches_read']}/{rows[-1]['patches_total']} patches")
-    order = np.argsort([r["time"] for r in rows])
-    rows = [rows[i] for i in order]
-    return _dataset(rows, surface)
+            progress(f"fluid forces: dump {k + 1}/{len(dump_paths)} (t = {row['time']:.6g} s): read "
+                     f"{row['patches_read']}/{row['patches_total']} patches")
+    rows.sort(key=lambda r: r["time"])
+    return _chunk_dataset(rows, surface, offset, finest, control, units, counts)
 
 
-def _dataset(rows, surface) -> xr.Dataset:
+_SEGMENT_VECTORS = {
+    "surface_force": ("N m-1", "traction on the offset surface per unit length (S1-S3)"),
+    "momentum_flux": ("N m-1", "momentum flux out through the moving offset surface per unit length"),
+    "enclosed_momentum": ("kg s-1", "Eulerian momentum inside the offset surface per unit length"),
+    "body_momentum": ("kg s-1", "the body's own momentum per unit length (kinematics, morphology)"),
+}
+_SEGMENT_SCALARS = {
+    "surface_moment": ("N", "in-plane moment of the offset-surface traction per unit length"),
+    "flux_moment": ("N", "in-plane moment of the momentum flux per unit length"),
+    "enclosed_angular_momentum": ("kg m s-1", "in-plane angular momentum inside the surface about the centreline, per unit length"),
+    "enclosed_transport": ("N", "transport term of the moving reference points, inside the surface, per unit length"),
+    "body_angular_momentum": ("kg m s-1", "the body's in-plane angular momentum about its centreline (rho I w) per unit length"),
+    "body_transport": ("N", "transport term of the moving reference points for the body, per unit length"),
+}
+
+
+def _chunk_dataset(rows, surface, offset, finest, control, units, counts) -> xr.Dataset:
+    if not rows:
+        return xr.Dataset()
     t = np.array([r["time"] for r in rows])
     if np.any(np.diff(t) <= 0):
         raise InputError("two dumps have the same time")
-    Fw = np.stack([r["force"] for r in rows])
-    R = np.stack([r["R"] for r in rows])
-    Fh = np.einsum("tji,tsj->tsi", R, Fw)
-    ts3 = ("time", "s", "component_world")
-    ds = xr.Dataset(
-        {
-            "force": (("time", "s", "component"), Fh[..., :2], attrs("N m-1", "fluid force per unit length", frame="head")),
-            "force_world": (ts3, Fw, attrs("N m-1", "fluid force per unit length", frame="world")),
-            "moment": (("time", "s"), np.stack([r["moment"] for r in rows]),
-                       attrs("N", "in-plane fluid moment per unit length about the centreline, counter-clockwise")),
-            "total_force": (("time", "component_world"), np.stack([r["total_force"] for r in rows]), attrs("N", "net fluid force", frame="world")),
-            "pressure_force": (("time", "component_world"), np.stack([r["pressure_force"] for r in rows]), attrs("N", "net pressure force (S1)", frame="world")),
-            "friction_force": (("time", "component_world"), np.stack([r["friction_force"] for r in rows]), attrs("N", "net friction force (S2)", frame="world")),
-            "head_orientation": (("time", "world", "axis"), R, attrs("1", "head axes (columns) in world coordinates")),
-            "patches_read": (("time",), np.array([r["patches_read"] for r in rows]), attrs("1", "AMR patches read")),
-            "bytes_read": (("time",), np.array([r["bytes_read"] for r in rows]), attrs("1", "bytes of patch data read")),
-            "iteration": (("time",), np.array([r["iteration"] for r in rows]), attrs("1", "CFD iteration of the dump")),
-        },
-        coords={"time": ("time", t, attrs("s", "time")), "s": ("s", rows[0]["s"], attrs("m", "arc length of segment centres")),
-                "component": ["x", "y"], "component_world": ["x", "y", "z"], "world": ["x", "y", "z"], "axis": ["x", "y", "z"]},
-    )
-    ds.attrs.update({"surface_offset": surface.offset, "surface_offset_in_finest_cells": float(min(r["offset_cells"] for r in rows)),
-                     "n_segments": surface.n_segments,
-                     "rings_per_segment": surface.rings_per_segment, "points_per_ring": surface.points_per_ring})
+    ts3, ts = ("time", "s", "component_world"), ("time", "s")
+    data = {}
+    for name, (unit, long_name) in _SEGMENT_VECTORS.items():
+        if name in rows[0]:
+            data[name] = (ts3, np.stack([r[name] for r in rows]), attrs(unit, long_name, frame="world"))
+    for name, (unit, long_name) in _SEGMENT_SCALARS.items():
+        if name in rows[0]:
+            data[name] = (ts, np.stack([r[name] for r in rows]), attrs(unit, long_name))
+    per_time = {
+        "pressure_force": ("N", "net pressure force on the offset surface (S1)"),
+        "friction_force": ("N", "net friction force on the offset surface (S2)"),
+    }
+    for name, (unit, long_name) in per_time.items():
+        data[name] = (("time", "component_world"), np.stack([r[name] for r in rows]), attrs(unit, long_name, frame="world"))
+    scalars = {"patches_read": ("1", "AMR patches read"), "bytes_read": ("1", "bytes of patch data read"),
+               "iteration": ("1", "CFD iteration of the dump"),
+               "finest_level_sampled": ("1", "finest AMR level a face was sampled on"),
+               "coarsest_level_sampled": ("1", "coarsest AMR level a face was sampled on"),
+               "surface_volume": ("m3", "volume enclosed by the offset surface")}
+    for r in rows:
+        r["finest_level_sampled"] = int(r["face_level"].max())
+        r["coarsest_level_sampled"] = int(r["face_level"].min())
+    if control.enabled:
+        scalars.update(enclosed_volume=("m3", "volume of the enclosed-momentum quadrature"),
+                       min_jacobian_ratio=("1", "smallest over largest Jacobian of that quadrature (< 0: folded)"))
+    for name, (unit, long_name) in scalars.items():
+        data[name] = (("time",), np.array([r[name] for r in rows]), attrs(unit, long_name))
+    ds = xr.Dataset(data, coords={"time": ("time", t, attrs("s", "time")),
+                                  "s": ("s", rows[0]["s"], attrs("m", "arc length of segment centres")),
+                                  "component_world": ["x", "y", "z"]})
+    ds.attrs.update({"surface_offset": offset, "surface_offset_in_finest_cells": offset / finest,
+                     "finest_cell": finest, "offset_cell_measure": "largest spacing of the finest level",
+                     "n_segments": surface.n_segments, "rings_per_segment": surface.rings_per_segment,
+                     "points_per_ring": surface.points_per_ring, "control_volume": int(control.enabled),
+                     "unit_system": units.label})
+    if control.enabled:
+        ds.attrs.update({"body_volume_morphology": rows[0]["body_volume_morphology"],
+                         "body_volume_used": rows[0]["body_volume_used"],
+                         "body_volume_source": "cfd_body_volume" if control.body_volume else "morphology",
+                         "quadrature_points_per_finest_cell": control.points_per_cell,
+                         "quadrature_points_per_station_cell": f"{counts[0]} x {counts[1]} x {counts[2]} "
+                                                               "(axial x radial x angular)"})
     return ds
+
+
+def trial_dumps(dumps_dir, chunk=0, n_chunks=1):
+    """The dump folders of chunk ``chunk`` (0-based) of ``n_chunks`` contiguous blocks, and all of them."""
+    dumps = list_dumps(dumps_dir)
+    mine = np.array_split(np.arange(len(dumps)), n_chunks)[chunk]
+    return [dumps[i] for i in mine], dumps
+
+
+def fluid_forces(dump_paths, kin: xr.Dataset, morph: xr.Dataset, units: CFDUnits, viscosity: float,
+                 surface: SurfaceParameters = SurfaceParameters(), frame: xr.Dataset | None = None,
+                 fluid_density: float = 1000.0, control: ControlVolume = ControlVolume(enabled=False),
+                 pressure="P", velocity="U", progress=None, read_all=False) -> xr.Dataset:
+    """``fluid_forces.nc`` of a list of dumps in one call (chunk and gather).
+
+    Without ``frame`` the head frame comes from :func:`fishbeam.frames.orientation_dataset` with
+    its defaults. The control volume is off by default here, for single dumps of steady flows;
+    the workflow turns it on for ``ibamr`` trials.
+    """
+    from .fluid import gather_ibamr
+    from .frames import orientation_dataset
+
+    frame = frame if frame is not None else orientation_dataset(kin)
+    chunk = ibamr_chunk(dump_paths, kin, frame, morph, units, fluid_density, viscosity, surface, control,
+                        None, pressure, velocity, progress, read_all)
+    return gather_ibamr([chunk])

@@ -91,6 +91,31 @@ def derive_orientation(centreline, s, origin, head_fraction=0.1, plane="global")
     return np.stack([x, y, normals], axis=-1)  # columns are axes
 
 
+def orientation(kin: xr.Dataset, head_fraction=0.1, plane="global") -> np.ndarray:
+    """Head-frame rotation matrices (time, component, axis) of a kinematics dataset: its
+    ``head_orientation`` when given (checked to be rotations), else :func:`derive_orientation`."""
+    P = kin.centreline.transpose("time", "s", "component").sel(component=["x", "y", "z"]).values
+    if "head_orientation" in kin:
+        R = kin.head_orientation.transpose("time", "component", "axis").values
+        err = np.abs(np.einsum("tji,tjk->tik", R, R) - np.eye(3)).max()
+        if err > 1e-6:
+            raise InputError(f"kinematics: 'head_orientation' is not a rotation (|R^T R - I| = {err:.2e})")
+        return R
+    origin = (kin.head_position.transpose("time", "component").sel(component=["x", "y", "z"]).values
+              if "head_position" in kin else P[:, 0, :])
+    return derive_orientation(P, kin.s.values, origin, head_fraction, plane)
+
+
+def orientation_dataset(kin: xr.Dataset, head_fraction=0.1, plane="global") -> xr.Dataset:
+    """The head frame alone (``head_orientation`` (time, world, axis)), for callers that need the
+    frame at the kinematics times without the fictitious forces (``fictitious_forces.nc`` holds
+    the same variable)."""
+    R = orientation(kin, head_fraction, plane)
+    return xr.Dataset({"head_orientation": (("time", "world", "axis"), R,
+                                            attrs("1", "head axes (columns) in world coordinates"))},
+                      coords={"time": kin.time, "world": ["x", "y", "z"], "axis": ["x", "y", "z"]})
+
+
 def _vee(omega_hat):
     """Axial vector of the antisymmetric part of (..., 3, 3)."""
     a = 0.5 * (omega_hat - np.swapaxes(omega_hat, -1, -2))
@@ -131,13 +156,7 @@ def head_frame(kin: xr.Dataset, morph: xr.Dataset, head_fraction=0.1, plane="glo
     P = kin.centreline.transpose("time", "s", "component").sel(component=["x", "y", "z"]).values
     origin = (kin.head_position.transpose("time", "component").sel(component=["x", "y", "z"]).values
               if "head_position" in kin else P[:, 0, :])
-    if "head_orientation" in kin:
-        R = kin.head_orientation.transpose("time", "component", "axis").values
-        err = np.abs(np.einsum("tji,tjk->tik", R, R) - np.eye(3)).max()
-        if err > 1e-6:
-            raise InputError(f"kinematics: 'head_orientation' is not a rotation (|R^T R - I| = {err:.2e})")
-    else:
-        R = derive_orientation(P, s, origin, head_fraction, plane)
+    R = orientation(kin, head_fraction, plane)
 
     # S13: positions in the head frame
     X = np.einsum("tji,tsj->tsi", R, P - origin[:, None, :])

@@ -1,5 +1,5 @@
-"""External loads between stages: the ``precomputed`` fluid source, and fluid forces carried from
-their own (time, s) grid to the kinematics' grid.
+"""Fluid forces carried from their own (time, s) grid to the kinematics' grid, and into the head
+frame (the one rotation of world-frame fluid forces, with the frame the fictitious stage wrote).
 
 Time: cubic-spline interpolation (linear with fewer than 4 samples), never extrapolation: the
 kinematics times outside the forces' time range are dropped, and grids that do not overlap are
@@ -13,14 +13,14 @@ import numpy as np
 import xarray as xr
 from scipy.interpolate import make_interp_spline
 
-from .fluidforces import KinematicsInterpolator
-from .io import InputError, attrs, check_variable
+from .io import InputError
+from .kinematics import time_precision
 
 
 def overlap(times, window_times, source="fluid forces"):
     """Boolean mask of ``times`` inside the range of ``window_times`` (with round-off slack)."""
     lo, hi = float(window_times[0]), float(window_times[-1])
-    tol = 1e-9 * max(hi - lo, 1e-30)
+    tol = max(time_precision(times), time_precision(window_times), 1e-9 * max(hi - lo, 1e-30))
     mask = (times >= lo - tol) & (times <= hi + tol)
     if mask.sum() < 3:
         raise InputError(f"{source} cover {lo:.6g} .. {hi:.6g} s and the kinematics "
@@ -43,55 +43,17 @@ def _interp_s(values, s_src, s_dst):
     return values[:, i] * (1 - w.reshape(shape)) + values[:, i + 1] * w.reshape(shape)
 
 
-def on_kinematics_grid(fluid: xr.Dataset, times, s):
-    """Fluid ``force`` (head), ``force_world`` and ``moment`` on (times, s) -> dict of arrays."""
+def on_kinematics_grid(fluid: xr.Dataset, times, s, orientation=None):
+    """Fluid ``force_world`` and ``moment`` on (times, s) -> dict of arrays.
+
+    With ``orientation`` (the head frame's rotation matrices at ``times``, (nt, 3, 3), columns
+    the head axes), also ``force``: the world force expressed in head axes, components x, y.
+    """
     t_src, s_src = fluid.time.values, fluid.s.values
     out = {}
-    for name in ("force", "force_world", "moment"):
+    for name in ("force_world", "moment"):
         v = fluid[name].transpose("time", "s", ...).values
         out[name] = _interp_s(_interp_time(v, t_src, times), s_src, s)
+    if orientation is not None:
+        out["force"] = np.einsum("tji,tsj->tsi", np.asarray(orientation), out["force_world"])[..., :2]
     return out
-
-
-def from_precomputed(path, kin: xr.Dataset, head_fraction=0.1, plane="global") -> xr.Dataset:
-    """Read a ``precomputed`` fluid-force file and bring it to the ``fluid_forces.nc`` layout.
-
-    The file holds ``force_world`` (time, s, component x,y,z) [N m-1] and ``moment`` (time, s)
-    [N]; its times need not match the kinematics' but must lie inside them (the head frame at
-    its times comes from the kinematics).
-    """
-    with xr.open_dataset(path) as ds:
-        ds = ds.load()
-    src = str(path)
-    fw = check_variable(ds, "force_world", ("time", "s", "component"), "N m-1", src)
-    mom = check_variable(ds, "moment", ("time", "s"), "N", src)
-    if list(ds.component.values) != ["x", "y", "z"]:
-        raise InputError(f"{src}: 'force_world' must have components x, y, z, not {list(ds.component.values)}")
-    ki = KinematicsInterpolator(kin, head_fraction, plane)
-    t = ds.time.values
-    for ti in (t[0], t[-1]):
-        ki.check(float(ti), src)
-    R = np.stack([ki.orientation(float(ti)) for ti in t])
-    Fw = fw.transpose("time", "s", "component").values
-    Fh = np.einsum("tji,tsj->tsi", R, Fw)
-    return xr.Dataset(
-        {
-            "force": (("time", "s", "component"), Fh[..., :2], attrs("N m-1", "fluid force per unit length", frame="head")),
-            "force_world": (("time", "s", "component_world"), Fw, attrs("N m-1", "fluid force per unit length", frame="world")),
-            "moment": (("time", "s"), mom.transpose("time", "s").values, attrs("N", "in-plane fluid moment per unit length")),
-            "total_force": (("time", "component_world"), np.trapezoid(Fw, ds.s.values, axis=1), attrs("N", "net fluid force", frame="world")),
-            "head_orientation": (("time", "world", "axis"), R, attrs("1", "head axes (columns) in world coordinates")),
-        },
-        coords={"time": ds.time, "s": ds.s, "component": ["x", "y"], "component_world": ["x", "y", "z"],
-                "world": ["x", "y", "z"], "axis": ["x", "y", "z"]},
-        attrs={"source": f"precomputed: {src}"},
-    )
-
-
-def concat_chunks(chunks) -> xr.Dataset:
-    """Gather per-chunk fluid-force datasets into one, ordered by time."""
-    ds = xr.concat([c for c in chunks if c.sizes["time"]], dim="time").sortby("time")
-    if np.any(np.diff(ds.time.values) <= 0):
-        raise InputError("fluid-force chunks overlap in time (a dump processed twice?)")
-    ds.attrs = dict(chunks[0].attrs)
-    return ds

@@ -101,17 +101,25 @@ def reconstruction_figure(out, summary):
     return fig
 
 
-def trial_maps(kin_frame, internal, power, fluid, period, length):
-    """Per-trial colour maps over s/l and t/T: curvature, bending moment, power, fluid force."""
+def trial_maps(kin_frame, internal, power, period, length, nondimensional=False):
+    """Per-trial colour maps over s/l and t/T: curvature, bending moment, power, fluid force.
+
+    ``nondimensional``: the trial's numbers are in CFD units, shown unscaled and labelled so."""
     fig, axs = plt.subplots(2, 2, figsize=(12, 8))
     t = internal.time.values
+    scale = (lambda k, unit: (1.0, "nondimensional")) if nondimensional else (lambda k, unit: (k, unit))
     _map(axs[0, 0], t, internal.s.values, kin_frame.curvature.sel(time=internal.time).values * length,
          "curvature", "kappa l [-]", period, length)
-    _map(axs[0, 1], t, internal.s.values, internal.bending_moment.values * 1e9, "bending moment M", "nN m", period, length)
-    _map(axs[1, 0], power.time.values, power.s.values, power.fluid_power.values * 1e6, "power to the fluid (S17)",
-         "uW m-1", period, length)
-    _map(axs[1, 1], fluid.time.values, fluid.s.values, fluid.force.sel(component="y").values * 1e3,
-         "lateral fluid force (head frame)", "mN m-1", period, length)
+    k, u = scale(1e9, "nN m")
+    _map(axs[0, 1], t, internal.s.values, internal.bending_moment.values * k, "bending moment M", u, period, length)
+    k, u = scale(1e6, "uW m-1")
+    _map(axs[1, 0], power.time.values, power.s.values, power.fluid_power.values * k, "power to the fluid (S17)",
+         u, period, length)
+    k, u = scale(1e3, "mN m-1")
+    _map(axs[1, 1], t, internal.s.values, internal.fluid_force.sel(component="y").values * k,
+         "lateral fluid force (head frame)", u, period, length)
+    if nondimensional:
+        fig.suptitle("nondimensional CFD units")
     fig.tight_layout()
     return fig
 
@@ -182,5 +190,28 @@ def model_comparison_figure(datasets, period, length):
             continue
         _map(axs[i, 2], d.time.values, d.s.values, (d.bending_moment - r.bending_moment).values * 1e9,
              f"{lab} - {labels[0]}: bending moment", "nN m", period, length, vmax=mmax)
+    fig.tight_layout()
+    return fig
+
+
+def ibamr_force_figure(summary):
+    """Net fluid force on IBAMR's eel: IBAMR's own force, the raw offset-surface traction and the
+    control-volume force, x and y, at every dump, one column per offset."""
+    rows = summary["offsets"]
+    fig, axs = plt.subplots(2, len(rows), figsize=(4 * len(rows), 6), squeeze=False, sharex=True)
+    for j, r in enumerate(rows):
+        t = np.array(r["times"])
+        for k, comp in enumerate("xy"):
+            ax = axs[k, j]
+            ax.plot(t, np.array(r["ibamr_force"])[:, k], "k-o", label="IBAMR (inertia force)")
+            ax.plot(t, np.array(r["raw_traction"])[:, k], "C3--s", label="raw traction (S1-S3)")
+            ax.plot(t, np.array(r["corrected_force"])[:, k], "C0-^", label="control volume")
+            ax.axhline(0, color="0.8", lw=0.8)
+            ax.set_title(f"F_{comp}, offset {r['offset_cells']:g} cells "
+                         f"(max error {r['max_corrected_error_over_peak']:.2f})" if k == 0 else f"F_{comp}")
+            ax.set_ylabel(f"F_{comp} (nondimensional)")
+            if k == 1:
+                ax.set_xlabel("t (nondimensional)")
+    axs[0, 0].legend(fontsize=8)
     fig.tight_layout()
     return fig

@@ -45,8 +45,8 @@ def power(kin: xr.Dataset, morph: xr.Dataset, fluid_force_world, scheme="central
             "total_fluid_power": (("time",), integ(p_fluid), attrs("W", "power delivered to the fluid by the whole body")),
             "total_kinetic_power": (("time",), integ(p_kin), attrs("W", "rate of kinetic energy of the whole body")),
             "total_kinetic_energy": (("time",), integ(e_kin), attrs("J", "kinetic energy of the whole body")),
-            "velocity": (("time", "s", "component"), v, attrs("m s-1", "centreline velocity", frame="world")),
+            "velocity": (("time", "s", "component_world"), v, attrs("m s-1", "centreline velocity", frame="world")),
         },
-        coords={"time": kin.time, "s": kin.s, "component": ["x", "y", "z"]},
+        coords={"time": kin.time, "s": kin.s, "component_world": ["x", "y", "z"]},
         attrs={"derivative_scheme": scheme},
     )

@@ -40,8 +40,8 @@ import xarray as xr
 from scipy.special import ellipe
 
 from .derivatives import time_derivatives
-from .fluidforces import KinematicsInterpolator
-from .io import InputError, attrs
+from .fluid import fluid_forces_dataset
+from .io import InputError
 from .morphology import on_grid
 
 
@@ -114,38 +114,33 @@ def reactive(v, t, n, s, times, m_a, scheme="central"):
     return -dmom + np.gradient(flux, s, axis=1, edge_order=2)
 
 
-def reduced_fluid_forces(kin: xr.Dataset, morph: xr.Dataset, model: str, fluid_density: float, viscosity: float,
-                         coefficients: ResistiveCoefficients = ResistiveCoefficients(), head_fraction=0.1,
-                         plane="global", scheme="central") -> xr.Dataset:
-    """``fluid_forces.nc`` from kinematics with ``model`` = ``rft`` or ``ebt``."""
+def reduced_fluid_forces(kin: xr.Dataset, frame: xr.Dataset, morph: xr.Dataset, model: str, fluid_density: float,
+                         viscosity: float, coefficients: ResistiveCoefficients = ResistiveCoefficients(),
+                         scheme="central") -> xr.Dataset:
+    """``fluid_forces.nc`` from kinematics with ``model`` = ``rft`` or ``ebt``.
+
+    ``frame`` is the fictitious-force stage's output (or :func:`fishbeam.frames.orientation_dataset`)
+    on the kinematics' times: its plane normal orients the sections.
+    """
     if model not in ("rft", "ebt"):
         raise InputError(f"reduced-order model must be 'rft' or 'ebt', not {model!r}")
     for name, val in (("fluid_density", fluid_density), ("viscosity", viscosity)):
         if not (np.isfinite(val) and val > 0):
             raise InputError(f"{name} must be a positive number (SI), got {val!r}")
     times, s = kin.time.values, kin.s.values
+    if frame.sizes["time"] != times.size or not np.allclose(frame.time.values, times, rtol=0, atol=1e-12 * max(1.0, abs(times[-1]))):
+        raise InputError("the head frame's times differ from the kinematics' (was fictitious_forces.nc made "
+                         "from this kinematics file?)")
     morph = on_grid(morph, s)
     width, height = morph.width.values, morph.height.values
     x = kin.centreline.transpose("time", "s", "component").sel(component=["x", "y", "z"]).values
-    ki = KinematicsInterpolator(kin, head_fraction, plane)
-    R = ki.R
-    z = R[:, :, 2]
+    z = frame.head_orientation.transpose("time", "world", "axis").values[:, :, 2]
     v, _ = time_derivatives(x, times, scheme)
     t, n = body_axes(x, s, z)
     f = resistive(v, t, n, z, width, height, fluid_density, viscosity, float(s[-1]), coefficients)
     if model == "ebt":
         f = f + reactive(v, t, n, s, times, added_mass(height, fluid_density), scheme)
-    Fh = np.einsum("tji,tsj->tsi", R, f)
-    return xr.Dataset(
-        {
-            "force": (("time", "s", "component"), Fh[..., :2], attrs("N m-1", "fluid force per unit length", frame="head")),
-            "force_world": (("time", "s", "component_world"), f, attrs("N m-1", "fluid force per unit length", frame="world")),
-            "moment": (("time", "s"), np.zeros(f.shape[:2]), attrs("N", "in-plane fluid moment per unit length (none in this model)")),
-            "total_force": (("time", "component_world"), np.trapezoid(f, s, axis=1), attrs("N", "net fluid force", frame="world")),
-            "head_orientation": (("time", "world", "axis"), R, attrs("1", "head axes (columns) in world coordinates")),
-        },
-        coords={"time": kin.time, "s": kin.s, "component": ["x", "y"], "component_world": ["x", "y", "z"],
-                "world": ["x", "y", "z"], "axis": ["x", "y", "z"]},
-        attrs={"source": model, "resistive_model": coefficients.model, "wavelength": coefficients.wavelength,
-               "normal_drag": coefficients.normal_drag, "tangential_drag": coefficients.tangential_drag},
-    )
+    return fluid_forces_dataset(times, s, f, np.zeros(f.shape[:2]), source=model,
+                                resistive_model=coefficients.model, wavelength=coefficients.wavelength,
+                                normal_drag=coefficients.normal_drag, tangential_drag=coefficients.tangential_drag,
+                                moment_model="none (no reduced model gives a distributed in-plane moment)")

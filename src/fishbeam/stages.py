@@ -6,29 +6,16 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from . import fluid as _fluid
 from . import frames as _frames
 from . import inverse as _inverse
 from . import power as _power
-from .fluidforces import CFDUnits, SurfaceParameters, fluid_forces
-from .ibamr import list_dumps
-from .io import InputError, attrs, open_checked
+from .fluidforces import CFDUnits, ControlVolume, SurfaceParameters, finest_cell, ibamr_chunk, trial_dumps
+from .io import InputError, attrs
+from .kinematics import open_kinematics  # noqa: F401  (the stages' entry point for kinematics files)
 from .loads import on_kinematics_grid, overlap
 from .morphology import on_grid
-
-
-def open_kinematics(path) -> xr.Dataset:
-    """Open and check ``kinematics.nc`` (centreline (time, s, component x,y,z) in m)."""
-    kin = open_checked(path, {"centreline": (("time", "s", "component"), "m"),
-                              "head_orientation": (("time", "component", "axis"), "1", True),
-                              "head_position": (("time", "component"), "m", True)})
-    comps = list(kin.component.values)
-    if comps != ["x", "y", "z"]:
-        raise InputError(f"{path}: 'centreline' needs components x, y, z, has {comps}")
-    if kin.sizes["time"] < 3:
-        raise InputError(f"{path}: needs at least 3 time samples for accelerations, has {kin.sizes['time']}")
-    if abs(float(kin.s[0])) > 1e-12:
-        raise InputError(f"{path}: coordinate 's' must start at 0 (the snout), starts at {float(kin.s[0])}")
-    return kin
+from .reduced import ResistiveCoefficients, reduced_fluid_forces
 
 
 def fictitious(kin, morph, head_fraction=0.1, plane="global", derivative_scheme="central", smoothing=0.0):
@@ -36,30 +23,56 @@ def fictitious(kin, morph, head_fraction=0.1, plane="global", derivative_scheme=
     return _frames.head_frame(kin, on_grid(morph, kin.s.values), head_fraction, plane, derivative_scheme, smoothing)
 
 
-def fluid_chunk(dumps_dir, chunk, n_chunks, kin, morph, units: CFDUnits, viscosity, surface: SurfaceParameters,
-                head_fraction=0.1, plane="global", pressure="P", velocity="U", progress=None):
-    """Fluid forces of chunk ``chunk`` (0-based) of ``n_chunks`` contiguous blocks of the dumps."""
-    dumps = list_dumps(dumps_dir)
-    mine = np.array_split(np.arange(len(dumps)), n_chunks)[chunk]
-    if mine.size == 0:
-        return None
-    return fluid_forces([dumps[i] for i in mine], kin, morph, units, viscosity, surface, head_fraction, plane,
-                        pressure, velocity, progress)
+def fluid_chunk(dumps_dir, chunk, n_chunks, kin, frame, morph, units: CFDUnits, fluid_density, viscosity,
+                surface: SurfaceParameters, control: ControlVolume, pressure="P", velocity="U", progress=None):
+    """Per-dump fluid-force terms of chunk ``chunk`` (0-based) of ``n_chunks`` contiguous blocks of the dumps.
+
+    The offset in cells refers to the finest cell of all the trial's dumps, so every chunk builds
+    the same surface."""
+    mine, every = trial_dumps(dumps_dir, chunk, n_chunks)
+    if not mine:
+        return xr.Dataset()
+    return ibamr_chunk(mine, kin, frame, morph, units, fluid_density, viscosity, surface, control,
+                       finest_cell(every, units), pressure, velocity, progress)
+
+
+def fluid_forces(source, *, chunks=None, precomputed=None, kin=None, frame=None, morph=None, fluid_density=None,
+                 viscosity=None, reduced: ResistiveCoefficients | None = None, derivative_scheme="central"):
+    """``fluid_forces.nc`` of a trial from its fluid source (see :mod:`fishbeam.fluid`).
+
+    ``ibamr``: ``chunks`` (datasets from :func:`fluid_chunk`); ``precomputed``: the file
+    ``precomputed`` and ``kin``; ``rft``/``ebt``: ``kin``, ``frame``, ``morph``, ``fluid_density``,
+    ``viscosity``, ``reduced`` and the derivative scheme.
+    """
+    if source == "ibamr":
+        return _fluid.gather_ibamr(chunks)
+    if source == "precomputed":
+        return _fluid.precomputed(precomputed, kin)
+    if source in ("rft", "ebt"):
+        return reduced_fluid_forces(kin, frame, morph, source, fluid_density, viscosity,
+                                    reduced or ResistiveCoefficients(), derivative_scheme)
+    raise InputError(f"unknown fluid source {source!r}; choose one of {_fluid.SOURCES}")
 
 
 def internal_forces(frame: xr.Dataset, fluid: xr.Dataset, morph, n_control=12, spline_degree=5, fixed_ends=True,
                     solver="linear") -> xr.Dataset:
-    """Inverse dynamics at the kinematics times the fluid forces cover (``internal_forces.nc``)."""
+    """Inverse dynamics at the kinematics times the fluid forces cover (``internal_forces.nc``).
+
+    The world-frame fluid forces are interpolated to the kinematics' (time, s) grid and rotated
+    into the head frame of ``frame`` (the fictitious-force stage's output): the one rotation."""
     mask = overlap(frame.time.values, fluid.time.values)
     fr = frame.isel(time=np.flatnonzero(mask))
-    loads = on_kinematics_grid(fluid, fr.time.values, fr.s.values)
+    R = fr.head_orientation.transpose("time", "world", "axis").values
+    loads = on_kinematics_grid(fluid, fr.time.values, fr.s.values, R)
     morph = on_grid(morph, fr.s.values)
     out = _inverse.reconstruct(fr, morph, loads["force"] + fr.force.values, loads["moment"] + fr.moment.values,
                                n_control, spline_degree, fixed_ends, solver)
-    out["fluid_force"] = (("time", "s", "component"), loads["force"], attrs("N m-1", "fluid force used (interpolated)", frame="head"))
+    out["fluid_force"] = (("time", "s", "component"), loads["force"],
+                          attrs("N m-1", "fluid force used (interpolated, head frame)", frame="head"))
     out["curvature"] = fr.curvature
     out.attrs["fluid_force_interpolation"] = ("cubic spline in time from the fluid-force times, linear in s from "
-                                              "segment centres (end values held); no extrapolation")
+                                              "segment centres (end values held), then rotated into the head frame "
+                                              "of fictitious_forces.nc; no extrapolation")
     return out
 
 

@@ -169,7 +169,7 @@ def offset_study(body, offsets, chosen, folder, surface_kw=None):
     exact = body.net_force()
     table = []
     for off in sorted(set(list(offsets) + [chosen])):
-        sp = SurfaceParameters(offset=off, **(surface_kw or {}))
+        sp = SurfaceParameters(offset=off, offset_unit="m", **(surface_kw or {}))
         ff = fluid_forces([dump], kin, morph, CFDUnits(), body.viscosity, sp)
         F = ff.total_force.values[0]
         table.append({"offset": off, "error_percent": float(100 * np.linalg.norm(F - exact) / np.linalg.norm(exact)),
@@ -214,8 +214,86 @@ def grid_study(cells_across, offset, folder, surface_kw=None):
         body = StokesletBody(cells_across=c)
         dump = body.write_dump(Path(folder) / f"cells{c}" / "visit_dump.00000")
         ff = fluid_forces([dump], body.kinematics([-1e-3, 1e-3]), body.morphology(), CFDUnits(), body.viscosity,
-                          SurfaceParameters(offset=offset, **(surface_kw or {})))
+                          SurfaceParameters(offset=offset, offset_unit="m", **(surface_kw or {})))
         exact = body.net_force()
         err = np.linalg.norm(ff.total_force.values[0] - exact) / np.linalg.norm(exact)
         table.append({"cells_across": c, "finest_cell": body.max_width / c, "error_percent": float(100 * err)})
     return table
+
+
+def ibamr_force_table(path):
+    """IBAMR's ``*_Drag_force_struct_no_*`` table: t, inertia force (3), constraint force (3)."""
+    from .eel3d import read_table
+
+    return read_table(path, 7)
+
+
+def interior_velocity_check(dump_paths, kin, shift=3.0):
+    """How well the kinematics move with IBAMR's body: the fluid velocity sampled on the
+    centreline (inside the immersed body) against the centreline velocity, at every dump after
+    the first; and the same with the points shifted sideways by ``shift`` finest cells (a
+    control that must fit worse)."""
+    from .amr import Sampler
+    from .ibamr import VisItDump
+    from .kinematics import KinematicsInterpolator
+
+    ki = KinematicsInterpolator(kin)
+    rows = []
+    for path in dump_paths:
+        with VisItDump.open(path) as d:
+            if d.time <= ki.t[0]:
+                continue
+            t = ki.check(d.time, str(path))
+            x, v = ki.centreline(t)[3:-3], ki.velocity(t)[3:-3]
+            row = {"time": t}
+            for label, dx in (("on_body", 0.0), ("shifted", shift * float(np.max(d.dx[-1])))):
+                u, _, _ = Sampler(d, "U").sample(x + np.array([0.0, dx, 0.0]))
+                a, b = v[:, :2].ravel(), u[:, :2].ravel()
+                row[label] = {"correlation": float(np.corrcoef(a, b)[0, 1]), "slope": float(a @ b / (a @ a)),
+                              "rms_misfit": float(np.sqrt(np.mean((a - b) ** 2)))}
+            rows.append(row)
+    return rows
+
+
+def ibamr_eel3d_study(dump_paths, kin, frame, morph, fluid_density, viscosity, drag_table, offsets, surface_kw,
+                      control_kw, window=(0.04, 0.2), progress=None):
+    """Net fluid force on IBAMR's eel against IBAMR's own momentum-balance force.
+
+    For every offset (finest cells): the raw offset-surface traction (the method's S1-S3) and the
+    control-volume force on the body, at every dump, against IBAMR's "inertia force" (x, y), the
+    rate of the free body's momentum; errors as |F - F_IBAMR| / max |F_IBAMR| over ``window``.
+    """
+    from .fluid import gather_ibamr
+    from .fluidforces import CFDUnits, ControlVolume, SurfaceParameters, finest_cell, ibamr_chunk
+
+    units = CFDUnits(nondimensional=True)
+    finest = finest_cell(dump_paths, units)
+    table = np.asarray(drag_table)
+    out = {"offsets": [], "window": list(window), "finest_cell": finest}
+    for cells in offsets:
+        ch = ibamr_chunk(dump_paths, kin, frame, morph, units, fluid_density, viscosity,
+                         SurfaceParameters(cells, "cells", **surface_kw), ControlVolume(**control_kw), finest,
+                         progress=progress)
+        ff = gather_ibamr([ch])
+        t = ff.time.values
+        idx = [int(np.argmin(np.abs(table[:, 0] - ti))) for ti in t]
+        ref = table[idx, 1:3]
+        inside = (t >= window[0] - 1e-9) & (t <= window[1] + 1e-9)
+        peak = float(np.abs(ref[inside]).max())
+        F, R = ff.total_force.values[:, :2], ff.total_surface_traction.values[:, :2]
+        err = np.linalg.norm(F - ref, axis=1) / peak
+        raw = np.linalg.norm(R - ref, axis=1) / peak
+        out["offsets"].append({
+            "offset_cells": float(cells), "offset": float(cells * finest),
+            "times": t[inside].tolist(), "ibamr_force": ref[inside].tolist(),
+            "corrected_force": F[inside].tolist(), "raw_traction": R[inside].tolist(),
+            "momentum_flux": ff.total_momentum_flux.values[inside, :2].tolist(),
+            "momentum_rate": ff.total_momentum_rate.values[inside, :2].tolist(),
+            "corrected_error_over_peak": err[inside].tolist(), "raw_error_over_peak": raw[inside].tolist(),
+            "max_corrected_error_over_peak": float(err[inside].max()),
+            "raw_over_ibamr_magnitude": (np.linalg.norm(R, axis=1)[inside] / np.linalg.norm(ref, axis=1)[inside]).tolist(),
+            "rate_scheme": [str(v) for v in ff.rate_scheme.values[inside]],
+            "body_volume_used": ff.attrs.get("body_volume_used"),
+            "enclosed_volume": float(ff.enclosed_volume.values.mean()),
+        })
+    return out

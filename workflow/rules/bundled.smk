@@ -1,5 +1,6 @@
-# The bundled default trial: kinematics, morphology, true fluid forces and IBAMR-format dumps,
-# written by the workflow itself (no outside data needed).
+# The bundled trials, written by the workflow itself from what the repository holds (no outside
+# data needed): the synthetic larva (kinematics, morphology, true fluid forces, IBAMR-format
+# dumps) and the inputs of IBAMR's own eel3d run (data/ibamr-eel3d).
 
 
 rule bundled_larva:
@@ -10,7 +11,7 @@ rule bundled_larva:
         dumps=directory("results/bundled/larva/viz_larva"),
     params:
         cfg=config["bundled"]["larva"],
-        lib=lib_hash("reference/larva.py", "reference/dumps.py", "reference/flows.py", "morphology.py"),
+        lib=lib_hash("bundled_larva.py"),
     conda:
         "../envs/fishbeam.yaml"
     log:
@@ -20,3 +21,28 @@ rule bundled_larva:
         runtime=30,
     script:
         "../scripts/bundled_larva.py"
+
+
+EEL3D = "data/ibamr-eel3d"
+
+
+rule eel3d_inputs:
+    input:
+        input_file=f"{EEL3D}/input3d_small",
+        vertex=f"{EEL3D}/eel3d.vertex",
+        console=f"{EEL3D}/console.log",
+        com=f"{EEL3D}/Eel3d/Eel3d_COM_coordinates_struct_no_0",
+        rot=f"{EEL3D}/Eel3d/Eel3d_Rot_vel_struct_no_0",
+        trans=f"{EEL3D}/Eel3d/Eel3d_Trans_vel_struct_no_0",
+        dump=f"{EEL3D}/viz_eel3d/visit_dump.00000/summary.samrai",
+    output:
+        kinematics="results/bundled/eel3d/kinematics.nc",
+        morphology="results/bundled/eel3d/morphology.nc",
+    params:
+        lib=lib_hash("eel3d_inputs.py"),
+    conda:
+        "../envs/fishbeam.yaml"
+    log:
+        "logs/bundled/eel3d.log",
+    script:
+        "../scripts/eel3d_inputs.py"

@@ -1,5 +1,6 @@
 # Config and manifest validation, manifest helpers and the library hash shared by all rules.
 
+import ast
 import hashlib
 import math
 import os
@@ -17,17 +18,75 @@ LIB = BASE / "src" / "fishbeam"
 with open(BASE / "workflow" / "schemas" / "trials.schema.yaml") as fh:
     TRIAL_SCHEMA = jsonschema.Draft202012Validator(yaml.safe_load(fh))
 NUMERIC = ["fluid_density", "viscosity", "cfd_length_unit", "cfd_time_unit", "cfd_mass_unit"]
+OPTIONAL = {"dumps": "", "fluid_forces": "", "nondimensional": "false", "control_volume": "", "cfd_body_volume": ""}
 PATH_COLUMNS = {"kinematics": "always", "morphology": "always", "dumps": "ibamr", "fluid_forces": "precomputed"}
 
 
-def lib_hash(*modules):
-    """Hash of the named library modules (relative to src/fishbeam), passed as a param so that
-    editing the library re-runs exactly the rules whose code changed."""
+def _module_file(name):
+    """src/fishbeam file of a dotted module name under fishbeam (a package's __init__.py)."""
+    rel = name.split(".")[1:]
+    pkg = LIB.joinpath(*rel)
+    return pkg / "__init__.py" if pkg.is_dir() else pkg.with_suffix(".py")
+
+
+def _imports(path, package):
+    """fishbeam modules a Python file imports (absolute and relative), as dotted names."""
+    tree = ast.parse(Path(path).read_text())
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            found |= {a.name for a in node.names if a.name.split(".")[0] == "fishbeam"}
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")[: len(package.split(".")) - node.level + 1]
+                mod = ".".join(base + ([node.module] if node.module else []))
+            else:
+                mod = node.module or ""
+            if mod.split(".")[0] != "fishbeam":
+                continue
+            found.add(mod)
+            for a in node.names:  # "from fishbeam import plots" names a module
+                if _module_file(f"{mod}.{a.name}").exists():
+                    found.add(f"{mod}.{a.name}")
+    return found
+
+
+def library_modules(script):
+    """Every fishbeam module a workflow script imports, transitively (files under src/fishbeam)."""
+    todo = _imports(BASE / "workflow" / "scripts" / script, "")
+    seen = {"fishbeam"}
+    while todo:
+        mod = todo.pop()
+        if mod in seen:
+            continue
+        seen.add(mod)
+        f = _module_file(mod)
+        if f.exists():
+            pkg = mod if f.name == "__init__.py" else mod.rsplit(".", 1)[0]
+            todo |= _imports(f, pkg) - seen
+    files = {_module_file(m) for m in seen}
+    for f in list(files):  # a submodule's package __init__ runs first
+        for parent in f.relative_to(LIB).parents:
+            files.add(LIB / parent / "__init__.py")
+    return sorted(str(f.relative_to(LIB)) for f in files if f.exists())
+
+
+def lib_hash(script):
+    """Hash of the library modules a rule's script imports (derived, so it cannot drift), passed
+    as a param: editing any of them re-runs exactly the rules whose code changed."""
     h = hashlib.sha256()
-    for m in sorted(set(modules) | {"io.py", "__init__.py"}):
+    for m in library_modules(script):
         h.update(m.encode())
         h.update((LIB / m).read_bytes())
     return h.hexdigest()[:16]
+
+
+def dump_files(folder):
+    """Every file of an IBAMR dump folder, as inputs (so replacing one inside re-runs the rule);
+    a folder this workflow makes itself is its own input."""
+    if _produced_here(folder) or not os.path.isdir(folder):
+        return [folder]
+    return sorted(str(p) for p in Path(folder).rglob("*") if p.is_file())
 
 
 def _produced_here(path):
@@ -45,9 +104,9 @@ def load_manifest(path):
     missing = [c for c in ["trial", "kinematics", "morphology", "fluid_source"] + NUMERIC if c not in df.columns]
     if missing:
         raise ValueError(f"trial manifest {path}: missing column(s) {', '.join(missing)}")
-    for col in ("dumps", "fluid_forces"):
+    for col, default in OPTIONAL.items():
         if col not in df.columns:
-            df[col] = ""
+            df[col] = default
     if df["trial"].duplicated().any():
         raise ValueError(f"trial manifest {path}: trial '{df['trial'][df['trial'].duplicated()].iloc[0]}' appears twice")
     rows = {}
@@ -61,6 +120,28 @@ def load_manifest(path):
                 raise ValueError(f"trial manifest {path}: trial '{t}', column '{col}': '{row[col]}' is not a number")
             if not (math.isfinite(row[col]) and row[col] > 0):
                 raise ValueError(f"trial manifest {path}: trial '{t}', column '{col}': {row[col]} must be a positive number (SI)")
+        for col in ("nondimensional", "control_volume"):
+            v = row[col].strip().lower()
+            if v in ("", "default"):
+                row[col] = None
+            elif v in ("true", "yes", "1"):
+                row[col] = True
+            elif v in ("false", "no", "0"):
+                row[col] = False
+            else:
+                raise ValueError(f"trial manifest {path}: trial '{t}', column '{col}': '{row[col]}' is not true or false")
+        if row["nondimensional"] is None:
+            row["nondimensional"] = False
+        if row["cfd_body_volume"].strip():
+            try:
+                row["cfd_body_volume"] = float(row["cfd_body_volume"])
+            except ValueError:
+                raise ValueError(f"trial manifest {path}: trial '{t}', column 'cfd_body_volume': "
+                                 f"'{row['cfd_body_volume']}' is not a number (m3)")
+            if not (math.isfinite(row["cfd_body_volume"]) and row["cfd_body_volume"] > 0):
+                raise ValueError(f"trial manifest {path}: trial '{t}', column 'cfd_body_volume' must be positive (m3)")
+        else:
+            row["cfd_body_volume"] = None
         for err in TRIAL_SCHEMA.iter_errors({k: (v if v != "" else None) for k, v in row.items()}):
             col = err.path[0] if err.path else "?"
             raise ValueError(f"trial manifest {path}: trial '{t}', column '{col}': {err.message}")
@@ -93,32 +174,37 @@ def trial_file(column):
 
 def surface_params():
     f = config["fluid"]
-    return {k: f[k] for k in ("offset", "n_segments", "rings_per_segment", "points_per_ring")}
+    return {k: f[k] for k in ("offset", "offset_unit", "n_segments", "rings_per_segment", "points_per_ring")}
 
 
-def fluid_inputs(w):
-    """Inputs of the fluid_forces step: the chunks of an ibamr trial, or the files other sources need."""
+def control_volume_params(w):
+    """The control volume of a trial: on by default for ibamr trials (config fluid.control_volume),
+    the manifest's control_volume column overrides it per trial."""
     row = TRIALS[w.trial]
-    if row["fluid_source"] == "ibamr":
-        n = config["fluid"]["chunks"]
-        return {"chunks": expand("results/{trial}/fluid_chunks/chunk{chunk}.nc", trial=w.trial, chunk=range(n))}
-    if row["fluid_source"] == "precomputed":
-        return {"precomputed": row["fluid_forces"], "kinematics": row["kinematics"]}
-    return {"kinematics": row["kinematics"], "morphology": row["morphology"]}
+    cv = config["fluid"]["control_volume"]
+    enabled = cv["enabled"] if row["control_volume"] is None else row["control_volume"]
+    return {"enabled": bool(enabled), "points_per_cell": cv["points_per_cell"], "body_volume": row["cfd_body_volume"]}
+
+
+def trial_units(w):
+    row = TRIALS[w.trial]
+    return {"length": row["cfd_length_unit"], "time": row["cfd_time_unit"], "mass": row["cfd_mass_unit"],
+            "nondimensional": row["nondimensional"]}
+
+
+def trial_dumps(w):
+    return dump_files(TRIALS[w.trial]["dumps"])
 
 
 def validation_targets():
-    return [
-        "results/validation/cantilever.json",
-        "results/validation/cantilever.png",
-        "results/validation/reconstruction.json",
-        "results/validation/reconstruction.png",
-        "results/validation/offset.json",
-        "results/validation/offset.png",
-    ] + (["results/validation/larva_comparison.json", "results/validation/larva_comparison.png"]
-         if {"larva", "larva-truth"} <= set(TRIALS) else []) + (
-        ["results/validation/reduced_comparison.json", "results/validation/reduced_comparison.png"]
-        if {"larva", "larva-rft", "larva-ebt"} <= set(TRIALS) else [])
+    out = [f"results/validation/{n}.{e}" for n in ("cantilever", "reconstruction", "offset") for e in ("json", "png")]
+    if {"larva", "larva-truth"} <= set(TRIALS):
+        out += ["results/validation/larva_comparison.json", "results/validation/larva_comparison.png"]
+    if {"larva", "larva-rft", "larva-ebt"} <= set(TRIALS):
+        out += ["results/validation/reduced_comparison.json", "results/validation/reduced_comparison.png"]
+    if "eel3d" in TRIALS:
+        out += ["results/validation/ibamr_eel3d.json", "results/validation/ibamr_eel3d.png"]
+    return out
 
 
 def trial_targets():

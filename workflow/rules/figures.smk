@@ -1,17 +1,23 @@
-# Figures per trial and the validation figures that compare trials.
+# Figures per trial.
 
 
 rule trial_maps:
     input:
-        fictitious="results/{trial}/fictitious_forces.nc",
-        internal="results/{trial}/internal_forces.nc",
-        power="results/{trial}/power.nc",
-        fluid="results/{trial}/fluid_forces.nc",
+        fictitious=rules.fictitious_forces.output[0],
+        internal=rules.internal_forces.output[0],
+        power=rules.power.output[0],
+        fluid=rules.fluid_forces.output[0],
     output:
-        png=report("results/{trial}/maps.png", caption="../report/maps.rst", category="Trials", subcategory="{trial}"),
+        png=report(
+            "results/{trial}/maps.png",
+            caption="../report/maps.rst",
+            category="Trials",
+            subcategory="{trial}",
+        ),
         pdf="results/{trial}/maps.pdf",
     params:
-        lib=lib_hash("plots.py", "signals.py"),
+        units=trial_units,
+        lib=lib_hash("trial_maps.py"),
     conda:
         "../envs/fishbeam.yaml"
     log:

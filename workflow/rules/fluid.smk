@@ -1,24 +1,28 @@
-# Fluid forces per trial: IBAMR dumps in chunks (one job each), gathered; or a precomputed file.
+# Fluid forces per trial: IBAMR dumps in chunks (one job each) gathered into one file, or another
+# fluid source (precomputed, rft, ebt). World frame only: the head frame comes from the
+# fictitious-force stage and is applied once, by the inverse stage.
 
 CHUNKS = config["fluid"]["chunks"]
 
 
 rule fluid_forces_chunk:
     input:
-        dumps=trial_file("dumps"),
+        dumps=trial_dumps,
         kinematics=trial_file("kinematics"),
         morphology=trial_file("morphology"),
+        frame=rules.fictitious_forces.output[0],
     output:
         temp("results/{trial}/fluid_chunks/chunk{chunk}.nc"),
     params:
+        dumps=trial_file("dumps"),
         chunk=lambda w: int(w.chunk),
         n_chunks=CHUNKS,
         surface=surface_params(),
+        control=control_volume_params,
         variables={"pressure": config["fluid"]["pressure_variable"], "velocity": config["fluid"]["velocity_variable"]},
-        head_fraction=config["frames"]["head_fraction"],
-        plane=config["frames"]["plane"],
-        trial=lambda w: {k: TRIALS[w.trial][k] for k in ("viscosity", "cfd_length_unit", "cfd_time_unit", "cfd_mass_unit")},
-        lib=lib_hash("fluidforces.py", "amr.py", "ibamr.py", "surface.py", "traction.py", "frames.py", "morphology.py", "stages.py"),
+        fluid=lambda w: {k: TRIALS[w.trial][k] for k in ("fluid_density", "viscosity")},
+        units=trial_units,
+        lib=lib_hash("fluid_forces_chunk.py"),
     conda:
         "../envs/fishbeam.yaml"
     log:
@@ -30,6 +34,20 @@ rule fluid_forces_chunk:
         "../scripts/fluid_forces_chunk.py"
 
 
+def fluid_inputs(w):
+    """Inputs of the fluid_forces step: the chunks of an ibamr trial, or the files other sources need."""
+    row = TRIALS[w.trial]
+    if row["fluid_source"] == "ibamr":
+        return {"chunks": expand(rules.fluid_forces_chunk.output[0], trial=w.trial, chunk=range(CHUNKS))}
+    if row["fluid_source"] == "precomputed":
+        return {"precomputed": row["fluid_forces"], "kinematics": row["kinematics"]}
+    return {
+        "kinematics": row["kinematics"],
+        "morphology": row["morphology"],
+        "frame": rules.fictitious_forces.output[0].format(trial=w.trial),
+    }
+
+
 rule fluid_forces:
     input:
         unpack(fluid_inputs),
@@ -38,11 +56,12 @@ rule fluid_forces:
     params:
         source=lambda w: TRIALS[w.trial]["fluid_source"],
         fluid=lambda w: {k: TRIALS[w.trial][k] for k in ("fluid_density", "viscosity")},
-        reduced=lambda w: config["reduced_order"] if TRIALS[w.trial]["fluid_source"] in ("rft", "ebt") else {},
+        reduced=lambda w: (
+            config["reduced_order"] if TRIALS[w.trial]["fluid_source"] in ("rft", "ebt") else {}
+        ),
         derivative_scheme=config["frames"]["derivative_scheme"],
-        head_fraction=config["frames"]["head_fraction"],
-        plane=config["frames"]["plane"],
-        lib=lib_hash("loads.py", "fluidforces.py", "frames.py", "reduced.py", "derivatives.py"),
+        units=trial_units,
+        lib=lib_hash("fluid_forces.py"),
     conda:
         "../envs/fishbeam.yaml"
     log:

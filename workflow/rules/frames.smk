@@ -1,4 +1,4 @@
-# Head frame and fictitious forces per trial (S13-S15).
+# Head frame and fictitious forces per trial (S13-S15): the one place the head frame is derived.
 
 
 rule fictitious_forces:
@@ -9,7 +9,8 @@ rule fictitious_forces:
         "results/{trial}/fictitious_forces.nc",
     params:
         frames=config["frames"],
-        lib=lib_hash("frames.py", "derivatives.py", "morphology.py", "stages.py"),
+        units=trial_units,
+        lib=lib_hash("fictitious_forces.py"),
     conda:
         "../envs/fishbeam.yaml"
     log:

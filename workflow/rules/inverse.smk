@@ -3,14 +3,15 @@
 
 rule internal_forces:
     input:
-        fictitious="results/{trial}/fictitious_forces.nc",
-        fluid="results/{trial}/fluid_forces.nc",
+        fictitious=rules.fictitious_forces.output[0],
+        fluid=rules.fluid_forces.output[0],
         morphology=trial_file("morphology"),
     output:
         "results/{trial}/internal_forces.nc",
     params:
         inverse=config["inverse"],
-        lib=lib_hash("inverse.py", "splines.py", "beam.py", "loads.py", "morphology.py", "stages.py"),
+        units=trial_units,
+        lib=lib_hash("internal_forces.py"),
     conda:
         "../envs/fishbeam.yaml"
     log:

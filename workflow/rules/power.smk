@@ -5,13 +5,14 @@ rule power:
     input:
         kinematics=trial_file("kinematics"),
         morphology=trial_file("morphology"),
-        fluid="results/{trial}/fluid_forces.nc",
+        fluid=rules.fluid_forces.output[0],
     output:
         "results/{trial}/power.nc",
     params:
         derivative_scheme=config["frames"]["derivative_scheme"],
         smoothing=config["frames"]["smoothing"],
-        lib=lib_hash("power.py", "derivatives.py", "loads.py", "morphology.py", "stages.py"),
+        units=trial_units,
+        lib=lib_hash("power.py"),
     conda:
         "../envs/fishbeam.yaml"
     log:

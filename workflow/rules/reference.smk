@@ -10,7 +10,7 @@ rule cantilever:
         pdf="results/validation/cantilever.pdf",
     params:
         cfg=config["validation"]["cantilever"],
-        lib=lib_hash("forward.py", "beam.py", "reference/beams.py", "validation.py", "plots.py"),
+        lib=lib_hash("cantilever.py"),
     conda:
         "../envs/fishbeam.yaml"
     log:
@@ -32,8 +32,7 @@ rule reference_swimmer:
         cfg=config["validation"]["swimmer"],
         head_fraction=config["frames"]["head_fraction"],
         spline={k: config["inverse"][k] for k in ("n_control", "spline_degree")},
-        lib=lib_hash("forward.py", "beam.py", "reference/swimmer.py", "morphology.py", "frames.py", "derivatives.py",
-                     "inverse.py", "splines.py", "validation.py", "plots.py"),
+        lib=lib_hash("reference_swimmer.py"),
     conda:
         "../envs/fishbeam.yaml"
     log:
@@ -48,10 +47,10 @@ rule offset_study:
         png=report("results/validation/offset.png", caption="../report/offset.rst", category="Validation"),
         pdf="results/validation/offset.pdf",
     params:
-        chosen=config["fluid"]["offset"],
-        surface={k: v for k, v in surface_params().items() if k != "offset"},
-        lib=lib_hash("validation.py", "reference/stokeslet_body.py", "reference/dumps.py", "reference/flows.py",
-                     "fluidforces.py", "amr.py", "ibamr.py", "surface.py", "traction.py", "plots.py"),
+        chosen={k: config["fluid"][k] for k in ("offset", "offset_unit")},
+        cfg=config["validation"]["offset_study"],
+        surface={k: v for k, v in surface_params().items() if k not in ("offset", "offset_unit")},
+        lib=lib_hash("offset_study.py"),
     conda:
         "../envs/fishbeam.yaml"
     log:
@@ -62,14 +61,14 @@ rule offset_study:
 
 rule larva_comparison:
     input:
-        cfd="results/larva/internal_forces.nc",
-        truth="results/larva-truth/internal_forces.nc",
+        cfd=rules.internal_forces.output[0].format(trial="larva"),
+        truth=rules.internal_forces.output[0].format(trial="larva-truth"),
     output:
         json="results/validation/larva_comparison.json",
         png=report("results/validation/larva_comparison.png", caption="../report/larva_comparison.rst", category="Validation"),
         pdf="results/validation/larva_comparison.pdf",
     params:
-        lib=lib_hash("plots.py", "validation.py", "signals.py"),
+        lib=lib_hash("larva_comparison.py"),
     conda:
         "../envs/fishbeam.yaml"
     log:
@@ -80,18 +79,54 @@ rule larva_comparison:
 
 rule reduced_comparison:
     input:
-        cfd="results/larva/internal_forces.nc",
-        rft="results/larva-rft/internal_forces.nc",
-        ebt="results/larva-ebt/internal_forces.nc",
+        cfd=rules.internal_forces.output[0].format(trial="larva"),
+        rft=rules.internal_forces.output[0].format(trial="larva-rft"),
+        ebt=rules.internal_forces.output[0].format(trial="larva-ebt"),
     output:
         json="results/validation/reduced_comparison.json",
         png=report("results/validation/reduced_comparison.png", caption="../report/reduced_comparison.rst", category="Validation"),
         pdf="results/validation/reduced_comparison.pdf",
     params:
-        lib=lib_hash("plots.py", "validation.py", "signals.py"),
+        lib=lib_hash("reduced_comparison.py"),
     conda:
         "../envs/fishbeam.yaml"
     log:
         "logs/validation/reduced_comparison.log",
     script:
         "../scripts/reduced_comparison.py"
+
+
+rule ibamr_eel3d:
+    input:
+        dumps=dump_files(f"{EEL3D}/viz_eel3d"),
+        kinematics=rules.eel3d_inputs.output.kinematics,
+        morphology=rules.eel3d_inputs.output.morphology,
+        frame=rules.fictitious_forces.output[0].format(trial="eel3d"),
+        fluid=rules.fluid_forces.output[0].format(trial="eel3d"),
+        power=rules.power.output[0].format(trial="eel3d"),
+        drag=f"{EEL3D}/Eel3d/Eel3d_Drag_force_struct_no_0",
+        ibamr_power=f"{EEL3D}/Eel3d/Eel3d_Power_spent_struct_no_0",
+    output:
+        json="results/validation/ibamr_eel3d.json",
+        png=report(
+            "results/validation/ibamr_eel3d.png",
+            caption="../report/ibamr_eel3d.rst",
+            category="Validation",
+        ),
+        pdf="results/validation/ibamr_eel3d.pdf",
+    params:
+        dumps=f"{EEL3D}/viz_eel3d",
+        cfg=config["validation"]["ibamr_eel3d"],
+        surface={k: v for k, v in surface_params().items() if k not in ("offset", "offset_unit")},
+        control=lambda w: control_volume_params(type("W", (), {"trial": "eel3d"})),
+        fluid=lambda w: {k: TRIALS["eel3d"][k] for k in ("fluid_density", "viscosity")},
+        lib=lib_hash("ibamr_eel3d.py"),
+    conda:
+        "../envs/fishbeam.yaml"
+    log:
+        "logs/validation/ibamr_eel3d.log",
+    resources:
+        mem_mb=4000,
+        runtime=30,
+    script:
+        "../scripts/ibamr_eel3d.py"

@@ -26,9 +26,17 @@ properties:
   fluid:
     type: object
     additionalProperties: false
-    required: [offset, n_segments, rings_per_segment, points_per_ring, pressure_variable, velocity_variable, chunks]
+    required: [offset, offset_unit, n_segments, rings_per_segment, points_per_ring, pressure_variable, velocity_variable, chunks, control_volume]
     properties:
       offset: {type: number, minimum: 0}
+      offset_unit: {enum: [cells, m]}
+      control_volume:
+        type: object
+        additionalProperties: false
+        required: [enabled, points_per_cell]
+        properties:
+          enabled: {type: boolean}
+          points_per_cell: {type: number, exclusiveMinimum: 0}
       n_segments: {type: integer, minimum: 2}
       rings_per_segment: {type: integer, minimum: 1}
       points_per_ring: {type: integer, minimum: 6}
@@ -47,8 +55,24 @@ properties:
   validation:
     type: object
     additionalProperties: false
-    required: [cantilever, swimmer]
+    required: [cantilever, swimmer, offset_study, ibamr_eel3d]
     properties:
+      offset_study:
+        type: object
+        additionalProperties: false
+        required: [cells_across, offsets_in_cells, grid_cells_across]
+        properties:
+          cells_across: {type: number, minimum: 2}
+          offsets_in_cells: {type: array, items: {type: number, minimum: 0}, minItems: 2}
+          grid_cells_across: {type: array, items: {type: number, minimum: 2}, minItems: 2}
+      ibamr_eel3d:
+        type: object
+        additionalProperties: false
+        required: [offsets, window, bars]
+        properties:
+          offsets: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1}
+          window: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+          bars: {type: object, additionalProperties: {type: number, exclusiveMinimum: 0}}
       cantilever:
         type: object
         additionalProperties: false

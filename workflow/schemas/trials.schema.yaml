@@ -14,3 +14,6 @@ properties:
   cfd_length_unit: {type: number, exclusiveMinimum: 0}
   cfd_time_unit: {type: number, exclusiveMinimum: 0}
   cfd_mass_unit: {type: number, exclusiveMinimum: 0}
+  nondimensional: {type: [boolean, "null"]}
+  control_volume: {type: [boolean, "null"]}
+  cfd_body_volume: {type: [number, "null"], exclusiveMinimum: 0}

@@ -1,14 +1,56 @@
-"""Helpers for workflow scripts: logging to snakemake.log."""
+"""Helpers for workflow scripts: logging to snakemake.log and to the console.
+
+Progress lines go to the rule's log file; warnings and errors go to the log and to the console
+(the terminal Snakemake runs in), so a bad input is reported where the user looks, with the
+message that names the file, the variable and the cause.
+"""
 
 import logging
 import sys
+import traceback
+import warnings
 
 
 def setup_logging(snakemake):
-    """Send log records and stderr progress lines to the rule's log file."""
+    """Log INFO to the rule's log file, WARNING and above also to the console; uncaught errors
+    are logged with their message on the console and the traceback in the log."""
     log = snakemake.log[0] if snakemake.log else None
-    handlers = [logging.FileHandler(log, mode="w")] if log else [logging.StreamHandler()]
-    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s", handlers=handlers, force=True)
+    rule = getattr(snakemake, "rule", "fishbeam")
+    wc = dict(snakemake.wildcards.items()) if hasattr(snakemake, "wildcards") else {}
+    where = rule + (f" [{', '.join(f'{k}={v}' for k, v in wc.items())}]" if wc else "")
+    console = logging.StreamHandler(sys.__stderr__)
+    console.setLevel(logging.WARNING)
+    console.setFormatter(logging.Formatter(f"fishbeam {where}: %(levelname)s: %(message)s"))
+    handlers = [console]
     if log:
-        sys.stderr = open(log, "a", buffering=1)
-    return logging.getLogger("fishbeam")
+        handlers.append(logging.FileHandler(log, mode="w"))
+        handlers[-1].setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(message)s"))
+    logging.basicConfig(level=logging.INFO, handlers=handlers, force=True)
+    logger = logging.getLogger("fishbeam")
+
+    def show_warning(message, category, filename, lineno, file=None, line=None):
+        logger.warning("%s", message)
+
+    warnings.showwarning = show_warning
+
+    def hook(exc_type, exc, tb):
+        if log:
+            with open(log, "a") as fh:
+                traceback.print_exception(exc_type, exc, tb, file=fh)
+        logging.getLogger().error("%s: %s", exc_type.__name__, exc)
+
+    sys.excepthook = hook
+    return logger
+
+
+def cfd_units(params):
+    """CFDUnits of a trial from the rule's ``units`` param."""
+    from fishbeam.fluidforces import CFDUnits
+
+    u = params.units
+    return CFDUnits(u["length"], u["time"], u["mass"], bool(u["nondimensional"]))
+
+
+def unit_attributes(params):
+    """Global attributes that label a trial's outputs with its unit system."""
+    return {"unit_system": cfd_units(params).label}

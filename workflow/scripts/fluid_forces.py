@@ -1,33 +1,38 @@
-"""A trial's fluid_forces.nc: gather the IBAMR chunks, or convert a precomputed file."""
+"""A trial's fluid_forces.nc from its fluid source (fishbeam.stages.fluid_forces chooses)."""
 
 import xarray as xr
-from _common import setup_logging
+from _common import setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
-from fishbeam.loads import concat_chunks, from_precomputed
 from fishbeam.morphology import open_morphology
-from fishbeam.reduced import ResistiveCoefficients, reduced_fluid_forces
-from fishbeam.stages import open_kinematics
+from fishbeam.reduced import ResistiveCoefficients
+from fishbeam.stages import fluid_forces, open_kinematics
 
 log = setup_logging(snakemake)
-p = snakemake.params
-if p.source == "ibamr":
-    chunks = []
-    for path in snakemake.input.chunks:
-        with xr.open_dataset(path) as ds:
-            chunks.append(ds.load())
-    chunks = [c for c in chunks if "time" in c.dims]
-    ds = concat_chunks(chunks)  # save_dataset replaces the chunks' provenance with this stage's
-elif p.source == "precomputed":
-    ds = from_precomputed(snakemake.input.precomputed, open_kinematics(snakemake.input.kinematics), p.head_fraction, p.plane)
-else:  # rft, ebt: reduced-order models from the kinematics alone
-    r = p.reduced
-    coeffs = ResistiveCoefficients(r["resistive_model"], r["wavelength"], r["normal_drag"], r["tangential_drag"])
-    ds = reduced_fluid_forces(open_kinematics(snakemake.input.kinematics), open_morphology(snakemake.input.morphology),
-                              p.source, p.fluid["fluid_density"], p.fluid["viscosity"], coeffs, p.head_fraction, p.plane,
-                              p.derivative_scheme)
+p, i = snakemake.params, snakemake.input
+
+
+def load(path):
+    with xr.open_dataset(path) as ds:
+        return ds.load()
+
+
+r = p.reduced
+ds = fluid_forces(
+    p.source,
+    chunks=[load(c) for c in i.chunks] if "chunks" in i.keys() else None,
+    precomputed=i.get("precomputed"),
+    kin=open_kinematics(i.kinematics) if "kinematics" in i.keys() else None,
+    frame=load(i.frame) if "frame" in i.keys() else None,
+    morph=open_morphology(i.morphology) if "morphology" in i.keys() else None,
+    fluid_density=p.fluid["fluid_density"],
+    viscosity=p.fluid["viscosity"],
+    reduced=ResistiveCoefficients(r["resistive_model"], r["wavelength"], r["normal_drag"], r["tangential_drag"]) if r else None,
+    derivative_scheme=p.derivative_scheme,
+)
+ds.attrs.update(unit_attributes(p))
 log.info("fluid forces at %d times", ds.sizes["time"])
-params = {"source": p.source, "head_fraction": p.head_fraction, "plane": p.plane}
+params = {"source": p.source, **p.units}
 if p.source in ("rft", "ebt"):
     params.update(p.reduced, derivative_scheme=p.derivative_scheme, **p.fluid)
 save_dataset(ds, snakemake.output[0], "fluid_forces", params)

@@ -1,7 +1,7 @@
 """Inverse dynamics of a trial: N, Q, M."""
 
 import xarray as xr
-from _common import setup_logging
+from _common import setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
 from fishbeam.morphology import open_morphology
@@ -12,5 +12,6 @@ inv = snakemake.params.inverse
 with xr.open_dataset(snakemake.input.fictitious) as fr, xr.open_dataset(snakemake.input.fluid) as fl:
     ds = internal_forces(fr.load(), fl.load(), open_morphology(snakemake.input.morphology), inv["n_control"],
                          inv["spline_degree"], inv["fixed_ends"], inv["solver"])
+ds.attrs.update(unit_attributes(snakemake.params))
 log.info("reconstructed %d time steps; max |M| = %.3g N m", ds.sizes["time"], float(abs(ds.bending_moment).max()))
 save_dataset(ds, snakemake.output[0], "internal_forces", inv)

@@ -12,12 +12,16 @@ from fishbeam.validation import grid_study, offset_study
 
 log = setup_logging(snakemake)
 p = snakemake.params
-body = StokesletBody(cells_across=10, interior="skin")
+cfg = p.cfg
+body = StokesletBody(cells_across=cfg["cells_across"], interior="skin")
 dx = body.max_width / body.cells_across
-offsets = [f * dx for f in (0, 0.25, 0.5, 1.0, 1.5, 2.0, 3.0)]
+chosen = p.chosen["offset"] * (dx if p.chosen["offset_unit"] == "cells" else 1.0)
+offsets = [f * dx for f in cfg["offsets_in_cells"]]
 with tempfile.TemporaryDirectory() as tmp:
-    summary = offset_study(body, offsets, p.chosen, Path(tmp) / "visit_dump.00000", p.surface)
-    summary["grid"] = grid_study((4, 8, 16), p.chosen, tmp, {"n_segments": 80, "rings_per_segment": 6, "points_per_ring": 96})
+    summary = offset_study(body, offsets, chosen, Path(tmp) / "visit_dump.00000", p.surface)
+    summary["grid"] = grid_study(cfg["grid_cells_across"], chosen, tmp,
+                                 {"n_segments": 80, "rings_per_segment": 6, "points_per_ring": 96})
+summary["chosen_offset_in_cells"] = chosen / dx
 ok = [r["offset"] for r in summary["table"] if r["error_percent"] < 1.0]
 summary["smallest_offset_below_1_percent"] = min(ok) if ok else None
 summary["smallest_offset_below_1_percent_in_cells"] = min(ok) / dx if ok else None
@@ -26,4 +30,4 @@ for r in summary["table"]:
 write_json(summary, snakemake.output.json)
 for r in summary["grid"]:
     log.info("%g cells across the body: error %.3f %%", r["cells_across"], r["error_percent"])
-plots.save(plots.offset_figure(summary["table"], p.chosen, summary["grid"]), snakemake.output.png, snakemake.output.pdf)
+plots.save(plots.offset_figure(summary["table"], chosen, summary["grid"]), snakemake.output.png, snakemake.output.pdf)

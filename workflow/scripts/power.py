@@ -1,7 +1,7 @@
 """Power of a trial (S17-S19)."""
 
 import xarray as xr
-from _common import setup_logging
+from _common import setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
 from fishbeam.morphology import open_morphology
@@ -12,5 +12,6 @@ p = snakemake.params
 with xr.open_dataset(snakemake.input.fluid) as fl:
     ds = power(open_kinematics(snakemake.input.kinematics), open_morphology(snakemake.input.morphology), fl.load(),
                p.derivative_scheme, p.smoothing)
+ds.attrs.update(unit_attributes(p))
 log.info("mean power to the fluid: %.3g W", float(ds.total_fluid_power.mean()))
 save_dataset(ds, snakemake.output[0], "power", {"derivative_scheme": p.derivative_scheme, "smoothing": p.smoothing})

@@ -1,0 +1,199 @@
+"""The moving control volume: every term against a closed form, the accelerating sphere exactly,
+and chunk independence."""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from fishbeam import controlvolume as cv
+from fishbeam.fluid import gather_ibamr
+from fishbeam.fluidforces import CFDUnits, ControlVolume, SurfaceParameters, ibamr_chunk
+from fishbeam.ibamr import list_dumps
+from fishbeam.io import save_dataset
+from fishbeam.morphology import larva_morphology, make_morphology
+from fishbeam.reference.accelerating_sphere import AcceleratingSphere
+from fishbeam.surface import body_surface
+
+Z = np.array([0.0, 0.0, 1.0])
+
+
+def _larva_surface(offset, amplitude=2e-4):
+    m = larva_morphology()
+    s = m.s.values
+    cl = np.stack([s, amplitude * np.sin(2 * np.pi * s / s[-1]), 0 * s], 1)
+    return body_surface(cl, s, m.width.values, m.height.values, Z, 40, 6, 48, offset), cl, s, m
+
+
+@pytest.mark.parametrize("offset", [0.0, 2e-5, 1e-4])
+def test_enclosed_quadrature_is_the_mesh_volume(offset):
+    """Volume and first moments of the quadrature equal trimesh's polyhedral integrals."""
+    surf, *_ = _larva_surface(offset)
+    q = cv.enclosed_quadrature(surf, 2, 4, 2)
+    vol = q["weights"].sum()
+    assert vol == pytest.approx(surf.mesh.volume, rel=1e-9)
+    centroid = (q["points"] * q["weights"][:, None]).sum(0) / vol
+    np.testing.assert_allclose(centroid[:2], surf.mesh.center_mass[:2], rtol=0, atol=1e-9 * 3.8e-3)
+    assert q["min_jacobian_ratio"] > -1e-9
+
+
+def test_offset_surface_is_at_the_offset_from_a_sphere():
+    """Rolled end caps: the offset surface of a sphere is the sphere of radius a + d."""
+    a, d = 1.0, 0.2
+    s = np.linspace(0, 2 * a, 201)
+    w = 2 * np.sqrt(np.maximum(s * (2 * a - s), 0))
+    surf = body_surface(np.stack([s - a, 0 * s, 0 * s], 1), s, w, w, Z, 20, 6, 48, d)
+    r = np.linalg.norm(surf.mesh.vertices, axis=1)
+    assert r.min() > (a + d) * (1 - 1e-3) and r.max() < (a + d) * (1 + 1e-9)
+    assert surf.mesh.is_watertight
+
+
+def test_enclosed_momentum_of_a_linear_field():
+    """int rho (U0 + G x) dV = rho (U0 V + G int x dV), with V and int x from trimesh."""
+    surf, cl, s, _ = _larva_surface(1e-4)
+    q = cv.enclosed_quadrature(surf, 2, 4, 2)
+    U0, G, rho = np.array([0.1, -0.2, 0.05]), np.array([[1.0, 2.0, 0.0], [0.0, -1.0, 3.0], [0.5, 0.0, 0.0]]), 1000.0
+    u = U0 + q["points"] @ G.T
+    station = (lambda x: np.interp(x, s, cl[:, 0])[:, None] * [1, 0, 0] + np.interp(x, s, cl[:, 1])[:, None] * [0, 1, 0],
+               lambda x: np.zeros((len(x), 3)), lambda x: np.tile([1.0, 0, 0], (len(x), 1)))
+    P, L, T = cv.enclosed_momentum(q, u, rho, *station, Z, 40)
+    V, xbar = surf.mesh.volume, surf.mesh.center_mass
+    # the quadrature spans bilinear quads, the mesh their two triangles: equal to ~1e-8
+    np.testing.assert_allclose(P.sum(0), rho * (U0 * V + G @ xbar * V), rtol=1e-7)
+    assert np.all(T == 0)  # reference points at rest
+
+
+def test_angular_momentum_of_a_rotating_straight_body():
+    """u = w z x x on a straight body: L = rho w int y^2 dV (trimesh's inertia tensor), and the
+    body's own rho I w for the same rotation."""
+    n = 81
+    s = np.linspace(0, 1.0, n)
+    width, height = np.full(n, 0.2), np.full(n, 0.1)
+    cl = np.stack([s, 0 * s, 0 * s], 1)
+    surf = body_surface(cl, s, width, height, Z, 10, 4, 64, 0.0)
+    q = cv.enclosed_quadrature(surf, 2, 4, 2)
+    w, rho = 0.7, 2.0
+    x = q["points"]
+    u = w * np.stack([-x[:, 1], x[:, 0], 0 * x[:, 0]], 1)
+    station = (lambda v: np.stack([v, 0 * v, 0 * v], 1), lambda v: w * np.stack([0 * v, v, 0 * v], 1),
+               lambda v: np.tile([1.0, 0, 0], (len(v), 1)))
+    _, L, _ = cv.enclosed_momentum(q, u, rho, *station, Z, 10)
+    I = surf.mesh.moment_inertia  # about the centre of mass, unit density
+    int_y2 = 0.5 * (I[0, 0] + I[2, 2] - I[1, 1])
+    assert L.sum() == pytest.approx(rho * w * int_y2, rel=1e-9)
+    morph = make_morphology(s, width, height, rho)
+    vel = w * np.stack([0 * s, s, 0 * s], 1)
+    P_b, L_b, T_b = cv.body_momentum(cl, vel, s, (morph.density * morph.area).values,
+                                     (morph.density * morph.second_moment).values, Z, surf.segment_edges)
+    assert L_b.sum() == pytest.approx(rho * w * np.pi * 0.2**3 * 0.1 / 64, rel=1e-9)
+    np.testing.assert_allclose(P_b.sum(0), [0, rho * np.pi * 0.2 * 0.1 / 4 * w * 0.5, 0], rtol=1e-9, atol=1e-15)
+    # the section moves perpendicular to the centreline, so v_perp x v = 0
+    np.testing.assert_allclose(T_b, 0, atol=1e-15)
+
+
+def test_momentum_flux_of_a_stretching_flow_through_a_moving_surface():
+    """u = (a x, 0, 0): oint rho u ((u - U) . n) dA = rho (2 a^2 int x dV - U_x a V) e_x."""
+    surf, *_ = _larva_surface(1e-4)
+    a, rho, U = 3.0, 1000.0, np.array([0.2, 0.1, 0.0])
+    c = surf.mesh.triangles_center
+    u = np.stack([a * c[:, 0], 0 * c[:, 0], 0 * c[:, 0]], 1)
+    flux, _ = cv.momentum_flux(surf, u, np.tile(U, (len(c), 1)), rho)
+    V, xbar = surf.mesh.volume, surf.mesh.center_mass
+    exact = rho * (2 * a**2 * xbar[0] * V - U[0] * a * V)
+    # face-centre rule on a linear-in-x integrand: second order in the mesh size
+    assert flux.sum(0)[0] == pytest.approx(exact, rel=2e-3)
+    np.testing.assert_allclose(flux.sum(0)[1:], 0, atol=1e-12 * abs(exact))
+
+
+def test_surface_velocity_of_rigid_motions():
+    surf, cl, s, m = _larva_surface(5e-5)
+    U, w = np.array([0.01, -0.02, 0.003]), 3.0
+
+    def rot(t):
+        c, sn = np.cos(w * t), np.sin(w * t)
+        return np.array([[c, -sn, 0], [sn, c, 0], [0, 0, 1]])
+
+    def build(t):
+        x = cl @ rot(t).T + U * t
+        return body_surface(x, s, m.width.values, m.height.values, Z, 40, 6, 48, 5e-5)
+
+    v = cv.surface_velocity(build, 0.0, 1e-6)
+    x = build(0.0).mesh.triangles_center
+    np.testing.assert_allclose(v, U + w * np.stack([-x[:, 1], x[:, 0], 0 * x[:, 0]], 1), rtol=0, atol=1e-8)
+
+
+def test_time_rate_is_second_order_on_uneven_dumps():
+    t = np.array([0.0, 0.1, 0.3, 0.35, 0.6])
+    r, schemes = cv.time_rate(np.stack([t**2, 1 - 3 * t], 1), t)
+    np.testing.assert_allclose(r, np.stack([2 * t, -3 * np.ones_like(t)], 1), atol=1e-12)
+    assert schemes == ["forward3", "central3", "central3", "central3", "backward3"]
+    errs = []
+    for n in (11, 21, 41):
+        tt = np.linspace(0, 1, n) ** 1.2
+        errs.append(np.abs(cv.time_rate(np.sin(3 * tt), tt)[0] - 3 * np.cos(3 * tt)).max())
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all(orders > 1.8)
+    r2, s2 = cv.time_rate(np.array([1.0, 3.0]), np.array([0.0, 0.5]))
+    np.testing.assert_allclose(r2, 4.0) and s2 == ["forward2", "backward2"]
+    with pytest.raises(ValueError, match="at least 2 dumps"):
+        cv.time_rate(np.array([1.0]), np.array([0.0]))
+
+
+def test_segment_integrals_partition_the_body():
+    s = np.linspace(0, 2.0, 17)
+    f = 1 + s**2
+    edges = np.linspace(0, 2.0, 6)
+    out = cv.segment_integrals(f, s, edges)
+    assert out.sum() == pytest.approx(np.trapezoid(f, s), rel=1e-14)
+    lin = cv.segment_integrals(3 * s, s, edges)  # exact for a linear function
+    np.testing.assert_allclose(lin, 1.5 * (edges[1:] ** 2 - edges[:-1] ** 2), rtol=1e-13)
+
+
+@pytest.fixture(scope="module")
+def sphere(tmp_path_factory):
+    sp = AcceleratingSphere()
+    times = np.array([0.0, 0.2, 0.4])
+    folder = tmp_path_factory.mktemp("sphere") / "viz"
+    sp.write_dumps(folder, times)
+    kin = sp.kinematics(np.linspace(-0.05, 0.45, 51))
+    return sp, times, folder, kin, sp.frame(kin.time.values), sp.morphology()
+
+
+@pytest.mark.parametrize("cells", [1.5, 2.5, 4.0])
+def test_accelerating_sphere_force_on_the_body_is_exact(sphere, cells):
+    """Potential flow around a sphere accelerating through fluid at rest, with a co-moving shell:
+    the corrected force is the exact force on the body within 0.5 %; the raw traction is the
+    added-mass force and misses by the shell's momentum rate (see the reference module)."""
+    sp, times, folder, kin, frame, morph = sphere
+    ch = ibamr_chunk(list_dumps(folder), kin, frame, morph, CFDUnits(), sp.rho, sp.mu,
+                     SurfaceParameters(cells, "cells", 20, 6, 48), ControlVolume(True, 2.0))
+    ff = gather_ibamr([ch])
+    exact = np.array([sp.exact_force(t) for t in times])
+    peak = np.abs(exact).max()
+    assert np.abs(ff.total_force.values[:, 0] - exact).max() / peak < 5e-3
+    raw = ff.total_surface_traction.values[:, 0]
+    traction = np.array([sp.exact_traction(t) for t in times])
+    assert np.abs(raw - traction).max() / peak < 1e-3
+    shell_rate = np.array([sp.rho * (sp.effective_volume() - 4 / 3 * np.pi) * sp.acceleration(t) for t in times])
+    np.testing.assert_allclose(raw - exact, shell_rate, rtol=0, atol=5e-3 * peak)
+    assert np.abs(ff.total_force.values[:, 1:]).max() < 1e-9 * peak
+    assert list(ff.rate_scheme.values) == ["forward3", "central3", "backward3"]
+
+
+def test_chunking_gives_byte_identical_output(sphere, tmp_path):
+    sp, times, folder, kin, frame, morph = sphere
+    dumps = list_dumps(folder)
+    sizes = []
+    for n in (1, 2, 3):
+        parts = np.array_split(np.arange(len(dumps)), n)
+        chunks = []
+        for part in parts:
+            ch = ibamr_chunk([dumps[i] for i in part], kin, frame, morph, CFDUnits(), sp.rho, sp.mu,
+                             SurfaceParameters(2.0, "cells", 10, 4, 24), ControlVolume(True, 1.0), finest=sp.cell)
+            p = tmp_path / f"c{n}_{len(chunks)}.nc"
+            save_dataset(ch, p, "fluid_forces_chunk", {})
+            with xr.open_dataset(p) as ds:
+                chunks.append(ds.load())
+        out = tmp_path / f"gathered{n}.nc"
+        save_dataset(gather_ibamr(chunks), out, "fluid_forces", {})
+        sizes.append(out.read_bytes())
+    assert sizes[0] == sizes[1] == sizes[2]

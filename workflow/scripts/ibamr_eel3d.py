@@ -1,0 +1,50 @@
+"""Validation on IBAMR's own eel3d run: net force against IBAMR's momentum balance, raw and
+corrected, at several offsets; the kinematics against the fluid inside the body; power."""
+
+import os
+
+import numpy as np
+import xarray as xr
+from _common import setup_logging
+
+from fishbeam import plots
+from fishbeam.ibamr import list_dumps
+from fishbeam.io import write_json
+from fishbeam.kinematics import open_kinematics
+from fishbeam.morphology import open_morphology
+from fishbeam.validation import ibamr_eel3d_study, ibamr_force_table, interior_velocity_check
+
+log = setup_logging(snakemake)
+i, p = snakemake.input, snakemake.params
+kin, morph = open_kinematics(i.kinematics), open_morphology(i.morphology)
+with xr.open_dataset(i.frame) as fr, xr.open_dataset(i.fluid) as fl, xr.open_dataset(i.power) as pw:
+    frame, trial_fluid, trial_power = fr.load(), fl.load(), pw.load()
+dumps = list_dumps(p.dumps)
+drag = ibamr_force_table(i.drag)
+cfg = p.cfg
+summary = ibamr_eel3d_study(dumps, kin, frame, morph, p.fluid["fluid_density"], p.fluid["viscosity"], drag,
+                            cfg["offsets"], p.surface, p.control, tuple(cfg["window"]), progress=log.info)
+for row in summary["offsets"]:
+    log.info("offset %.2f cells: corrected max error %.3f of max |F_IBAMR|; raw %.2f-%.2f x |F_IBAMR|",
+             row["offset_cells"], row["max_corrected_error_over_peak"], min(row["raw_over_ibamr_magnitude"]),
+             max(row["raw_over_ibamr_magnitude"]))
+bars = {float(k): v for k, v in cfg["bars"].items()}
+summary["bars"] = {str(k): v for k, v in bars.items()}
+summary["passed"] = {str(r["offset_cells"]): r["max_corrected_error_over_peak"] <= bars[r["offset_cells"]]
+                     for r in summary["offsets"] if r["offset_cells"] in bars}
+summary["trial_offset_cells"] = trial_fluid.attrs.get("surface_offset_in_finest_cells")
+summary["interior_velocity"] = interior_velocity_check(dumps, kin)
+# body momentum from the kinematics against IBAMR's own (structure volume x rigid velocity)
+seg = 2 * float(trial_fluid.s.values[0])
+pb = trial_fluid.body_momentum.values.sum(axis=1) * seg
+summary["body_momentum"] = {"times": trial_fluid.time.values.tolist(), "kinematics": pb[:, :2].tolist()}
+size = os.path.getsize(i.ibamr_power)
+summary["ibamr_power_file"] = (
+    {"bytes": 0, "note": "IBAMR wrote an empty power file in this run (no power output was enabled), so there is "
+                         "nothing to compare fishbeam's power with"}
+    if size == 0 else {"bytes": size, "note": "compare its component sum with total_kinetic_power"})
+summary["fishbeam_power"] = {"times": trial_power.time.values.tolist(),
+                             "total_kinetic_power": trial_power.total_kinetic_power.values.tolist(),
+                             "total_fluid_power": trial_power.total_fluid_power.values.tolist()}
+write_json(summary, snakemake.output.json)
+plots.save(plots.ibamr_force_figure(summary), snakemake.output.png, snakemake.output.pdf)
