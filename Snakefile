@@ -10,6 +10,8 @@ configfile: "config/config.yaml"
 
 
 include: "workflow/rules/common.smk"
+
+
 wildcard_constraints:
     trial="|".join(map(__import__("re").escape, TRIALS)),
     chunk=r"\d+",
@@ -25,7 +27,7 @@ include: "workflow/rules/reference.smk"
 
 
 rule all:
+    default_target: True
     input:
         trial_targets(),
         validation_targets(),
-    default_target: True

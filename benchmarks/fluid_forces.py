@@ -46,10 +46,14 @@ def main():
     assert np.allclose(lazy.total_force.values, base.total_force.values, rtol=1e-12, atol=0)
     err = np.linalg.norm(lazy.total_force.values[0] - body.net_force()) / np.linalg.norm(body.net_force())
     print(f"hierarchy: {total_patches} patches; both paths give the same forces")
-    print(f"lazy:      {t_lazy:.3f} s per dump, {int(lazy.patches_read[0])} patches, "
-          f"{int(lazy.bytes_read[0]) / 1e6:.2f} MB read; net-force error {100 * err:.3f} %")
-    print(f"baseline:  {t_base:.3f} s per dump, {int(base.patches_read[0])} patches, "
-          f"{int(base.bytes_read[0]) / 1e6:.2f} MB read (every patch)")
+    print(
+        f"lazy:      {t_lazy:.3f} s per dump, {int(lazy.patches_read[0])} patches, "
+        f"{int(lazy.bytes_read[0]) / 1e6:.2f} MB read; net-force error {100 * err:.3f} %"
+    )
+    print(
+        f"baseline:  {t_base:.3f} s per dump, {int(base.patches_read[0])} patches, "
+        f"{int(base.bytes_read[0]) / 1e6:.2f} MB read (every patch)"
+    )
     print(f"speedup {t_base / t_lazy:.1f}")
 
 

@@ -5,7 +5,7 @@
    differences, banded LU reused while Newton converges well): CPU time per step, the ratio and
    how each grows with n.
 2. The cantilever protocol (10 s, ramp and hold): fishbeam's CPU time to reach a tip error of
-   0.05 % of the length or better, beside the peers' figures from shared/design/peers.md (printed
+   0.05 % of the length or better, beside the peers' figures quoted from the project's design notes (printed
    as such: the peers are not run by this script).
 
 Last line: ``speedup <fast over method's Jacobian at n = 100>``.
@@ -57,7 +57,9 @@ def main():
     for n in (50, 100, 200):
         tm, dm = per_step(n, "method")
         tf, df = per_step(n, "fast")
-        diff = float(np.abs(dm.bending_moment.values - df.bending_moment.values).max() / np.abs(dm.bending_moment.values).max())
+        diff = float(
+            np.abs(dm.bending_moment.values - df.bending_moment.values).max() / np.abs(dm.bending_moment.values).max()
+        )
         rows[n] = (tm, tf)
         print(f"{n:5d} {tm:10.4f} {tf:10.5f} {tm / tf:8.1f} {diff:22.2e}")
     ns = np.array(sorted(rows))
@@ -74,7 +76,7 @@ def main():
     r = fishbeam_cantilever()
     print(f"   {r['tool']:55s} grid {r['grid']:3d}  error {100 * r['error']:.4f} %  cpu {r['cpu']:.3f} s  (measured)")
     # Peers are not run here: an Exudyn ANCF set-up written for this benchmark did not finish
-    # (see the project notes); the figures below are shared/design/peers.md's, NOT measured now.
+    # (see the project notes); the figures below are quoted from the project's design notes, NOT measured now.
     print("   Exudyn 1.13.6 ANCF cable, 16 elements: error 0.009 %, 0.23 s     (peers.md, not measured in this run)")
     print("   PyElastica 1.0, 50 elements, shifted clamp: error 0.012 %, ~660 s (peers.md, not measured in this run)")
     print(f"speedup {rows[100][0] / rows[100][1]:.1f}")

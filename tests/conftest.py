@@ -26,7 +26,9 @@ def smk(cwd, *args, check=True):
     """Run snakemake in ``cwd``; raise with its output if it fails (unless ``check`` is False)."""
     r = subprocess.run([SNAKEMAKE, *args], cwd=cwd, capture_output=True, text=True)
     if check and r.returncode != 0:
-        raise AssertionError(f"snakemake {' '.join(args)} failed ({r.returncode}):\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}")
+        raise AssertionError(
+            f"snakemake {' '.join(args)} failed ({r.returncode}):\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}"
+        )
     return r
 
 

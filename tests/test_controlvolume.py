@@ -53,8 +53,11 @@ def test_enclosed_momentum_of_a_linear_field():
     q = cv.enclosed_quadrature(surf, 2, 4, 2)
     U0, G, rho = np.array([0.1, -0.2, 0.05]), np.array([[1.0, 2.0, 0.0], [0.0, -1.0, 3.0], [0.5, 0.0, 0.0]]), 1000.0
     u = U0 + q["points"] @ G.T
-    station = (lambda x: np.interp(x, s, cl[:, 0])[:, None] * [1, 0, 0] + np.interp(x, s, cl[:, 1])[:, None] * [0, 1, 0],
-               lambda x: np.zeros((len(x), 3)), lambda x: np.tile([1.0, 0, 0], (len(x), 1)))
+    station = (
+        lambda x: np.interp(x, s, cl[:, 0])[:, None] * [1, 0, 0] + np.interp(x, s, cl[:, 1])[:, None] * [0, 1, 0],
+        lambda x: np.zeros((len(x), 3)),
+        lambda x: np.tile([1.0, 0, 0], (len(x), 1)),
+    )
     P, L, T = cv.enclosed_momentum(q, u, rho, *station, Z, 40)
     V, xbar = surf.mesh.volume, surf.mesh.center_mass
     # the quadrature spans bilinear quads, the mesh their two triangles: equal to ~1e-8
@@ -74,16 +77,26 @@ def test_angular_momentum_of_a_rotating_straight_body():
     w, rho = 0.7, 2.0
     x = q["points"]
     u = w * np.stack([-x[:, 1], x[:, 0], 0 * x[:, 0]], 1)
-    station = (lambda v: np.stack([v, 0 * v, 0 * v], 1), lambda v: w * np.stack([0 * v, v, 0 * v], 1),
-               lambda v: np.tile([1.0, 0, 0], (len(v), 1)))
+    station = (
+        lambda v: np.stack([v, 0 * v, 0 * v], 1),
+        lambda v: w * np.stack([0 * v, v, 0 * v], 1),
+        lambda v: np.tile([1.0, 0, 0], (len(v), 1)),
+    )
     _, L, _ = cv.enclosed_momentum(q, u, rho, *station, Z, 10)
     I = surf.mesh.moment_inertia  # about the centre of mass, unit density
     int_y2 = 0.5 * (I[0, 0] + I[2, 2] - I[1, 1])
     assert L.sum() == pytest.approx(rho * w * int_y2, rel=1e-9)
     morph = make_morphology(s, width, height, rho)
     vel = w * np.stack([0 * s, s, 0 * s], 1)
-    P_b, L_b, T_b = cv.body_momentum(cl, vel, s, (morph.density * morph.area).values,
-                                     (morph.density * morph.second_moment).values, Z, surf.segment_edges)
+    P_b, L_b, T_b = cv.body_momentum(
+        cl,
+        vel,
+        s,
+        (morph.density * morph.area).values,
+        (morph.density * morph.second_moment).values,
+        Z,
+        surf.segment_edges,
+    )
     assert L_b.sum() == pytest.approx(rho * w * np.pi * 0.2**3 * 0.1 / 64, rel=1e-9)
     np.testing.assert_allclose(P_b.sum(0), [0, rho * np.pi * 0.2 * 0.1 / 4 * w * 0.5, 0], rtol=1e-9, atol=1e-15)
     # the section moves perpendicular to the centreline, so v_perp x v = 0
@@ -164,8 +177,17 @@ def test_accelerating_sphere_force_on_the_body_is_exact(sphere, cells):
     the corrected force is the exact force on the body within 0.5 %; the raw traction is the
     added-mass force and misses by the shell's momentum rate (see the reference module)."""
     sp, times, folder, kin, frame, morph = sphere
-    ch = ibamr_chunk(list_dumps(folder), kin, frame, morph, CFDUnits(), sp.rho, sp.mu,
-                     SurfaceParameters(cells, "cells", 20, 6, 48), ControlVolume(True, 2.0))
+    ch = ibamr_chunk(
+        list_dumps(folder),
+        kin,
+        frame,
+        morph,
+        CFDUnits(),
+        sp.rho,
+        sp.mu,
+        SurfaceParameters(cells, "cells", 20, 6, 48),
+        ControlVolume(True, 2.0),
+    )
     ff = gather_ibamr([ch])
     exact = np.array([sp.exact_force(t) for t in times])
     peak = np.abs(exact).max()
@@ -187,8 +209,18 @@ def test_chunking_gives_byte_identical_output(sphere, tmp_path):
         parts = np.array_split(np.arange(len(dumps)), n)
         chunks = []
         for part in parts:
-            ch = ibamr_chunk([dumps[i] for i in part], kin, frame, morph, CFDUnits(), sp.rho, sp.mu,
-                             SurfaceParameters(2.0, "cells", 10, 4, 24), ControlVolume(True, 1.0), finest=sp.cell)
+            ch = ibamr_chunk(
+                [dumps[i] for i in part],
+                kin,
+                frame,
+                morph,
+                CFDUnits(),
+                sp.rho,
+                sp.mu,
+                SurfaceParameters(2.0, "cells", 10, 4, 24),
+                ControlVolume(True, 1.0),
+                finest=sp.cell,
+            )
             p = tmp_path / f"c{n}_{len(chunks)}.nc"
             save_dataset(ch, p, "fluid_forces_chunk", {})
             with xr.open_dataset(p) as ds:

@@ -116,13 +116,27 @@ def _sphere_case(tmp_path, flow, ncell_coarse=(10, 6, 6)):
     morph = make_morphology(s, w, w, 1000.0)
     cl = np.stack([s, 0 * s, 0 * s], -1)
     # a straight body has no deformation plane of its own: the head frame is given
-    kin = xr.Dataset({"centreline": (("time", "s", "component"), np.stack([cl, cl])),
-                      "head_orientation": (("time", "component", "axis"), np.stack([np.eye(3)] * 2))},
-                     coords={"time": [0.0, 1.0], "s": s, "component": ["x", "y", "z"], "axis": ["x", "y", "z"]})
-    xlo, levels = uniform_hierarchy([-4 * a, -3 * a, -3 * a], [6 * a, 3 * a, 3 * a], ncell_coarse,
-                                    [((-1.5 * a,) * 3, (3.5 * a, 1.5 * a, 1.5 * a)), ((-0.5 * a, -1.2 * a, -1.2 * a), (2.5 * a, 1.2 * a, 1.2 * a))])
-    folder = write_visit_dump(tmp_path / "visit_dump.00001", 0.5, 1, xlo, levels,
-                              {"P": (lambda x: flow(x)[0][:, None], False), "U": (lambda x: flow(x)[1], False)})
+    kin = xr.Dataset(
+        {
+            "centreline": (("time", "s", "component"), np.stack([cl, cl])),
+            "head_orientation": (("time", "component", "axis"), np.stack([np.eye(3)] * 2)),
+        },
+        coords={"time": [0.0, 1.0], "s": s, "component": ["x", "y", "z"], "axis": ["x", "y", "z"]},
+    )
+    xlo, levels = uniform_hierarchy(
+        [-4 * a, -3 * a, -3 * a],
+        [6 * a, 3 * a, 3 * a],
+        ncell_coarse,
+        [((-1.5 * a,) * 3, (3.5 * a, 1.5 * a, 1.5 * a)), ((-0.5 * a, -1.2 * a, -1.2 * a), (2.5 * a, 1.2 * a, 1.2 * a))],
+    )
+    folder = write_visit_dump(
+        tmp_path / "visit_dump.00001",
+        0.5,
+        1,
+        xlo,
+        levels,
+        {"P": (lambda x: flow(x)[0][:, None], False), "U": (lambda x: flow(x)[1], False)},
+    )
     return a, kin, morph, folder
 
 
@@ -134,11 +148,21 @@ def test_uniform_pressure_gives_zero_force(tmp_path):
 
 def test_hydrostatic_pressure_gives_buoyancy_of_mesh_volume(tmp_path):
     from fishbeam.surface import body_surface
+
     a, kin, morph, folder = _sphere_case(tmp_path, lambda x: flows.hydrostatic(x, 1000.0, 9.81))
     sp = SurfaceParameters(offset=1e-4, offset_unit="m")
     ff = fluid_forces([folder], kin, morph, CFDUnits(), 1e-3, sp)
-    surf = body_surface(kin.centreline.values[0], kin.s.values, morph.width.values, morph.height.values, [0, 0, 1],
-                        sp.n_segments, sp.rings_per_segment, sp.points_per_ring, sp.offset)
+    surf = body_surface(
+        kin.centreline.values[0],
+        kin.s.values,
+        morph.width.values,
+        morph.height.values,
+        [0, 0, 1],
+        sp.n_segments,
+        sp.rings_per_segment,
+        sp.points_per_ring,
+        sp.offset,
+    )
     assert surf.mesh.is_watertight
     F = ff.total_force.values[0]
     assert F[2] == pytest.approx(1000.0 * 9.81 * surf.mesh.volume, rel=1e-5)  # float32 dumps
@@ -148,14 +172,31 @@ def test_hydrostatic_pressure_gives_buoyancy_of_mesh_volume(tmp_path):
 def test_stokes_sphere_drag_and_its_split(tmp_path):
     mu, U = 1e-3, np.array([1e-3, 0, 0])
     a = 1e-3
-    flow = lambda x: flows.stokes_sphere(x, np.array([a, 0, 0]), a, U, mu)
+
+    def flow(x):
+        return flows.stokes_sphere(x, np.array([a, 0, 0]), a, U, mu)
+
     a, kin, morph, folder = _sphere_case(tmp_path, flow)
     drag = -6 * np.pi * mu * a * U[0]
-    skin = fluid_forces([folder], kin, morph, CFDUnits(), mu, SurfaceParameters(offset=0.0, offset_unit="m", n_segments=20, rings_per_segment=4, points_per_ring=48))
+    skin = fluid_forces(
+        [folder],
+        kin,
+        morph,
+        CFDUnits(),
+        mu,
+        SurfaceParameters(offset=0.0, offset_unit="m", n_segments=20, rings_per_segment=4, points_per_ring=48),
+    )
     assert skin.total_force.values[0, 0] == pytest.approx(drag, rel=0.01)
     assert skin.pressure_force.values[0, 0] / drag == pytest.approx(1 / 3, abs=0.01)
     assert skin.friction_force.values[0, 0] / drag == pytest.approx(2 / 3, abs=0.01)
-    off = fluid_forces([folder], kin, morph, CFDUnits(), mu, SurfaceParameters(offset=1e-4, offset_unit="m", n_segments=20, rings_per_segment=4, points_per_ring=48))
+    off = fluid_forces(
+        [folder],
+        kin,
+        morph,
+        CFDUnits(),
+        mu,
+        SurfaceParameters(offset=1e-4, offset_unit="m", n_segments=20, rings_per_segment=4, points_per_ring=48),
+    )
     assert off.total_force.values[0, 0] == pytest.approx(drag, rel=0.01)  # any enclosing surface
 
 
@@ -180,8 +221,11 @@ def test_stokeslet_body_net_force_and_segments(stokeslet_dumps):
     err, ff = _err(b, folder, SurfaceParameters())  # the workflow's default surface
     assert err < 0.01
     ds = np.diff(np.linspace(0, b.length, ff.sizes["s"] + 1))
-    np.testing.assert_allclose((ff.force_world.values[0] * ds[:, None]).sum(0), ff.total_force.values[0],
-                               atol=1e-12 * np.abs(ff.total_force.values).max())
+    np.testing.assert_allclose(
+        (ff.force_world.values[0] * ds[:, None]).sum(0),
+        ff.total_force.values[0],
+        atol=1e-12 * np.abs(ff.total_force.values).max(),
+    )
     # the force distribution follows the line density's shape: peak near it, same sign
     fy = ff.force_world.values[0, :, 1]
     g = -b.line_density(ff.s.values)[:, 1]
@@ -193,7 +237,10 @@ def test_stokeslet_body_converges_with_grid_and_surface(stokeslet_dumps):
     errs = [_err(*stokeslet_dumps[ca])[0] for ca in (4, 8, 16)]
     assert errs[0] > 5 * errs[1] and errs[2] <= errs[1]
     b, folder = stokeslet_dumps[16]
-    mesh_errs = [_err(b, folder, SurfaceParameters(2e-5, "m", ns, r, p))[0] for ns, r, p in ((40, 3, 24), (40, 6, 48), (80, 6, 96))]
+    mesh_errs = [
+        _err(b, folder, SurfaceParameters(2e-5, "m", ns, r, p))[0]
+        for ns, r, p in ((40, 3, 24), (40, 6, 48), (80, 6, 96))
+    ]
     assert mesh_errs[0] > mesh_errs[1] > mesh_errs[2]
 
 
@@ -225,7 +272,10 @@ def test_sampling_is_exact_for_linear_fields_in_2d_and_3d_node_and_cell(tmp_path
     # multilinear interpolation and second-order differences reproduce a linear field exactly,
     # across patch and level boundaries, for node- and cell-centred data
     a = np.array([0.3, -0.7, 0.2][:dim])
-    field = lambda x: (1.0 + x @ a)[:, None] * np.array([[1.0, -2.0]])
+
+    def field(x):
+        return (1.0 + x @ a)[:, None] * np.array([[1.0, -2.0]])
+
     lo, hi = np.zeros(dim), np.ones(dim)
     xlo, levels = uniform_hierarchy(lo, hi, [8] * dim, [(np.full(dim, 0.3), np.full(dim, 0.7))], ratio=2, split=3)
     folder = write_visit_dump(tmp_path / "visit_dump.00000", 0.0, 0, xlo, levels, {"V": (field, cell)})
@@ -256,6 +306,12 @@ def test_inspect_dump_command(capsys):
 def test_offset_below_one_and_a_half_cells_warns(stokeslet_dumps):
     b, folder = stokeslet_dumps[16]  # finest cell 28 um
     with pytest.warns(UserWarning, match="finest cells"):
-        ff = fluid_forces([folder], b.kinematics([-1e-3, 1e-3]), b.morphology(), CFDUnits(), b.viscosity,
-                          SurfaceParameters(offset=2e-5, offset_unit="m"))
+        ff = fluid_forces(
+            [folder],
+            b.kinematics([-1e-3, 1e-3]),
+            b.morphology(),
+            CFDUnits(),
+            b.viscosity,
+            SurfaceParameters(offset=2e-5, offset_unit="m"),
+        )
     assert ff.attrs["surface_offset_in_finest_cells"] == pytest.approx(2e-5 / (b.max_width / 16))

@@ -6,8 +6,7 @@ import pytest
 from fishbeam import beam
 from fishbeam.forward import BeamModel, ConvergenceError, Loads, State, Stepper, simulate
 from fishbeam.reference.swimmer import SwimmerParameters
-from fishbeam.reference.beams import (Cantilever, clamped_free_frequency, clamped_free_mode,
-                                      elastica_cantilever)
+from fishbeam.reference.beams import Cantilever, clamped_free_frequency, clamped_free_mode, elastica_cantilever
 
 
 def test_elastica_solver_against_small_load_linear_theory():
@@ -106,8 +105,9 @@ def test_fast_and_method_solutions_agree():
     b = simulate(model, loads, 2e-3, 1e-4, jacobian="fast")
     scale = np.abs(a.centreline.values[..., 1]).max()
     np.testing.assert_allclose(b.centreline.values, a.centreline.values, atol=1e-9 * scale + 1e-15)
-    np.testing.assert_allclose(b.bending_moment.values, a.bending_moment.values,
-                               atol=1e-8 * np.abs(a.bending_moment.values).max())
+    np.testing.assert_allclose(
+        b.bending_moment.values, a.bending_moment.values, atol=1e-8 * np.abs(a.bending_moment.values).max()
+    )
 
 
 def test_free_free_beam_without_load_stays_at_rest():
@@ -122,8 +122,9 @@ def test_free_free_rigid_translation_under_uniform_force():
     n = 21
     model = BeamModel.from_sections(1.0, n, 1e-2, 1e-6, 1000.0, 1e6)
     F = 2.0
-    ds = simulate(model, lambda t: Loads(np.tile([0.0, F], (n, 1)), np.zeros(n - 1), np.zeros(n), np.zeros((n, 2))),
-                  0.1, 0.01)
+    ds = simulate(
+        model, lambda t: Loads(np.tile([0.0, F], (n, 1)), np.zeros(n - 1), np.zeros(n), np.zeros((n, 2))), 0.1, 0.01
+    )
     a_exact = F / (1000.0 * 1e-2)
     np.testing.assert_allclose(ds.acceleration.values[1:, :, 1], a_exact, rtol=1e-9)
     assert np.abs(ds.bending_moment.values).max() < 1e-9
@@ -142,6 +143,7 @@ def test_beam_flux_derivative_is_derivative_of_flux():
     N, Q, th = np.sin(3 * s), np.cos(2 * s) * s, 0.7 * np.sin(5 * s)
     F = beam.internal_force(N, Q, th)
     dF_num = np.gradient(F, s, axis=0, edge_order=2)
-    dF = beam.internal_force_derivative(N, 3 * np.cos(3 * s), Q, np.cos(2 * s) - 2 * s * np.sin(2 * s), th,
-                                        3.5 * np.cos(5 * s))
+    dF = beam.internal_force_derivative(
+        N, 3 * np.cos(3 * s), Q, np.cos(2 * s) - 2 * s * np.sin(2 * s), th, 3.5 * np.cos(5 * s)
+    )
     np.testing.assert_allclose(dF[5:-5], dF_num[5:-5], atol=1e-5)

@@ -35,7 +35,11 @@ def test_frame_invariance_under_rotation_and_uniform_motion(swimmer):
     U = np.array([0.01, -0.02, 0.005])  # m/s
     t = ref.time.values
     moved = ref.copy()
-    moved["centreline"] = (ref.centreline.dims, ref.centreline.values @ R.T + U * t[:, None, None], ref.centreline.attrs)
+    moved["centreline"] = (
+        ref.centreline.dims,
+        ref.centreline.values @ R.T + U * t[:, None, None],
+        ref.centreline.attrs,
+    )
     moved["force_world"] = (ref.force_world.dims, ref.force_world.values @ R.T, ref.force_world.attrs)
     frame1, rec1 = reconstruct_reference(moved)
     for q in ("normal_force", "shear_force", "bending_moment"):
@@ -62,12 +66,26 @@ def test_fictitious_acceleration_completes_the_world_acceleration():
     s = np.linspace(0, 4e-3, 41)
     phi = 3.0 * t**2 + 2.0 * t  # heading angle
     origin = np.stack([0.02 * t + 0.5 * 4.0 * t**2, 0.01 * np.sin(40 * t), 0 * t], -1)
-    body = np.stack([s[None, :] + 0 * t[:, None], 2e-4 * np.sin(2 * np.pi * (s[None, :] / 4e-3 - 50 * t[:, None])) * (s / 4e-3) ** 2, 0 * t[:, None] + 0 * s], -1)
+    body = np.stack(
+        [
+            s[None, :] + 0 * t[:, None],
+            2e-4 * np.sin(2 * np.pi * (s[None, :] / 4e-3 - 50 * t[:, None])) * (s / 4e-3) ** 2,
+            0 * t[:, None] + 0 * s,
+        ],
+        -1,
+    )
     c, sn = np.cos(phi), np.sin(phi)
-    Rz = np.zeros((t.size, 3, 3)); Rz[:, 0, 0] = c; Rz[:, 0, 1] = -sn; Rz[:, 1, 0] = sn; Rz[:, 1, 1] = c; Rz[:, 2, 2] = 1
+    Rz = np.zeros((t.size, 3, 3))
+    Rz[:, 0, 0] = c
+    Rz[:, 0, 1] = -sn
+    Rz[:, 1, 0] = sn
+    Rz[:, 1, 1] = c
+    Rz[:, 2, 2] = 1
     world = origin[:, None, :] + np.einsum("tij,tsj->tsi", Rz, body)
-    kin = xr.Dataset({"centreline": (("time", "s", "component"), world), "head_orientation": (("time", "component", "axis"), Rz)},
-                     coords={"time": t, "s": s, "component": ["x", "y", "z"], "axis": ["x", "y", "z"]})
+    kin = xr.Dataset(
+        {"centreline": (("time", "s", "component"), world), "head_orientation": (("time", "component", "axis"), Rz)},
+        coords={"time": t, "s": s, "component": ["x", "y", "z"], "axis": ["x", "y", "z"]},
+    )
     morph = make_morphology(s, np.full(s.size, 4e-4), np.full(s.size, 5e-4), 1000.0)
     fr = head_frame(kin, morph)
     _, a_world = time_derivatives(world, t)
@@ -84,7 +102,10 @@ def test_spline_basis_interpolates_and_fixes_ends():
     np.testing.assert_allclose(B, np.eye(12)[:, 1:-1], atol=1e-12)
     # quintic spline reproduces a quintic polynomial vanishing at both ends exactly
     s = np.linspace(0, 2, 57)
-    f = lambda x: x * (2 - x) * (x - 0.7) * (x + 1.3) * (x - 1.9)
+
+    def f(x):
+        return x * (2 - x) * (x - 0.7) * (x + 1.3) * (x - 1.9)
+
     c = f(sp.s_control[1:-1])
     np.testing.assert_allclose(sp.basis(s) @ c, f(s), atol=1e-12)
 
@@ -95,7 +116,9 @@ def test_power_of_rigid_translation():
     s = np.linspace(0, 4e-3, 21)
     U = np.array([0.03, 0.0, 0.0])
     x = np.stack([s[None, :] + U[0] * t[:, None], 0 * t[:, None] + 0 * s, 0 * t[:, None] + 0 * s], -1)
-    kin = xr.Dataset({"centreline": (("time", "s", "component"), x)}, coords={"time": t, "s": s, "component": ["x", "y", "z"]})
+    kin = xr.Dataset(
+        {"centreline": (("time", "s", "component"), x)}, coords={"time": t, "s": s, "component": ["x", "y", "z"]}
+    )
     morph = make_morphology(s, np.full(s.size, 4e-4), np.full(s.size, 5e-4), 1000.0)
     D = 0.2
     f = np.broadcast_to(-D * U, x.shape)
@@ -113,7 +136,9 @@ def test_kinetic_power_is_rate_of_kinetic_energy(swimmer):
     pw = power(ref[["centreline"]], morph, ref.force_world.values)
     e = pw.total_kinetic_energy.values
     t = pw.time.values
-    integrated = np.concatenate([[0], np.cumsum(0.5 * (pw.total_kinetic_power.values[1:] + pw.total_kinetic_power.values[:-1]) * np.diff(t))])
+    integrated = np.concatenate(
+        [[0], np.cumsum(0.5 * (pw.total_kinetic_power.values[1:] + pw.total_kinetic_power.values[:-1]) * np.diff(t))]
+    )
     np.testing.assert_allclose(integrated, e - e[0], atol=2e-3 * np.ptp(e))
 
 
@@ -121,7 +146,7 @@ def test_derivative_schemes_against_analytic_derivatives():
     t = np.linspace(0, 0.02, 201)
     w = 2 * np.pi * 50
     x = np.sin(w * t)[:, None] * np.array([1.0, 2.0])
-    d1x, d2x = w * np.cos(w * t)[:, None] * [1.0, 2.0], -w**2 * x
+    d1x, d2x = w * np.cos(w * t)[:, None] * [1.0, 2.0], -(w**2) * x
     inner = slice(3, -3)
     for scheme, tol in (("central", 2e-3), ("spline", 1e-5)):
         d1, d2 = time_derivatives(x, t, scheme)
@@ -143,4 +168,6 @@ def test_per_frame_plane_equals_global_for_planar_motion(swimmer):
     a = head_frame(kin, morph, plane="global")
     b = head_frame(kin, morph, plane="per_frame")
     np.testing.assert_allclose(b.head_orientation.values, a.head_orientation.values, atol=1e-9)
-    np.testing.assert_allclose(a.head_orientation.values[:, :, 2], np.broadcast_to(R[:, 2], (ref.sizes["time"], 3)), atol=1e-9)
+    np.testing.assert_allclose(
+        a.head_orientation.values[:, :, 2], np.broadcast_to(R[:, 2], (ref.sizes["time"], 3)), atol=1e-9
+    )

@@ -13,9 +13,14 @@ def _kin(values=None, units="m"):
     t, s = np.linspace(0, 1, 5), np.linspace(0, 1e-3, 4)
     c = np.zeros((5, 4, 3)) if values is None else values
     c[..., 0] += s
-    return xr.Dataset({"centreline": (("time", "s", "component"), c, {"units": units})},
-                      coords={"time": ("time", t, attrs("s", "time")), "s": ("s", s, attrs("m", "arc length")),
-                              "component": ["x", "y", "z"]})
+    return xr.Dataset(
+        {"centreline": (("time", "s", "component"), c, {"units": units})},
+        coords={
+            "time": ("time", t, attrs("s", "time")),
+            "s": ("s", s, attrs("m", "arc length")),
+            "component": ["x", "y", "z"],
+        },
+    )
 
 
 def test_bad_inputs_name_file_variable_and_problem(tmp_path):

@@ -7,7 +7,7 @@ import xarray as xr
 from fishbeam.frames import orientation_dataset
 from fishbeam.io import InputError
 from fishbeam.morphology import make_morphology
-from fishbeam.reduced import (ResistiveCoefficients, added_mass, ellipse_perimeter, reduced_fluid_forces)
+from fishbeam.reduced import ResistiveCoefficients, added_mass, ellipse_perimeter, reduced_fluid_forces
 from fishbeam.reference.larva import LarvaTrial
 
 L, W, H = 4e-3, 4e-4, 5e-4
@@ -25,8 +25,10 @@ def straight(motion, t):
     s = np.linspace(0, L, 41)
     x = np.stack([np.stack([s, 0 * s, 0 * s], -1) + motion(ti) for ti in t])
     R = np.broadcast_to(np.eye(3), (t.size, 3, 3))
-    kin = xr.Dataset({"centreline": (("time", "s", "component"), x), "head_orientation": (("time", "component", "axis"), R)},
-                     coords={"time": t, "s": s, "component": ["x", "y", "z"], "axis": ["x", "y", "z"]})
+    kin = xr.Dataset(
+        {"centreline": (("time", "s", "component"), x), "head_orientation": (("time", "component", "axis"), R)},
+        coords={"time": t, "s": s, "component": ["x", "y", "z"], "axis": ["x", "y", "z"]},
+    )
     morph = make_morphology(s, np.full(s.size, W), np.full(s.size, H), 1000.0)
     return kin, morph
 
@@ -74,8 +76,9 @@ def test_heaving_section_added_mass_force():
     f = reduced(kin, morph, "ebt", RHO, MU, ResistiveCoefficients("none")).force_world.values
     exact = added_mass(H, RHO) * A * om**2 * np.sin(om * t)  # -m_a * y_tt
     inner = slice(2, -2)
-    np.testing.assert_allclose(f[inner, :, 1], np.broadcast_to(exact[inner, None], f[inner, :, 1].shape),
-                               atol=1e-5 * np.abs(exact).max())
+    np.testing.assert_allclose(
+        f[inner, :, 1], np.broadcast_to(exact[inner, None], f[inner, :, 1].shape), atol=1e-5 * np.abs(exact).max()
+    )
     assert np.abs(f[..., 0]).max() < 1e-9 * np.abs(exact).max()
 
 

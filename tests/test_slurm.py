@@ -21,8 +21,11 @@ JOBCOMP = Path("/var/log/slurm/jobcomp.log")
 def cluster():
     if os.geteuid() != 0:
         pytest.fail("the SLURM test installs and starts daemons: it must run as root (CI does)")
-    running_before = {d for d in ("munged", "slurmctld", "slurmd")
-                      if subprocess.run(["pgrep", "-x", d], capture_output=True).returncode == 0}
+    running_before = {
+        d
+        for d in ("munged", "slurmctld", "slurmd")
+        if subprocess.run(["pgrep", "-x", d], capture_output=True).returncode == 0
+    }
     subprocess.run([str(TOOL), "install"], check=True)
     subprocess.run([str(TOOL), "start"], check=True)
     yield
@@ -53,9 +56,18 @@ def test_default_workflow_through_slurm_equals_local_run(cluster, ran, tmp_path)
     assert len(_completed_jobs(run_id.group(1))) == n_submitted
     assert subprocess.run(["squeue", "-h"], capture_output=True, text=True).stdout.strip() == ""
     # outputs equal the local run (the 4-chunk gather included)
-    for rel in ("larva/fluid_forces.nc", "larva/internal_forces.nc", "larva/power.nc", "larva/fictitious_forces.nc",
-                "larva-truth/internal_forces.nc", "validation/cantilever.nc", "validation/reconstruction.nc"):
+    for rel in (
+        "larva/fluid_forces.nc",
+        "larva/internal_forces.nc",
+        "larva/power.nc",
+        "larva/fictitious_forces.nc",
+        "larva-truth/internal_forces.nc",
+        "validation/cantilever.nc",
+        "validation/reconstruction.nc",
+    ):
         with xr.open_dataset(local / "results" / rel) as a, xr.open_dataset(project / "results" / rel) as b:
             assert a.identical(b), rel
-    assert (project / "results/larva/fluid_forces.nc").read_bytes() == (local / "results/larva/fluid_forces.nc").read_bytes()
+    assert (project / "results/larva/fluid_forces.nc").read_bytes() == (
+        local / "results/larva/fluid_forces.nc"
+    ).read_bytes()
     print(f"SLURM run: {n_submitted} jobs in {time.time() - t0:.0f} s")

@@ -13,9 +13,22 @@ pytestmark = pytest.mark.slow
 
 def test_dry_run_plans_the_whole_dag(tmp_path):
     rules = planned_rules(copy_project(tmp_path))
-    assert {"bundled_larva", "fluid_forces_chunk", "fluid_forces", "fictitious_forces", "internal_forces", "power",
-            "trial_maps", "cantilever", "reference_swimmer", "offset_study", "larva_comparison", "eel3d_inputs",
-            "ibamr_eel3d", "all"} <= rules
+    assert {
+        "bundled_larva",
+        "fluid_forces_chunk",
+        "fluid_forces",
+        "fictitious_forces",
+        "internal_forces",
+        "power",
+        "trial_maps",
+        "cantilever",
+        "reference_swimmer",
+        "offset_study",
+        "larva_comparison",
+        "eel3d_inputs",
+        "ibamr_eel3d",
+        "all",
+    } <= rules
 
 
 def test_full_default_run_within_time_and_bars(ran):
@@ -44,8 +57,15 @@ def test_full_default_run_within_time_and_bars(ran):
     with __import__("xarray").open_dataset(res / "eel3d/fluid_forces.nc") as ff:
         assert ff.attrs["unit_system"].startswith("nondimensional") and ff.attrs["control_volume"] == 1
         assert {"total_surface_traction", "momentum_flux", "momentum_rate", "body_momentum"} <= set(ff.data_vars)
-    for name in ("cantilever", "reference_swimmer", "reconstruction", "offset", "larva_comparison", "reduced_comparison",
-                 "ibamr_eel3d"):
+    for name in (
+        "cantilever",
+        "reference_swimmer",
+        "reconstruction",
+        "offset",
+        "larva_comparison",
+        "reduced_comparison",
+        "ibamr_eel3d",
+    ):
         assert (res / "validation" / f"{name}.png").exists() and (res / "validation" / f"{name}.pdf").exists()
 
 
@@ -60,14 +80,35 @@ def test_parameter_edit_reruns_only_its_dependents(ran):
     text = cfg.read_text()
     try:
         cfg.write_text(text.replace("solver: linear", "solver: lm"))
-        assert planned_rules(project) == {"internal_forces", "trial_maps", "larva_comparison", "reduced_comparison", "all"}
+        assert planned_rules(project) == {
+            "internal_forces",
+            "trial_maps",
+            "larva_comparison",
+            "reduced_comparison",
+            "all",
+        }
         cfg.write_text(text.replace("smoothing: 0.0 ", "smoothing: 0.5 "))
-        assert planned_rules(project) == {"fictitious_forces", "fluid_forces_chunk", "fluid_forces", "internal_forces",
-                                          "power", "trial_maps", "larva_comparison", "reduced_comparison",
-                                          "ibamr_eel3d", "all"}
+        assert planned_rules(project) == {
+            "fictitious_forces",
+            "fluid_forces_chunk",
+            "fluid_forces",
+            "internal_forces",
+            "power",
+            "trial_maps",
+            "larva_comparison",
+            "reduced_comparison",
+            "ibamr_eel3d",
+            "all",
+        }
         cfg.write_text(text.replace("normal_drag: 1.0 ", "normal_drag: 1.2 "))  # only the rft/ebt trials use it
-        assert planned_rules(project) == {"fluid_forces", "internal_forces", "power", "trial_maps",
-                                          "reduced_comparison", "all"}
+        assert planned_rules(project) == {
+            "fluid_forces",
+            "internal_forces",
+            "power",
+            "trial_maps",
+            "reduced_comparison",
+            "all",
+        }
     finally:
         cfg.write_text(text)
     assert planned_rules(project) == set()
@@ -82,9 +123,12 @@ def _imported_modules(project, script):
 
     tree = ast.parse((project / "workflow/scripts" / script).read_text())
     lines = [ast.unparse(n) for n in tree.body if isinstance(n, (ast.Import, ast.ImportFrom))]
-    code = ("import sys; sys.path.insert(0, 'workflow/scripts'); sys.path.insert(0, 'src'); " + "; ".join(lines)
-            + "; print(' '.join(sorted(getattr(m, '__file__', '') or '' for k, m in sys.modules.items() "
-            "if k.startswith('fishbeam'))))")
+    code = (
+        "import sys; sys.path.insert(0, 'workflow/scripts'); sys.path.insert(0, 'src'); "
+        + "; ".join(lines)
+        + "; print(' '.join(sorted(getattr(m, '__file__', '') or '' for k, m in sys.modules.items() "
+        "if k.startswith('fishbeam'))))"
+    )
     out = subprocess.run([sys.executable, "-c", code], cwd=project, capture_output=True, text=True, check=True).stdout
     return {os.path.relpath(f, project / "src/fishbeam") for f in out.split() if f}
 
@@ -103,10 +147,15 @@ def test_library_edit_reruns_exactly_the_rules_that_import_it(ran):
     """For every module of the library: editing it plans exactly the rules whose scripts import it
     (measured by importing each script's imports) and everything downstream of them."""
     project, _ = ran
-    scripts = {r: re.search(r'script:\s*"\.\./scripts/(\w+\.py)"', block).group(1)
-               for r, block in re.findall(r"^rule (\w+):(.*?)(?=^rule |\Z)", "\n".join(
-                   p.read_text() for p in sorted((project / "workflow/rules").glob("*.smk"))), re.M | re.S)
-               if "script:" in block}
+    scripts = {
+        r: re.search(r'script:\s*"\.\./scripts/(\w+\.py)"', block).group(1)
+        for r, block in re.findall(
+            r"^rule (\w+):(.*?)(?=^rule |\Z)",
+            "\n".join(p.read_text() for p in sorted((project / "workflow/rules").glob("*.smk"))),
+            re.M | re.S,
+        )
+        if "script:" in block
+    }
     imports = {r: _imported_modules(project, sc) for r, sc in scripts.items()}
     graph = _rule_graph(project)
 
@@ -149,8 +198,17 @@ def test_replacing_a_file_inside_a_dump_folder_reruns_its_trial(ran):
 
 def test_single_stage_single_trial_is_one_command(ran):
     project, _ = ran
-    r = smk(project, "-n", "--cores", "1", "--forcerun", "results/larva/power.nc", "--until", "power",
-            "results/larva/power.nc")
+    r = smk(
+        project,
+        "-n",
+        "--cores",
+        "1",
+        "--forcerun",
+        "results/larva/power.nc",
+        "--until",
+        "power",
+        "results/larva/power.nc",
+    )
     assert "power" in r.stdout and "larva-truth" not in r.stdout
 
 
@@ -166,12 +224,21 @@ def test_manifest_elsewhere_with_relative_paths(project, tmp_path):
     assert "internal_forces" in rules and "larva_comparison" not in rules
 
 
-@pytest.mark.parametrize("edit, message", [
-    (lambda r: r.replace("ibamr", "lbm", 1), r"trial 'larva'.*fluid_source"),
-    (lambda r: r.replace("../results/bundled/larva/morphology.nc", "/nowhere/morph.nc", 1), r"trial 'larva', column 'morphology'.*does not exist"),
-    (lambda r: r.replace("\t0.001\t0.001\t", "\t-0.001\t0.001\t", 1), r"trial 'larva', column 'cfd_length_unit'.*positive"),
-    (lambda r: r.replace("larva\t", "lar va\t", 1), r"trial 'lar va'"),
-])
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (lambda r: r.replace("ibamr", "lbm", 1), r"trial 'larva'.*fluid_source"),
+        (
+            lambda r: r.replace("../results/bundled/larva/morphology.nc", "/nowhere/morph.nc", 1),
+            r"trial 'larva', column 'morphology'.*does not exist",
+        ),
+        (
+            lambda r: r.replace("\t0.001\t0.001\t", "\t-0.001\t0.001\t", 1),
+            r"trial 'larva', column 'cfd_length_unit'.*positive",
+        ),
+        (lambda r: r.replace("larva\t", "lar va\t", 1), r"trial 'lar va'"),
+    ],
+)
 def test_bad_manifest_stops_before_any_job(project, tmp_path, edit, message):
     rows = (project / "config/trials.tsv").read_text().splitlines()
     bad = tmp_path / "trials.tsv"
@@ -187,12 +254,15 @@ def test_bad_manifest_stops_before_any_job(project, tmp_path, edit, message):
     assert re.search(message, r.stdout + r.stderr), r.stdout[-2000:] + r.stderr[-2000:]
 
 
-@pytest.mark.parametrize("override, key", [
-    ("inverse:\n  n_control: 2\n", "n_control"),          # out of range
-    ("validation:\n  swimmer:\n    length: -1.0\n", "length"),  # a negative length
-    ("bogus_key: 1\n", "bogus_key"),                      # an unknown key
-    ("fluid:\n  offset: twenty\n", "offset"),             # a wrong type
-])
+@pytest.mark.parametrize(
+    "override, key",
+    [
+        ("inverse:\n  n_control: 2\n", "n_control"),  # out of range
+        ("validation:\n  swimmer:\n    length: -1.0\n", "length"),  # a negative length
+        ("bogus_key: 1\n", "bogus_key"),  # an unknown key
+        ("fluid:\n  offset: twenty\n", "offset"),  # a wrong type
+    ],
+)
 def test_bad_config_value_names_the_key(project, tmp_path, override, key):
     extra = tmp_path / "override.yaml"
     extra.write_text(override)

@@ -3,7 +3,7 @@
 #   tools/slurm-local.sh install   # Debian's slurm-wlm and munge (root)
 #   tools/slurm-local.sh start     # write /etc/slurm/slurm.conf, start munged, slurmctld, slurmd
 #   tools/slurm-local.sh stop      # stop the daemons this script started
-# Configuration as measured to work in shared/design/workflow.md (Slurm 22.05, no accounting
+# Configuration as measured to work on this kind of machine (Slurm 22.05, no accounting
 # storage: job records come from squeue and the slurmctld log).
 set -euo pipefail
 cmd=${1:-}

@@ -29,10 +29,12 @@ def trim(src: Path, dst: Path, keep):
         shutil.copy2(dump / "summary.samrai", out / "summary.samrai")
         for cluster in sorted(dump.glob("processor_cluster.*.samrai")):
             with h5py.File(cluster, "r") as fin, h5py.File(out / cluster.name, "w") as fout:
+
                 def visit(name, obj):
                     if isinstance(obj, h5py.Dataset) and pattern.match(name.rsplit("/", 1)[-1]):
                         parent = name.rsplit("/", 1)[0]
                         fin.copy(obj, fout.require_group(parent), name=name.rsplit("/", 1)[-1])
+
                 fin.visititems(visit)
 
 

@@ -112,7 +112,9 @@ class Sampler:
             ok &= np.all(np.isfinite(cv), axis=(1, 2))
             if not ok.any():
                 continue
-            w = np.prod(np.where(corners[None] == 1, frac[ci][:, None, :], 1 - frac[ci][:, None, :]), axis=2)  # (n, 2^d)
+            w = np.prod(
+                np.where(corners[None] == 1, frac[ci][:, None, :], 1 - frac[ci][:, None, :]), axis=2
+            )  # (n, 2^d)
             sel = ci[ok]
             values[todo[sel]] = np.einsum("nc,ncv->nv", w[ok], cv[ok])
             if gradient:
@@ -147,6 +149,7 @@ class Sampler:
         dim = arr.ndim - 1
         out = np.full(arr.shape + (dim,), np.nan)
         for a in range(dim):
+
             def sh(k):  # arr shifted by k along axis a, NaN outside
                 res = np.full_like(arr, np.nan)
                 src = [slice(None)] * arr.ndim
@@ -157,10 +160,15 @@ class Sampler:
                     src[a], dst[a] = slice(None, k), slice(-k, None)
                 res[tuple(dst)] = arr[tuple(src)]
                 return res
+
             vp, vm, vp2, vm2 = sh(1), sh(-1), sh(2), sh(-2)
             g = (vp - vm) / (2 * dx[a])
-            for alt in ((-3 * arr + 4 * vp - vp2) / (2 * dx[a]), (3 * arr - 4 * vm + vm2) / (2 * dx[a]),
-                        (vp - arr) / dx[a], (arr - vm) / dx[a]):
+            for alt in (
+                (-3 * arr + 4 * vp - vp2) / (2 * dx[a]),
+                (3 * arr - 4 * vm + vm2) / (2 * dx[a]),
+                (vp - arr) / dx[a],
+                (arr - vm) / dx[a],
+            ):
                 g = np.where(np.isfinite(g), g, alt)
             out[..., a] = g
         return out

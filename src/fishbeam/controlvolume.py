@@ -42,8 +42,16 @@ from scipy.interpolate import make_interp_spline
 
 from .io import InputError
 
-__all__ = ["enclosed_quadrature", "enclosed_momentum", "momentum_flux", "body_momentum", "segment_integrals",
-           "surface_velocity", "section_rotation_rate", "time_rate"]
+__all__ = [
+    "enclosed_quadrature",
+    "enclosed_momentum",
+    "momentum_flux",
+    "body_momentum",
+    "segment_integrals",
+    "surface_velocity",
+    "section_rotation_rate",
+    "time_rate",
+]
 
 
 def _gauss(n):
@@ -171,8 +179,10 @@ def momentum_flux(surface, velocity, surface_velocity_, rho):
     flux = rho * velocity * (rel * mesh.area_faces)[:, None]
     n_seg = surface.segment_edges.size - 1
     arm = mesh.triangles_center - surface.centreline(surface.face_s)
-    return (_segment_sum(flux, surface.face_segment, n_seg),
-            _segment_sum(np.cross(arm, flux) @ surface.normal, surface.face_segment, n_seg))
+    return (
+        _segment_sum(flux, surface.face_segment, n_seg),
+        _segment_sum(np.cross(arm, flux) @ surface.normal, surface.face_segment, n_seg),
+    )
 
 
 def surface_velocity(build, t, dt):
@@ -203,8 +213,9 @@ def segment_integrals(values, s, edges):
     grid = np.union1d(s, edges)
     flat = np.asarray(values, float).reshape(s.size, -1)
     on_grid = np.stack([np.interp(grid, s, flat[:, k]) for k in range(flat.shape[1])], axis=1)
-    cum = np.concatenate([np.zeros((1, flat.shape[1])),
-                          np.cumsum(0.5 * (on_grid[1:] + on_grid[:-1]) * np.diff(grid)[:, None], axis=0)])
+    cum = np.concatenate(
+        [np.zeros((1, flat.shape[1])), np.cumsum(0.5 * (on_grid[1:] + on_grid[:-1]) * np.diff(grid)[:, None], axis=0)]
+    )
     at_edges = np.stack([np.interp(edges, grid, cum[:, k]) for k in range(flat.shape[1])], axis=1)
     return np.diff(at_edges, axis=0).reshape((len(edges) - 1,) + np.shape(values)[1:])
 
@@ -255,8 +266,10 @@ def time_rate(values, t):
     t = np.asarray(t, float)
     nt = t.size
     if nt < 2:
-        raise InputError("the control-volume correction differentiates the enclosed momentum across dumps: "
-                         f"it needs at least 2 dumps, got {nt}")
+        raise InputError(
+            "the control-volume correction differentiates the enclosed momentum across dumps: "
+            f"it needs at least 2 dumps, got {nt}"
+        )
     if np.any(np.diff(t) <= 0):
         raise InputError("dump times must be strictly increasing")
     if nt == 2:
@@ -265,13 +278,14 @@ def time_rate(values, t):
 
     def three(i0, at):
         """Derivative at t[at] of the parabola through dumps i0, i0 + 1, i0 + 2."""
-        x = t[i0:i0 + 3]
+        x = t[i0 : i0 + 3]
         c = np.empty(3)
         for a in range(3):
             others = [b for b in range(3) if b != a]
             c[a] = sum(np.prod([t[at] - x[o] for o in others if o != q]) for q in others) / np.prod(
-                [x[a] - x[o] for o in others])
-        return np.tensordot(c, v[i0:i0 + 3], axes=1)
+                [x[a] - x[o] for o in others]
+            )
+        return np.tensordot(c, v[i0 : i0 + 3], axes=1)
 
     out = np.empty_like(v)
     schemes = []

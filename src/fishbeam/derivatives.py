@@ -4,8 +4,9 @@ Schemes (``scheme`` argument, configurable per workflow run):
 
 ``central``   second-order finite differences (``numpy.gradient``, second-order one-sided at the
               ends); the default for clean data.
-``spline``    a smoothing quintic spline per signal (``scipy.interpolate.make_smoothing_spline``
-              with penalty ``smoothing``; 0 interpolates), differentiated analytically; for noisy
+``spline``    a cubic smoothing spline per signal (``scipy.interpolate.make_smoothing_spline``
+              with penalty ``smoothing``; with 0, a quintic interpolating spline), differentiated
+              analytically; for noisy
               measured kinematics.
 ``backward``  backward differences, consistent with a backward-Euler simulation
               (``a_i = (x_i - 2 x_{i-1} + x_{i-2}) / dt^2``); first order, meant for validating
@@ -46,8 +47,15 @@ def time_derivatives(values, t, scheme="central", smoothing=0.0, axis=0):
         h = np.diff(t)
         h0, h1 = h[:-1], h[1:]
         shape = (-1,) + (1,) * (values.ndim - 1)
-        d2[1:-1] = 2 * (values[2:] * h0.reshape(shape) - values[1:-1] * (h0 + h1).reshape(shape)
-                        + values[:-2] * h1.reshape(shape)) / (h0 * h1 * (h0 + h1)).reshape(shape)
+        d2[1:-1] = (
+            2
+            * (
+                values[2:] * h0.reshape(shape)
+                - values[1:-1] * (h0 + h1).reshape(shape)
+                + values[:-2] * h1.reshape(shape)
+            )
+            / (h0 * h1 * (h0 + h1)).reshape(shape)
+        )
     elif scheme == "backward":
         dt = np.diff(t)
         shape = (-1,) + (1,) * (values.ndim - 1)

@@ -35,6 +35,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from .ibamr import VisItDump
 from .io import InputError, attrs
 from .morphology import make_morphology
 
@@ -72,8 +73,9 @@ class EelDefinition:
         coefs = value("interp_coefs")
         if len(coefs) != 4:
             raise InputError(f"{path}: 'interp_coefs' needs 4 values, has {len(coefs)}")
-        return cls(tuple(coefs), value("tau_tail")[0], value("time_period")[0],
-                   value("initial_angle_horizontal", [0.0])[0])
+        return cls(
+            tuple(coefs), value("tau_tail")[0], value("time_period")[0], value("initial_angle_horizontal", [0.0])[0]
+        )
 
     def alpha(self, s, t):
         """Backbone angle alpha(s, t) [rad] (the example's closed form)."""
@@ -84,10 +86,12 @@ class EelDefinition:
         ph = 2 * np.pi * (t - s * T * tau) / T
         w = 2 * np.pi * t / T
         poly = a0 + s * (a1 + s * (a2 + a3 * s))
-        bracket = (2 * pt * (a2 - 2 * a0 * pt**2) * np.cos(w)
-                   + 2 * pt * (-a2 - 3 * a3 * s + 2 * np.pi**2 * poly * tau**2) * np.cos(ph)
-                   + (3 * a3 - 2 * a1 * pt**2) * np.sin(w)
-                   + (-3 * a3 + 2 * np.pi**2 * (a1 + 2 * a2 * s + 3 * a3 * s**2) * tau**2) * np.sin(ph))
+        bracket = (
+            2 * pt * (a2 - 2 * a0 * pt**2) * np.cos(w)
+            + 2 * pt * (-a2 - 3 * a3 * s + 2 * np.pi**2 * poly * tau**2) * np.cos(ph)
+            + (3 * a3 - 2 * a1 * pt**2) * np.sin(w)
+            + (-3 * a3 + 2 * np.pi**2 * (a1 + 2 * a2 * s + 3 * a3 * s**2) * tau**2) * np.sin(ph)
+        )
         return np.tanh(np.pi * t / T) * bracket / (8 * pt**4)
 
     def backbone(self, s, t, order=8):
@@ -133,7 +137,11 @@ def lagrangian_sections(dx):
     s_out, pts = [], []
     for i in range(head_ns + tail_ns + 1):
         s = i * dx[0]
-        width = float(np.sqrt(2 * WIDTH_HEAD * s - s * s)) if i <= head_ns else WIDTH_HEAD * (LENGTH - s) / (LENGTH - LENGTH_TILLHEAD)
+        width = (
+            float(np.sqrt(2 * WIDTH_HEAD * s - s * s))
+            if i <= head_ns
+            else WIDTH_HEAD * (LENGTH - s) / (LENGTH - LENGTH_TILLHEAD)
+        )
         height = MINOR_AXIS * np.sqrt(1 - ((s - MAJOR_AXIS) / MAJOR_AXIS) ** 2)
         n_sec, n_h = int(np.ceil(width / dx[1])), int(np.ceil(height / dx[2]))
         if n_sec == 0 or n_h == 0:  # IBAMR skips sections with no points (nonzero negative counts hold none either)
@@ -182,8 +190,14 @@ class EelRun:
     def from_files(cls, input_file, vertex_file, com_file, rot_file, trans_file, dx):
         definition = EelDefinition.from_input(input_file)
         vertex = read_vertex(vertex_file)
-        return cls(definition, np.asarray(dx, float), read_table(com_file, 4), read_table(rot_file, 7),
-                   read_table(trans_file, 7), vertex.mean(axis=0))
+        return cls(
+            definition,
+            np.asarray(dx, float),
+            read_table(com_file, 4),
+            read_table(rot_file, 7),
+            read_table(trans_file, 7),
+            vertex.mean(axis=0),
+        )
 
     def times(self):
         """t = 0 and every time of the rotational-velocity table (one per step)."""
@@ -234,8 +248,9 @@ class EelRun:
         """Every Lagrangian point (N, 3) at time t, placed as IBAMR places them."""
         sec_s, sec_pts = lagrangian_sections(self.dx)
         bb = self.definition.backbone(sec_s, t)
-        body = np.concatenate([np.column_stack([np.full(len(p), bb[i, 0]), bb[i, 1] + p[:, 0], p[:, 1]])
-                               for i, p in enumerate(sec_pts)])
+        body = np.concatenate(
+            [np.column_stack([np.full(len(p), bb[i, 0]), bb[i, 1] + p[:, 0], p[:, 1]]) for i, p in enumerate(sec_pts)]
+        )
         body -= body.mean(axis=0)
         c, sn = np.cos(angle), np.sin(angle)
         x = c * body[:, 0] - sn * body[:, 1]
@@ -258,15 +273,28 @@ class EelRun:
         cl = np.stack([self.centreline(s, ti, th, c) for ti, th, c in zip(t, theta, coms)])
         axis = np.stack([-np.sin(theta), np.cos(theta), np.zeros_like(theta)], -1)
         return xr.Dataset(
-            {"centreline": (("time", "s", "component"), cl, attrs("m", "body centreline (nondimensional length)", frame="world")),
-             "section_axis": (("time", "component"), axis,
-                              attrs("1", "direction the sections are sliced along (IBAMR's body-frame y axis)", frame="world"))},
-            coords={"time": ("time", t, attrs("s", "time (nondimensional)")),
-                    "s": ("s", s, attrs("m", "arc length from the snout (nondimensional)")),
-                    "component": ["x", "y", "z"]},
-            attrs={"unit_system": "nondimensional (IBAMR eel3d: length 1, rho 1)",
-                   "source": "IBAMR ConstraintIB eel3d: closed-form backbone placed by the run's rigid-motion tables",
-                   "rotation_angle_t0_term": float(-self.rot[0, 6] * self.rot[0, 0])},
+            {
+                "centreline": (
+                    ("time", "s", "component"),
+                    cl,
+                    attrs("m", "body centreline (nondimensional length)", frame="world"),
+                ),
+                "section_axis": (
+                    ("time", "component"),
+                    axis,
+                    attrs("1", "direction the sections are sliced along (IBAMR's body-frame y axis)", frame="world"),
+                ),
+            },
+            coords={
+                "time": ("time", t, attrs("s", "time (nondimensional)")),
+                "s": ("s", s, attrs("m", "arc length from the snout (nondimensional)")),
+                "component": ["x", "y", "z"],
+            },
+            attrs={
+                "unit_system": "nondimensional (IBAMR eel3d: length 1, rho 1)",
+                "source": "IBAMR ConstraintIB eel3d: closed-form backbone placed by the run's rigid-motion tables",
+                "rotation_angle_t0_term": float(-self.rot[0, 6] * self.rot[0, 0]),
+            },
         )
 
     def morphology(self, structure_volume=None, density=1.0) -> xr.Dataset:
@@ -290,9 +318,14 @@ class EelRun:
         ds = make_morphology(s, 2 * half_width(s), 2 * half_height(s), density)
         ds["area"] = ("s", area, attrs("m2", "section area of IBAMR's Lagrangian points (count x element / dx)"))
         ds["second_moment"] = ("s", second, attrs("m4", "second moment of IBAMR's points about the dorso-ventral axis"))
-        ds.attrs.update({"unit_system": "nondimensional (IBAMR eel3d: length 1, rho 1)",
-                         "source": "IBAMR ConstraintIB eel3d section shape and Lagrangian point layout",
-                         "structure_volume": volume, "lagrangian_points": n_points})
+        ds.attrs.update(
+            {
+                "unit_system": "nondimensional (IBAMR eel3d: length 1, rho 1)",
+                "source": "IBAMR ConstraintIB eel3d section shape and Lagrangian point layout",
+                "structure_volume": volume,
+                "lagrangian_points": n_points,
+            }
+        )
         return ds
 
 
@@ -310,7 +343,7 @@ def read_vertex(path):
     lines = path.read_text().split("\n")
     try:
         n = int(lines[0].split()[0])
-        pts = np.array([[float(v) for v in ln.split()[:3]] for ln in lines[1:n + 1]])
+        pts = np.array([[float(v) for v in ln.split()[:3]] for ln in lines[1 : n + 1]])
     except (ValueError, IndexError) as exc:
         raise InputError(f"{path}: not an IBAMR vertex file ({exc})") from None
     if pts.shape != (n, 3):
@@ -322,11 +355,13 @@ def table_names(run_dir, structure=0):
     """The standard file names of an eel3d run folder."""
     run_dir = Path(run_dir)
     base = run_dir / "Eel3d"
-    return {"com": base / f"Eel3d_COM_coordinates_struct_no_{structure}",
-            "rot": base / f"Eel3d_Rot_vel_struct_no_{structure}",
-            "trans": base / f"Eel3d_Trans_vel_struct_no_{structure}",
-            "force": base / f"Eel3d_Drag_force_struct_no_{structure}",
-            "power": base / f"Eel3d_Power_spent_struct_no_{structure}"}
+    return {
+        "com": base / f"Eel3d_COM_coordinates_struct_no_{structure}",
+        "rot": base / f"Eel3d_Rot_vel_struct_no_{structure}",
+        "trans": base / f"Eel3d_Trans_vel_struct_no_{structure}",
+        "force": base / f"Eel3d_Drag_force_struct_no_{structure}",
+        "power": base / f"Eel3d_Power_spent_struct_no_{structure}",
+    }
 
 
 def eel_inputs(input_file, vertex_file, com_file, rot_file, trans_file, dump, console_log=None):
@@ -336,8 +371,6 @@ def eel_inputs(input_file, vertex_file, com_file, rot_file, trans_file, dump, co
     spacing is where IBAMR placed the Lagrangian points. ``console_log`` gives IBAMR's structure
     volume (else points x finest cell volume).
     """
-    from .ibamr import VisItDump
-
     with VisItDump.open(Path(dump).parent if Path(dump).name == "summary.samrai" else dump) as d:
         dx = d.dx[-1]
     run = EelRun.from_files(input_file, vertex_file, com_file, rot_file, trans_file, dx)
@@ -345,8 +378,15 @@ def eel_inputs(input_file, vertex_file, com_file, rot_file, trans_file, dump, co
     vertex = read_vertex(vertex_file)
     initial = run.lagrangian_points(0.0, run.definition.initial_angle, run.initial_com)
     if initial.shape != vertex.shape:
-        raise InputError(f"{vertex_file}: holds {len(vertex)} points; the eel definition on grid {dx.tolist()} "
-                         f"gives {len(initial)} (wrong dump or a changed generator?)")
-    info = {"finest_spacing": dx.tolist(), "structure_volume": volume, "com_table_misfit": run.com_table_misfit(),
-            "vertex_misfit": float(np.abs(initial - vertex).max()), **run.definition.__dict__}
+        raise InputError(
+            f"{vertex_file}: holds {len(vertex)} points; the eel definition on grid {dx.tolist()} "
+            f"gives {len(initial)} (wrong dump or a changed generator?)"
+        )
+    info = {
+        "finest_spacing": dx.tolist(),
+        "structure_volume": volume,
+        "com_table_misfit": run.com_table_misfit(),
+        "vertex_misfit": float(np.abs(initial - vertex).max()),
+        **run.definition.__dict__,
+    }
     return run.kinematics(), run.morphology(volume), info

@@ -28,8 +28,9 @@ from .units import UNITS_ATTRIBUTE, convert
 SOURCES = ("ibamr", "precomputed", "rft", "ebt")
 
 
-def fluid_forces_dataset(time, s, force_world, moment, total_force=None, source="", extra=None,
-                         time_attrs=None, s_attrs=None, **attributes) -> xr.Dataset:
+def fluid_forces_dataset(
+    time, s, force_world, moment, total_force=None, source="", extra=None, time_attrs=None, s_attrs=None, **attributes
+) -> xr.Dataset:
     """Build a ``fluid_forces.nc`` dataset.
 
     Parameters
@@ -49,17 +50,31 @@ def fluid_forces_dataset(time, s, force_world, moment, total_force=None, source=
     if total_force is None:
         total_force = np.trapezoid(F, s, axis=1)
     data = {
-        "force_world": (("time", "s", "component_world"), F,
-                        attrs("N m-1", "fluid force per unit length on the body", frame="world")),
-        "moment": (("time", "s"), np.asarray(moment, float),
-                   attrs("N", "in-plane fluid moment per unit length, counter-clockwise about the plane normal")),
-        "total_force": (("time", "component_world"), np.asarray(total_force, float),
-                        attrs("N", "net force of the fluid on the body", frame="world")),
+        "force_world": (
+            ("time", "s", "component_world"),
+            F,
+            attrs("N m-1", "fluid force per unit length on the body", frame="world"),
+        ),
+        "moment": (
+            ("time", "s"),
+            np.asarray(moment, float),
+            attrs("N", "in-plane fluid moment per unit length, counter-clockwise about the plane normal"),
+        ),
+        "total_force": (
+            ("time", "component_world"),
+            np.asarray(total_force, float),
+            attrs("N", "net force of the fluid on the body", frame="world"),
+        ),
     }
     data.update(extra or {})
-    ds = xr.Dataset(data, coords={"time": ("time", time, time_attrs or attrs("s", "time")),
-                                  "s": ("s", s, s_attrs or attrs("m", "arc length")),
-                                  "component_world": ["x", "y", "z"]})
+    ds = xr.Dataset(
+        data,
+        coords={
+            "time": ("time", time, time_attrs or attrs("s", "time")),
+            "s": ("s", s, s_attrs or attrs("m", "arc length")),
+            "component_world": ["x", "y", "z"],
+        },
+    )
     ds.attrs.update({"source": source, **attributes})
     ds.attrs.setdefault(UNITS_ATTRIBUTE, "SI")
     return ds
@@ -90,8 +105,10 @@ def precomputed(path, kin: xr.Dataset) -> xr.Dataset:
         v = ds[coord].values
         if v.size > 1 and not np.all(np.diff(v) > 0):
             bad = int(np.flatnonzero(np.diff(v) <= 0)[0])
-            raise InputError(f"{src}: coordinate '{coord}' is not strictly increasing (at index {bad + 1}: "
-                             f"{v[bad + 1]:.9g} after {v[bad]:.9g})")
+            raise InputError(
+                f"{src}: coordinate '{coord}' is not strictly increasing (at index {bad + 1}: "
+                f"{v[bad + 1]:.9g} after {v[bad]:.9g})"
+            )
     fw = convert(check_variable(ds, "force_world", ("time", "s", "component"), None, src), "N m-1", src, "force_world")
     mom = convert(check_variable(ds, "moment", ("time", "s"), None, src), "N", src, "moment")
     if list(ds.component.values) != ["x", "y", "z"]:
@@ -101,10 +118,17 @@ def precomputed(path, kin: xr.Dataset) -> xr.Dataset:
     length = float(kin.s.values[-1])
     s = ds.s.values
     if s[0] < -1e-9 * length or s[-1] > length * (1 + 1e-9):
-        raise InputError(f"{src}: coordinate 's' spans {s[0]:.6g} .. {s[-1]:.6g} m, outside the body of the "
-                         f"kinematics (0 .. {length:.6g} m): are the units right?")
-    return fluid_forces_dataset(t, s, fw.transpose("time", "s", "component").values, mom.transpose("time", "s").values,
-                                source=f"precomputed: {src}")
+        raise InputError(
+            f"{src}: coordinate 's' spans {s[0]:.6g} .. {s[-1]:.6g} m, outside the body of the "
+            f"kinematics (0 .. {length:.6g} m): are the units right?"
+        )
+    return fluid_forces_dataset(
+        t,
+        s,
+        fw.transpose("time", "s", "component").values,
+        mom.transpose("time", "s").values,
+        source=f"precomputed: {src}",
+    )
 
 
 def concat_chunks(chunks) -> xr.Dataset:
@@ -133,31 +157,67 @@ def gather_ibamr(chunks) -> xr.Dataset:
     raw = ds.surface_force.values
     extra = {name: ds[name] for name in ds.data_vars}
     total_raw = (raw * ds_seg[None, :, None]).sum(axis=1)
-    extra["total_surface_traction"] = xr.DataArray(total_raw, dims=("time", "component_world"),
-                                                   attrs=attrs("N", "net traction on the offset surface (the method's raw force)", frame="world"))
+    extra["total_surface_traction"] = xr.DataArray(
+        total_raw,
+        dims=("time", "component_world"),
+        attrs=attrs("N", "net traction on the offset surface (the method's raw force)", frame="world"),
+    )
     control = bool(ds.attrs.get("control_volume", 0))
     if control:
         rate, schemes = cv.time_rate(ds.enclosed_momentum.values - ds.body_momentum.values, t)
         arate, _ = cv.time_rate(ds.enclosed_angular_momentum.values - ds.body_angular_momentum.values, t)
         force = raw - ds.momentum_flux.values - rate
-        moment = (ds.surface_moment.values - ds.flux_moment.values - arate
-                  - (ds.enclosed_transport.values - ds.body_transport.values))
-        extra["momentum_rate"] = xr.DataArray(rate, dims=("time", "s", "component_world"), attrs=attrs(
-            "N m-1", "d/dt (enclosed_momentum - body_momentum): the shell's momentum rate per unit length", frame="world"))
-        extra["angular_momentum_rate"] = xr.DataArray(arate, dims=("time", "s"), attrs=attrs(
-            "N", "d/dt (enclosed_angular_momentum - body_angular_momentum) per unit length"))
-        extra["rate_scheme"] = xr.DataArray(np.array(schemes, dtype=object), dims=("time",), attrs={
-            "long_name": "finite-difference formula of the time derivative at each dump"})
+        moment = (
+            ds.surface_moment.values
+            - ds.flux_moment.values
+            - arate
+            - (ds.enclosed_transport.values - ds.body_transport.values)
+        )
+        extra["momentum_rate"] = xr.DataArray(
+            rate,
+            dims=("time", "s", "component_world"),
+            attrs=attrs(
+                "N m-1",
+                "d/dt (enclosed_momentum - body_momentum): the shell's momentum rate per unit length",
+                frame="world",
+            ),
+        )
+        extra["angular_momentum_rate"] = xr.DataArray(
+            arate,
+            dims=("time", "s"),
+            attrs=attrs("N", "d/dt (enclosed_angular_momentum - body_angular_momentum) per unit length"),
+        )
+        extra["rate_scheme"] = xr.DataArray(
+            np.array(schemes, dtype=object),
+            dims=("time",),
+            attrs={"long_name": "finite-difference formula of the time derivative at each dump"},
+        )
         for name, total_of in (("total_momentum_flux", "momentum_flux"), ("total_momentum_rate", "momentum_rate")):
             v = extra[total_of].values if name == "total_momentum_rate" else ds[total_of].values
-            extra[name] = xr.DataArray((v * ds_seg[None, :, None]).sum(axis=1), dims=("time", "component_world"),
-                                       attrs=attrs("N", f"{total_of.replace('_', ' ')} over the whole body", frame="world"))
+            extra[name] = xr.DataArray(
+                (v * ds_seg[None, :, None]).sum(axis=1),
+                dims=("time", "component_world"),
+                attrs=attrs("N", f"{total_of.replace('_', ' ')} over the whole body", frame="world"),
+            )
     else:
         force, moment = raw, ds.surface_moment.values
     total = (force * ds_seg[None, :, None]).sum(axis=1)
-    out = fluid_forces_dataset(t, s, force, moment, total, "ibamr", extra={k: (v.dims, v.values, v.attrs) for k, v in extra.items()},
-                               time_attrs=ds.time.attrs, s_attrs=ds.s.attrs, **ds.attrs)
+    out = fluid_forces_dataset(
+        t,
+        s,
+        force,
+        moment,
+        total,
+        "ibamr",
+        extra={k: (v.dims, v.values, v.attrs) for k, v in extra.items()},
+        time_attrs=ds.time.attrs,
+        s_attrs=ds.s.attrs,
+        **ds.attrs,
+    )
     out.attrs["surface_offset_in_finest_cells"] = float(ds.attrs["surface_offset_in_finest_cells"])
-    out.attrs["force_definition"] = ("surface_force - momentum_flux - momentum_rate (moving control volume)" if control
-                                     else "surface_force (the method's offset-surface traction, no control volume)")
+    out.attrs["force_definition"] = (
+        "surface_force - momentum_flux - momentum_rate (moving control volume)"
+        if control
+        else "surface_force (the method's offset-surface traction, no control volume)"
+    )
     return out

@@ -23,6 +23,8 @@ import numpy as np
 import xarray as xr
 
 from . import controlvolume as cv
+from .fluid import gather_ibamr
+from .frames import orientation_dataset
 from .amr import Sampler
 from .ibamr import VisItDump, list_dumps
 from .io import InputError, attrs
@@ -137,10 +139,22 @@ def finest_cell(dump_paths, units: CFDUnits) -> float:
     return max(cells) * units.length
 
 
-def dump_terms(dump: VisItDump, ki: KinematicsInterpolator, frame: FrameInterpolator, morph: xr.Dataset,
-               units: CFDUnits, fluid_density: float, viscosity: float, surface: SurfaceParameters,
-               offset: float, control: ControlVolume, counts=(1, 1, 1), pressure="P", velocity="U",
-               read_all=False) -> dict:
+def dump_terms(
+    dump: VisItDump,
+    ki: KinematicsInterpolator,
+    frame: FrameInterpolator,
+    morph: xr.Dataset,
+    units: CFDUnits,
+    fluid_density: float,
+    viscosity: float,
+    surface: SurfaceParameters,
+    offset: float,
+    control: ControlVolume,
+    counts=(1, 1, 1),
+    pressure="P",
+    velocity="U",
+    read_all=False,
+) -> dict:
     """Every per-dump integral of one dump (SI, world frame; nothing differentiated in time).
 
     Returns a dict of per-segment loads (``surface_force`` (n_seg, 3) [N m-1],
@@ -153,14 +167,24 @@ def dump_terms(dump: VisItDump, ki: KinematicsInterpolator, frame: FrameInterpol
     source = f"{dump.path / 'summary.samrai'}"
     t = ki.check(dump.time * units.time, source)
     if t < frame.t[0] - frame.tolerance or t > frame.t[-1] + frame.tolerance:
-        raise InputError(f"{source}: time {t:.9g} s lies outside the head frame's times "
-                         f"({frame.t[0]:.9g} .. {frame.t[-1]:.9g} s)")
+        raise InputError(
+            f"{source}: time {t:.9g} s lies outside the head frame's times ({frame.t[0]:.9g} .. {frame.t[-1]:.9g} s)"
+        )
     width, height = morph.width.values, morph.height.values
 
     def build(tt):
-        return body_surface(ki.centreline(tt), ki.s, width, height, frame.normal(tt), surface.n_segments,
-                            surface.rings_per_segment, surface.points_per_ring, offset,
-                            section_axis=ki.section_axis(tt))
+        return body_surface(
+            ki.centreline(tt),
+            ki.s,
+            width,
+            height,
+            frame.normal(tt),
+            surface.n_segments,
+            surface.rings_per_segment,
+            surface.points_per_ring,
+            offset,
+            section_axis=ki.section_axis(tt),
+        )
 
     surf = build(t)
     mesh = surf.mesh
@@ -174,9 +198,17 @@ def dump_terms(dump: VisItDump, ki: KinematicsInterpolator, frame: FrameInterpol
     f_p, f_f = t_p * area, t_f * area
     force, moment = segment_loads(surf, f_p + f_f)
     ds = np.diff(surf.segment_edges)
-    out = {"time": t, "iteration": dump.iteration, "s": surf.segment_centres, "surface_force": force,
-           "surface_moment": moment, "pressure_force": f_p.sum(0), "friction_force": f_f.sum(0),
-           "face_level": np.minimum(lp, lu), "surface_volume": float(mesh.volume)}
+    out = {
+        "time": t,
+        "iteration": dump.iteration,
+        "s": surf.segment_centres,
+        "surface_force": force,
+        "surface_moment": moment,
+        "pressure_force": f_p.sum(0),
+        "friction_force": f_f.sum(0),
+        "face_level": np.minimum(lp, lu),
+        "surface_volume": float(mesh.volume),
+    }
     if control.enabled:
         n_seg = ds.size
         normal = surf.normal
@@ -195,12 +227,20 @@ def dump_terms(dump: VisItDump, ki: KinematicsInterpolator, frame: FrameInterpol
         volume_morph = float(np.trapezoid(morph.area.values, ki.s))
         scale = control.body_volume / volume_morph if control.body_volume else 1.0
         P_b, L_b, T_b = cv.body_momentum(x_c, vel, ki.s, scale * rho_A, scale * rho_I, normal, surf.segment_edges)
-        out.update(momentum_flux=flux / ds[:, None], flux_moment=flux_m / ds,
-                   enclosed_momentum=P_in / ds[:, None], enclosed_angular_momentum=L_in / ds,
-                   enclosed_transport=T_in / ds, body_momentum=P_b / ds[:, None], body_angular_momentum=L_b / ds,
-                   body_transport=T_b / ds, enclosed_volume=float(quad["weights"].sum()),
-                   min_jacobian_ratio=quad["min_jacobian_ratio"], body_volume_morphology=volume_morph,
-                   body_volume_used=control.body_volume or volume_morph)
+        out.update(
+            momentum_flux=flux / ds[:, None],
+            flux_moment=flux_m / ds,
+            enclosed_momentum=P_in / ds[:, None],
+            enclosed_angular_momentum=L_in / ds,
+            enclosed_transport=T_in / ds,
+            body_momentum=P_b / ds[:, None],
+            body_angular_momentum=L_b / ds,
+            body_transport=T_b / ds,
+            enclosed_volume=float(quad["weights"].sum()),
+            min_jacobian_ratio=quad["min_jacobian_ratio"],
+            body_volume_morphology=volume_morph,
+            body_volume_used=control.body_volume or volume_morph,
+        )
     return out
 
 
@@ -220,10 +260,22 @@ def _station_functions(s, centreline, velocity):
     return (lambda q: cs(np.clip(q, s[0], s[-1]))), (lambda q: vs(np.clip(q, s[0], s[-1]))), tangent
 
 
-def ibamr_chunk(dump_paths, kin: xr.Dataset, frame: xr.Dataset, morph: xr.Dataset, units: CFDUnits,
-                fluid_density: float, viscosity: float, surface: SurfaceParameters = SurfaceParameters(),
-                control: ControlVolume = ControlVolume(), finest: float | None = None, pressure="P", velocity="U",
-                progress=None, read_all=False) -> xr.Dataset:
+def ibamr_chunk(
+    dump_paths,
+    kin: xr.Dataset,
+    frame: xr.Dataset,
+    morph: xr.Dataset,
+    units: CFDUnits,
+    fluid_density: float,
+    viscosity: float,
+    surface: SurfaceParameters = SurfaceParameters(),
+    control: ControlVolume = ControlVolume(),
+    finest: float | None = None,
+    pressure="P",
+    velocity="U",
+    progress=None,
+    read_all=False,
+) -> xr.Dataset:
     """Per-dump fluid-force terms of a list of dump folders, ordered by time.
 
     Parameters
@@ -245,8 +297,10 @@ def ibamr_chunk(dump_paths, kin: xr.Dataset, frame: xr.Dataset, morph: xr.Datase
     finest = finest if finest is not None else finest_cell(dump_paths, units)
     offset = surface.offset_m(finest)
     if offset < 1.5 * finest:
-        msg = (f"surface offset {offset:.3g} m is {offset / finest:.2f} finest cells; on immersed-boundary data the "
-               "sampling stencils then reach into the body (use >= 1.5 cells, see results/validation/offset.json)")
+        msg = (
+            f"surface offset {offset:.3g} m is {offset / finest:.2f} finest cells; on immersed-boundary data the "
+            "sampling stencils then reach into the body (use >= 1.5 cells, see results/validation/offset.json)"
+        )
         warnings.warn(msg, stacklevel=2)
         if progress:
             progress("WARNING: " + msg)
@@ -254,14 +308,29 @@ def ibamr_chunk(dump_paths, kin: xr.Dataset, frame: xr.Dataset, morph: xr.Datase
     rows = []
     for k, path in enumerate(dump_paths):
         with VisItDump.open(path) as dump:
-            row = dump_terms(dump, ki, fi, morph, units, fluid_density, viscosity, surface, offset, control,
-                             counts, pressure, velocity, read_all)
-            row.update(patches_read=len(dump.patches_read), patches_total=len(dump.patches),
-                       bytes_read=dump.bytes_read)
+            row = dump_terms(
+                dump,
+                ki,
+                fi,
+                morph,
+                units,
+                fluid_density,
+                viscosity,
+                surface,
+                offset,
+                control,
+                counts,
+                pressure,
+                velocity,
+                read_all,
+            )
+            row.update(patches_read=len(dump.patches_read), patches_total=len(dump.patches), bytes_read=dump.bytes_read)
         rows.append(row)
         if progress:
-            progress(f"fluid forces: dump {k + 1}/{len(dump_paths)} (t = {row['time']:.6g} s): read "
-                     f"{row['patches_read']}/{row['patches_total']} patches")
+            progress(
+                f"fluid forces: dump {k + 1}/{len(dump_paths)} (t = {row['time']:.6g} s): read "
+                f"{row['patches_read']}/{row['patches_total']} patches"
+            )
     rows.sort(key=lambda r: r["time"])
     return _chunk_dataset(rows, surface, offset, finest, control, units, counts)
 
@@ -275,9 +344,15 @@ _SEGMENT_VECTORS = {
 _SEGMENT_SCALARS = {
     "surface_moment": ("N", "in-plane moment of the offset-surface traction per unit length"),
     "flux_moment": ("N", "in-plane moment of the momentum flux per unit length"),
-    "enclosed_angular_momentum": ("kg m s-1", "in-plane angular momentum inside the surface about the centreline, per unit length"),
+    "enclosed_angular_momentum": (
+        "kg m s-1",
+        "in-plane angular momentum inside the surface about the centreline, per unit length",
+    ),
     "enclosed_transport": ("N", "transport term of the moving reference points, inside the surface, per unit length"),
-    "body_angular_momentum": ("kg m s-1", "the body's in-plane angular momentum about its centreline (rho I w) per unit length"),
+    "body_angular_momentum": (
+        "kg m s-1",
+        "the body's in-plane angular momentum about its centreline (rho I w) per unit length",
+    ),
     "body_transport": ("N", "transport term of the moving reference points for the body, per unit length"),
 }
 
@@ -301,35 +376,61 @@ def _chunk_dataset(rows, surface, offset, finest, control, units, counts) -> xr.
         "friction_force": ("N", "net friction force on the offset surface (S2)"),
     }
     for name, (unit, long_name) in per_time.items():
-        data[name] = (("time", "component_world"), np.stack([r[name] for r in rows]), attrs(unit, long_name, frame="world"))
-    scalars = {"patches_read": ("1", "AMR patches read"), "bytes_read": ("1", "bytes of patch data read"),
-               "iteration": ("1", "CFD iteration of the dump"),
-               "finest_level_sampled": ("1", "finest AMR level a face was sampled on"),
-               "coarsest_level_sampled": ("1", "coarsest AMR level a face was sampled on"),
-               "surface_volume": ("m3", "volume enclosed by the offset surface")}
+        data[name] = (
+            ("time", "component_world"),
+            np.stack([r[name] for r in rows]),
+            attrs(unit, long_name, frame="world"),
+        )
+    scalars = {
+        "patches_read": ("1", "AMR patches read"),
+        "bytes_read": ("1", "bytes of patch data read"),
+        "iteration": ("1", "CFD iteration of the dump"),
+        "finest_level_sampled": ("1", "finest AMR level a face was sampled on"),
+        "coarsest_level_sampled": ("1", "coarsest AMR level a face was sampled on"),
+        "surface_volume": ("m3", "volume enclosed by the offset surface"),
+    }
     for r in rows:
         r["finest_level_sampled"] = int(r["face_level"].max())
         r["coarsest_level_sampled"] = int(r["face_level"].min())
     if control.enabled:
-        scalars.update(enclosed_volume=("m3", "volume of the enclosed-momentum quadrature"),
-                       min_jacobian_ratio=("1", "smallest over largest Jacobian of that quadrature (< 0: folded)"))
+        scalars.update(
+            enclosed_volume=("m3", "volume of the enclosed-momentum quadrature"),
+            min_jacobian_ratio=("1", "smallest over largest Jacobian of that quadrature (< 0: folded)"),
+        )
     for name, (unit, long_name) in scalars.items():
         data[name] = (("time",), np.array([r[name] for r in rows]), attrs(unit, long_name))
-    ds = xr.Dataset(data, coords={"time": ("time", t, attrs("s", "time")),
-                                  "s": ("s", rows[0]["s"], attrs("m", "arc length of segment centres")),
-                                  "component_world": ["x", "y", "z"]})
-    ds.attrs.update({"surface_offset": offset, "surface_offset_in_finest_cells": offset / finest,
-                     "finest_cell": finest, "offset_cell_measure": "largest spacing of the finest level",
-                     "n_segments": surface.n_segments, "rings_per_segment": surface.rings_per_segment,
-                     "points_per_ring": surface.points_per_ring, "control_volume": int(control.enabled),
-                     "unit_system": units.label})
+    ds = xr.Dataset(
+        data,
+        coords={
+            "time": ("time", t, attrs("s", "time")),
+            "s": ("s", rows[0]["s"], attrs("m", "arc length of segment centres")),
+            "component_world": ["x", "y", "z"],
+        },
+    )
+    ds.attrs.update(
+        {
+            "surface_offset": offset,
+            "surface_offset_in_finest_cells": offset / finest,
+            "finest_cell": finest,
+            "offset_cell_measure": "largest spacing of the finest level",
+            "n_segments": surface.n_segments,
+            "rings_per_segment": surface.rings_per_segment,
+            "points_per_ring": surface.points_per_ring,
+            "control_volume": int(control.enabled),
+            "unit_system": units.label,
+        }
+    )
     if control.enabled:
-        ds.attrs.update({"body_volume_morphology": rows[0]["body_volume_morphology"],
-                         "body_volume_used": rows[0]["body_volume_used"],
-                         "body_volume_source": "cfd_body_volume" if control.body_volume else "morphology",
-                         "quadrature_points_per_finest_cell": control.points_per_cell,
-                         "quadrature_points_per_station_cell": f"{counts[0]} x {counts[1]} x {counts[2]} "
-                                                               "(axial x radial x angular)"})
+        ds.attrs.update(
+            {
+                "body_volume_morphology": rows[0]["body_volume_morphology"],
+                "body_volume_used": rows[0]["body_volume_used"],
+                "body_volume_source": "cfd_body_volume" if control.body_volume else "morphology",
+                "quadrature_points_per_finest_cell": control.points_per_cell,
+                "quadrature_points_per_station_cell": f"{counts[0]} x {counts[1]} x {counts[2]} "
+                "(axial x radial x angular)",
+            }
+        )
     return ds
 
 
@@ -340,20 +441,43 @@ def trial_dumps(dumps_dir, chunk=0, n_chunks=1):
     return [dumps[i] for i in mine], dumps
 
 
-def fluid_forces(dump_paths, kin: xr.Dataset, morph: xr.Dataset, units: CFDUnits, viscosity: float,
-                 surface: SurfaceParameters = SurfaceParameters(), frame: xr.Dataset | None = None,
-                 fluid_density: float = 1000.0, control: ControlVolume = ControlVolume(enabled=False),
-                 pressure="P", velocity="U", progress=None, read_all=False) -> xr.Dataset:
+def fluid_forces(
+    dump_paths,
+    kin: xr.Dataset,
+    morph: xr.Dataset,
+    units: CFDUnits,
+    viscosity: float,
+    surface: SurfaceParameters = SurfaceParameters(),
+    frame: xr.Dataset | None = None,
+    fluid_density: float = 1000.0,
+    control: ControlVolume = ControlVolume(enabled=False),
+    pressure="P",
+    velocity="U",
+    progress=None,
+    read_all=False,
+) -> xr.Dataset:
     """``fluid_forces.nc`` of a list of dumps in one call (chunk and gather).
 
     Without ``frame`` the head frame comes from :func:`fishbeam.frames.orientation_dataset` with
     its defaults. The control volume is off by default here, for single dumps of steady flows;
     the workflow turns it on for ``ibamr`` trials.
     """
-    from .fluid import gather_ibamr
-    from .frames import orientation_dataset
 
     frame = frame if frame is not None else orientation_dataset(kin)
-    chunk = ibamr_chunk(dump_paths, kin, frame, morph, units, fluid_density, viscosity, surface, control,
-                        None, pressure, velocity, progress, read_all)
+    chunk = ibamr_chunk(
+        dump_paths,
+        kin,
+        frame,
+        morph,
+        units,
+        fluid_density,
+        viscosity,
+        surface,
+        control,
+        None,
+        pressure,
+        velocity,
+        progress,
+        read_all,
+    )
     return gather_ibamr([chunk])

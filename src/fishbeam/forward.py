@@ -275,9 +275,12 @@ class Stepper:
         var = np.empty(L.size)
         res = np.empty(L.size)
         for k, (vs, rs) in {
-            XI: (ds, ds), ETA: (ds, ds),  # S24 -> S26
-            VXI: (ds / dt, ds / dt), VETA: (ds / dt, ds / dt),  # S23
-            AXI: (ds / dt**2, rA * ds / dt**2), AETA: (ds / dt**2, rA * ds / dt**2),  # S27, S28
+            XI: (ds, ds),
+            ETA: (ds, ds),  # S24 -> S26
+            VXI: (ds / dt, ds / dt),
+            VETA: (ds / dt, ds / dt),  # S23
+            AXI: (ds / dt**2, rA * ds / dt**2),
+            AETA: (ds / dt**2, rA * ds / dt**2),  # S27, S28
             M_: (moment, moment),  # S31
         }.items():
             var[L.node[k]], res[L.node[k]] = vs, rs
@@ -305,8 +308,17 @@ class Stepper:
         x = xs * self.var_scale
         v = np.stack([x[L.node[VXI]], x[L.node[VETA]]], axis=-1)
         a = np.stack([x[L.node[AXI]], x[L.node[AETA]]], axis=-1)
-        return State(x[L.node[XI]], x[L.node[ETA]], v, a, x[L.node[M_]], x[L.seg[TH]], x[L.seg[N_]],
-                     x[L.seg[Q_]], omega if omega is not None else np.zeros(self.model.n - 1))
+        return State(
+            x[L.node[XI]],
+            x[L.node[ETA]],
+            v,
+            a,
+            x[L.node[M_]],
+            x[L.seg[TH]],
+            x[L.seg[N_]],
+            x[L.seg[Q_]],
+            omega if omega is not None else np.zeros(self.model.n - 1),
+        )
 
     # -- residuals -------------------------------------------------------------------------
     def residual(self, xs: np.ndarray, old: State, loads: Loads) -> np.ndarray:
@@ -493,8 +505,9 @@ def energies(model: BeamModel, st: State) -> dict:
     )
     dx = (ds + np.diff(st.xi)) / ds
     dy = np.diff(st.eta) / ds
-    elastic = beam.elastic_energy(model.midpoint(model.YA), beam.axial_strain(dx, dy), ds,
-                                  model.YI, _curvature(model, st.theta), w)
+    elastic = beam.elastic_energy(
+        model.midpoint(model.YA), beam.axial_strain(dx, dy), ds, model.YI, _curvature(model, st.theta), w
+    )
     return {"kinetic": float(kinetic), "elastic": float(elastic)}
 
 
@@ -568,8 +581,10 @@ def simulate(
             record(t, state, work)
         if progress is not None and (20 * i) // n_steps != last_report:
             last_report = (20 * i) // n_steps
-            progress(f"forward: step {i}/{n_steps} t = {t:.4g} s ({100 * i // n_steps} %), "
-                     f"{stepper.stats['iterations'] / i:.2f} Newton iterations per step")
+            progress(
+                f"forward: step {i}/{n_steps} t = {t:.4g} s ({100 * i // n_steps} %), "
+                f"{stepper.stats['iterations'] / i:.2f} Newton iterations per step"
+            )
     cpu = _time.process_time() - t0
     return _to_dataset(model, records, e0, stepper, dt, cpu, jacobian)
 
@@ -597,16 +612,40 @@ def _to_dataset(model, records, e0, stepper, dt, cpu, jacobian) -> xr.Dataset:
             "acceleration": (("time", "s", "component"), acc, attrs("m s-2", "centreline acceleration", frame="world")),
             "theta": (("time", "s"), stack("theta"), attrs("1", "section angle (S6)")),
             "curvature": (("time", "s"), stack("curvature"), attrs("m-1", "dtheta/ds")),
-            "normal_force": (("time", "s"), stack("normal_force"), attrs("N", "normal force N, positive in compression")),
+            "normal_force": (
+                ("time", "s"),
+                stack("normal_force"),
+                attrs("N", "normal force N, positive in compression"),
+            ),
             "shear_force": (("time", "s"), stack("shear_force"), attrs("N", "shear force Q")),
-            "bending_moment": (("time", "s"), stack("bending_moment"), attrs("N m", "total bending moment M (elastic + muscle)")),
+            "bending_moment": (
+                ("time", "s"),
+                stack("bending_moment"),
+                attrs("N m", "total bending moment M (elastic + muscle)"),
+            ),
             "kinetic_energy": (("time",), kinetic, attrs("J", "kinetic energy of the beam")),
             "elastic_energy": (("time",), elastic, attrs("J", "elastic energy of the beam")),
             "external_work": (("time",), work, attrs("J", "work done by external loads and muscle since the start")),
-            "theta_segment": (("time", "s_segment"), np.stack([st.theta for st in states]), attrs("1", "segment angle")),
-            "normal_force_segment": (("time", "s_segment"), np.stack([st.N for st in states]), attrs("N", "segment normal force")),
-            "shear_force_segment": (("time", "s_segment"), np.stack([st.Q for st in states]), attrs("N", "segment shear force")),
-            "angular_velocity_segment": (("time", "s_segment"), np.stack([st.omega for st in states]), attrs("s-1", "segment angular velocity")),
+            "theta_segment": (
+                ("time", "s_segment"),
+                np.stack([st.theta for st in states]),
+                attrs("1", "segment angle"),
+            ),
+            "normal_force_segment": (
+                ("time", "s_segment"),
+                np.stack([st.N for st in states]),
+                attrs("N", "segment normal force"),
+            ),
+            "shear_force_segment": (
+                ("time", "s_segment"),
+                np.stack([st.Q for st in states]),
+                attrs("N", "segment shear force"),
+            ),
+            "angular_velocity_segment": (
+                ("time", "s_segment"),
+                np.stack([st.omega for st in states]),
+                attrs("s-1", "segment angular velocity"),
+            ),
         },
         coords={
             "time": ("time", times, attrs("s", "time")),
@@ -639,8 +678,13 @@ def final_state(ds: xr.Dataset, model: BeamModel) -> State:
     last = ds.isel(time=-1)
     c = last.centreline.values
     return State(
-        xi=c[:, 0] - model.s, eta=c[:, 1].copy(), v=last.velocity.values.copy(), a=last.acceleration.values.copy(),
-        M=last.bending_moment.values.copy(), theta=last.theta_segment.values.copy(),
-        N=last.normal_force_segment.values.copy(), Q=last.shear_force_segment.values.copy(),
+        xi=c[:, 0] - model.s,
+        eta=c[:, 1].copy(),
+        v=last.velocity.values.copy(),
+        a=last.acceleration.values.copy(),
+        M=last.bending_moment.values.copy(),
+        theta=last.theta_segment.values.copy(),
+        N=last.normal_force_segment.values.copy(),
+        Q=last.shear_force_segment.values.copy(),
         omega=last.angular_velocity_segment.values.copy(),
     )

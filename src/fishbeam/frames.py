@@ -66,8 +66,10 @@ def derive_orientation(centreline, s, origin, head_fraction=0.1, plane="global")
     rel = centreline - origin[:, None, :]
     n_global, sv = _plane_normal(rel)
     if sv[1] <= 1e-9 * sv[0]:
-        raise InputError("kinematics: the body is straight and keeps one direction in every frame, so its "
-                         "deformation plane is undefined; give 'head_orientation' in kinematics.nc")
+        raise InputError(
+            "kinematics: the body is straight and keeps one direction in every frame, so its "
+            "deformation plane is undefined; give 'head_orientation' in kinematics.nc"
+        )
     n_global = _orient_up(n_global)
     nt = centreline.shape[0]
     if plane == "global":
@@ -101,8 +103,11 @@ def orientation(kin: xr.Dataset, head_fraction=0.1, plane="global") -> np.ndarra
         if err > 1e-6:
             raise InputError(f"kinematics: 'head_orientation' is not a rotation (|R^T R - I| = {err:.2e})")
         return R
-    origin = (kin.head_position.transpose("time", "component").sel(component=["x", "y", "z"]).values
-              if "head_position" in kin else P[:, 0, :])
+    origin = (
+        kin.head_position.transpose("time", "component").sel(component=["x", "y", "z"]).values
+        if "head_position" in kin
+        else P[:, 0, :]
+    )
     return derive_orientation(P, kin.s.values, origin, head_fraction, plane)
 
 
@@ -111,9 +116,10 @@ def orientation_dataset(kin: xr.Dataset, head_fraction=0.1, plane="global") -> x
     frame at the kinematics times without the fictitious forces (``fictitious_forces.nc`` holds
     the same variable)."""
     R = orientation(kin, head_fraction, plane)
-    return xr.Dataset({"head_orientation": (("time", "world", "axis"), R,
-                                            attrs("1", "head axes (columns) in world coordinates"))},
-                      coords={"time": kin.time, "world": ["x", "y", "z"], "axis": ["x", "y", "z"]})
+    return xr.Dataset(
+        {"head_orientation": (("time", "world", "axis"), R, attrs("1", "head axes (columns) in world coordinates"))},
+        coords={"time": kin.time, "world": ["x", "y", "z"], "axis": ["x", "y", "z"]},
+    )
 
 
 def _vee(omega_hat):
@@ -132,8 +138,9 @@ def spatial_derivatives(xy, s):
     return theta, dtheta
 
 
-def head_frame(kin: xr.Dataset, morph: xr.Dataset, head_fraction=0.1, plane="global",
-               scheme="central", smoothing=0.0) -> xr.Dataset:
+def head_frame(
+    kin: xr.Dataset, morph: xr.Dataset, head_fraction=0.1, plane="global", scheme="central", smoothing=0.0
+) -> xr.Dataset:
     """The body in the head frame and the fictitious forces (S13-S15).
 
     Parameters
@@ -154,8 +161,11 @@ def head_frame(kin: xr.Dataset, morph: xr.Dataset, head_fraction=0.1, plane="glo
     t = kin.time.values
     s = kin.s.values
     P = kin.centreline.transpose("time", "s", "component").sel(component=["x", "y", "z"]).values
-    origin = (kin.head_position.transpose("time", "component").sel(component=["x", "y", "z"]).values
-              if "head_position" in kin else P[:, 0, :])
+    origin = (
+        kin.head_position.transpose("time", "component").sel(component=["x", "y", "z"]).values
+        if "head_position" in kin
+        else P[:, 0, :]
+    )
     R = orientation(kin, head_fraction, plane)
 
     # S13: positions in the head frame
@@ -170,8 +180,7 @@ def head_frame(kin: xr.Dataset, morph: xr.Dataset, head_fraction=0.1, plane="glo
 
     # S14: fictitious acceleration of every centreline point
     w = omega[:, None, :]
-    a_add = (-a_head[:, None, :] - 2.0 * np.cross(w, V) - np.cross(w, np.cross(w, X))
-             - np.cross(alpha[:, None, :], X))
+    a_add = -a_head[:, None, :] - 2.0 * np.cross(w, V) - np.cross(w, np.cross(w, X)) - np.cross(alpha[:, None, :], X)
     rho_A = (morph.density * morph.area).values
     rho_I = (morph.density * morph.second_moment).values
     f_fict = rho_A[None, :, None] * a_add[..., :2]  # S15
@@ -183,7 +192,10 @@ def head_frame(kin: xr.Dataset, morph: xr.Dataset, head_fraction=0.1, plane="glo
     eta = X[..., 1]
 
     head = "head"
-    da = lambda v, u, ln, dims=("time", "s"), **kw: (dims, v, attrs(u, ln, **kw))
+
+    def da(v, u, ln, dims=("time", "s"), **kw):
+        return dims, v, attrs(u, ln, **kw)
+
     ts2 = ("time", "s", "component")
     ds = xr.Dataset(
         {
@@ -194,22 +206,43 @@ def head_frame(kin: xr.Dataset, morph: xr.Dataset, head_fraction=0.1, plane="glo
             "theta": da(theta, "1", "section angle in the head frame (S6)"),
             "curvature": da(dtheta, "m-1", "dtheta/ds"),
             "velocity": da(V[..., :2], "m s-1", "centreline velocity relative to the head frame", ts2, frame=head),
-            "acceleration": da(A[..., :2], "m s-2", "centreline acceleration relative to the head frame", ts2, frame=head),
+            "acceleration": da(
+                A[..., :2], "m s-2", "centreline acceleration relative to the head frame", ts2, frame=head
+            ),
             "theta_t": da(theta_t, "s-1", "dtheta/dt"),
             "theta_tt": da(theta_tt, "s-2", "d2theta/dt2"),
             "out_of_plane": da(X[..., 2], "m", "centreline distance from the deformation plane"),
             "fictitious_acceleration": da(a_add[..., :2], "m s-2", "a_add of S14", ts2, frame=head),
             "head_position": (("time", "world"), origin, attrs("m", "snout position", frame="world")),
             "head_orientation": (("time", "world", "axis"), R, attrs("1", "head axes (columns) in world coordinates")),
-            "angular_velocity": (("time", "axis"), omega, attrs("s-1", "angular velocity of the head frame", frame=head)),
-            "angular_acceleration": (("time", "axis"), alpha, attrs("s-2", "angular acceleration of the head frame", frame=head)),
+            "angular_velocity": (
+                ("time", "axis"),
+                omega,
+                attrs("s-1", "angular velocity of the head frame", frame=head),
+            ),
+            "angular_acceleration": (
+                ("time", "axis"),
+                alpha,
+                attrs("s-2", "angular acceleration of the head frame", frame=head),
+            ),
             "head_acceleration": (("time", "axis"), a_head, attrs("m s-2", "acceleration of the snout", frame=head)),
         },
-        coords={"time": kin.time, "s": kin.s, "component": ["x", "y"], "axis": ["x", "y", "z"],
-                "world": ["x", "y", "z"]},
+        coords={
+            "time": kin.time,
+            "s": kin.s,
+            "component": ["x", "y"],
+            "axis": ["x", "y", "z"],
+            "world": ["x", "y", "z"],
+        },
     )
-    ds.attrs.update({"derivative_scheme": scheme, "head_fraction": head_fraction, "plane": plane,
-                     "orientation_source": "head_orientation" if "head_orientation" in kin else "derived"})
+    ds.attrs.update(
+        {
+            "derivative_scheme": scheme,
+            "head_fraction": head_fraction,
+            "plane": plane,
+            "orientation_source": "head_orientation" if "head_orientation" in kin else "derived",
+        }
+    )
     return ds
 
 

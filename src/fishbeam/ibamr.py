@@ -6,7 +6,7 @@ files' own metadata: dimension, levels, patch boxes, the processor and cluster f
 patch, variables with their centring and depth. Patch data are opened only when asked for, and
 the reader counts the patches and bytes it has read.
 
-Facts from real IBAMR output (shared/data/ibamr-eel3d-3level) that this reader relies on:
+Facts from real IBAMR output (data/ibamr-eel3d, written by IBAMR itself) that this reader relies on:
 patch datasets live at ``processor.PPPPP/level.LLLLL/patch.NNNNN/<name>`` with ``NNNNN`` the
 ``patch_number`` column of ``/extents/patch_map`` (numbered per level, across processors);
 depth-1 variables are named as such, deeper ones ``name.00``, ``name.01``, ...; data are 1-D
@@ -101,15 +101,24 @@ class VisItDump:
                 ratios = np.asarray(b["ratios_to_coarser_levels"][()]).reshape(n_levels, -1)[:, :dim]
                 names = [_str(n) for n in b["var_names"][()]]
                 depth = np.asarray(b["var_number_components"][()]).ravel()
-                cell = np.asarray(b["var_cell_centred"][()] if "var_cell_centred" in b else b["var_cell_centered"][()]).ravel()
+                cell = np.asarray(
+                    b["var_cell_centred"][()] if "var_cell_centred" in b else b["var_cell_centered"][()]
+                ).ravel()
                 variables = {n: Variable(n, int(d), bool(c)) for n, d, c in zip(names, depth, cell)}
                 pmap = f["extents/patch_map"][()]
                 pext = f["extents/patch_extents"][()]
                 patches = [
-                    Patch(i, int(m["level_number"]), int(m["patch_number"]), int(m["processor_number"]),
-                          int(m["file_cluster_number"]), tuple(int(v) for v in e["lower"][:dim]),
-                          tuple(int(v) for v in e["upper"][:dim]), tuple(float(v) for v in e["xlo"][:dim]),
-                          tuple(float(v) for v in e["xup"][:dim]))
+                    Patch(
+                        i,
+                        int(m["level_number"]),
+                        int(m["patch_number"]),
+                        int(m["processor_number"]),
+                        int(m["file_cluster_number"]),
+                        tuple(int(v) for v in e["lower"][:dim]),
+                        tuple(int(v) for v in e["upper"][:dim]),
+                        tuple(float(v) for v in e["xlo"][:dim]),
+                        tuple(float(v) for v in e["xup"][:dim]),
+                    )
                     for i, (m, e) in enumerate(zip(pmap, pext))
                 ]
                 extents = {}
@@ -137,8 +146,10 @@ class VisItDump:
 
     def variable(self, name) -> Variable:
         if name not in self.variables:
-            raise InputError(f"{self.path / 'summary.samrai'}: variable '{name}' is not in the dump "
-                             f"(has: {', '.join(self.variables)})")
+            raise InputError(
+                f"{self.path / 'summary.samrai'}: variable '{name}' is not in the dump "
+                f"(has: {', '.join(self.variables)})"
+            )
         return self.variables[name]
 
     def _file(self, cluster):
@@ -169,12 +180,20 @@ class VisItDump:
             except OSError as exc:
                 raise InputError(f"{f.filename}: dataset '{key}' cannot be read (truncated file?): {exc}") from exc
             if flat.size != np.prod(shape):
-                raise InputError(f"{f.filename}: dataset '{key}' has {flat.size} values, the summary's patch box "
-                                 f"needs {int(np.prod(shape))}")
+                raise InputError(
+                    f"{f.filename}: dataset '{key}' has {flat.size} values, the summary's patch box "
+                    f"needs {int(np.prod(shape))}"
+                )
             out[..., k] = flat.reshape(shape, order="F")
             self.bytes_read += flat.nbytes
         self.patches_read.add(patch.index)
         return out
+
+    def check_files(self):
+        """Open every processor-cluster file the summary lists (an InputError names the first
+        that is missing or cannot be read)."""
+        for cluster in sorted({p.cluster for p in self.patches}):
+            self._file(cluster)
 
     def close(self):
         for f in self._files.values():
@@ -193,23 +212,37 @@ class VisItDump:
         levels = []
         for L in range(self.n_levels):
             ps = self.patches_at(L)
-            levels.append({
-                "level": L, "patches": len(ps), "dx": self.dx[L].tolist(),
-                "ratio_to_coarser": None if L == 0 else self.ratios[L].tolist(),
-                "box_lower": np.min([p.xlo for p in ps], axis=0).tolist() if ps else None,
-                "box_upper": np.max([p.xup for p in ps], axis=0).tolist() if ps else None,
-                "cells": int(sum(np.prod(np.array(p.upper) - np.array(p.lower) + 1) for p in ps)),
-            })
+            levels.append(
+                {
+                    "level": L,
+                    "patches": len(ps),
+                    "dx": self.dx[L].tolist(),
+                    "ratio_to_coarser": None if L == 0 else self.ratios[L].tolist(),
+                    "box_lower": np.min([p.xlo for p in ps], axis=0).tolist() if ps else None,
+                    "box_upper": np.max([p.xup for p in ps], axis=0).tolist() if ps else None,
+                    "cells": int(sum(np.prod(np.array(p.upper) - np.array(p.lower) + 1) for p in ps)),
+                }
+            )
         level0 = self.patches_at(0)
         return {
-            "path": str(self.path), "time": self.time, "iteration": self.iteration, "dimension": self.dim,
-            "levels": levels, "domain_lower": self.xlo.tolist(),
+            "path": str(self.path),
+            "time": self.time,
+            "iteration": self.iteration,
+            "dimension": self.dim,
+            "levels": levels,
+            "domain_lower": self.xlo.tolist(),
             "domain_upper": np.max([p.xup for p in level0], axis=0).tolist() if level0 else None,
             "processor_cluster_files": sorted({p.cluster for p in self.patches}),
-            "variables": [{"name": v.name, "depth": v.depth, "centring": "cell" if v.cell_centred else "node",
-                           "min": [self.extents.get(c, (None, None))[0] for c in v.components],
-                           "max": [self.extents.get(c, (None, None))[1] for c in v.components]}
-                          for v in self.variables.values()],
+            "variables": [
+                {
+                    "name": v.name,
+                    "depth": v.depth,
+                    "centring": "cell" if v.cell_centred else "node",
+                    "min": [self.extents.get(c, (None, None))[0] for c in v.components],
+                    "max": [self.extents.get(c, (None, None))[1] for c in v.components],
+                }
+                for v in self.variables.values()
+            ],
         }
 
 

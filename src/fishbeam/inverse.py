@@ -69,12 +69,13 @@ class _System:
     def split(self, c):
         """Nondimensional unknowns (..., 3 nk) -> physical N, Q, M control values."""
         k = self.nk
-        return c[..., :k] * self.F, c[..., k:2 * k] * self.F, c[..., 2 * k:] * self.F * self.length
+        return c[..., :k] * self.F, c[..., k : 2 * k] * self.F, c[..., 2 * k :] * self.F * self.length
 
     def weighted(self, rf, rm):
         """Stack residuals into the nondimensional vector (..., 3 ns)."""
-        return np.concatenate([rf[..., 0] * self.length / self.F, rf[..., 1] * self.length / self.F,
-                               rm / self.F], axis=-1)
+        return np.concatenate(
+            [rf[..., 0] * self.length / self.F, rf[..., 1] * self.length / self.F, rm / self.F], axis=-1
+        )
 
     def evaluate(self, c, idx=slice(None)):
         """Nondimensional residual vector for nondimensional unknowns ``c``."""
@@ -94,8 +95,16 @@ class _System:
         zero, one = np.zeros((nt, ns)), np.ones((nt, ns))
         b = self.body
         r0f, r0m = residuals(zero, zero, zero, zero, zero, zero, b)
-        lin = BodyState(b.theta, b.dtheta_ds, np.zeros_like(b.acceleration), np.zeros_like(b.theta_tt),
-                        b.rho_A, b.rho_I, np.zeros_like(b.force), np.zeros_like(b.moment))
+        lin = BodyState(
+            b.theta,
+            b.dtheta_ds,
+            np.zeros_like(b.acceleration),
+            np.zeros_like(b.theta_tt),
+            b.rho_A,
+            b.rho_I,
+            np.zeros_like(b.force),
+            np.zeros_like(b.moment),
+        )
         args = [zero] * 6
         coef = []
         for k in range(6):  # d residual / d (N, dN, Q, dQ, M, dM)
@@ -108,14 +117,17 @@ class _System:
         for j, (k_val, k_der, unit) in enumerate(((0, 1, F), (2, 3, F), (4, 5, F * L))):
             cols = slice(j * nk, (j + 1) * nk)
             # rows: x-force, y-force (weighted by L/F), moment (weighted by 1/F); columns scaled by unit
-            for r, (w, sel) in enumerate(((L / F, lambda c: c[0][..., 0]), (L / F, lambda c: c[0][..., 1]),
-                                          (1.0 / F, lambda c: c[1]))):
+            for r, (w, sel) in enumerate(
+                ((L / F, lambda c: c[0][..., 0]), (L / F, lambda c: c[0][..., 1]), (1.0 / F, lambda c: c[1]))
+            ):
                 a_val = sel(coef[k_val]) * (w * unit)
                 a_der = sel(coef[k_der]) * (w * unit)
-                block = A[:, r * ns:(r + 1) * ns, cols]
+                block = A[:, r * ns : (r + 1) * ns, cols]
                 np.multiply(a_val[..., None], B, out=block)
                 block += a_der[..., None] * dB
         return A, -self.weighted(r0f, r0m)
+
+
 def solve_linear(system: _System):
     """All time steps at once: batched normal equations of the nondimensional least-squares
     problem (well conditioned: cond(A) ~ 20 on the reference swimmer, so forming A^T A loses
@@ -154,8 +166,9 @@ def body_state(frame: xr.Dataset, morph: xr.Dataset, force, moment) -> BodyState
     )
 
 
-def reconstruct(frame: xr.Dataset, morph: xr.Dataset, force, moment, n_control=12, degree=5,
-                fixed_ends=True, solver="linear") -> xr.Dataset:
+def reconstruct(
+    frame: xr.Dataset, morph: xr.Dataset, force, moment, n_control=12, degree=5, fixed_ends=True, solver="linear"
+) -> xr.Dataset:
     """Internal forces and moments along the body at every time (``internal_forces.nc``).
 
     Parameters
@@ -188,7 +201,7 @@ def reconstruct(frame: xr.Dataset, morph: xr.Dataset, force, moment, n_control=1
     B, dB = system.B, system.dB
     N, Q, M = cN @ B.T, cQ @ B.T, cM @ B.T
     rf, rm = residuals(N, cN @ dB.T, Q, cQ @ dB.T, M, cM @ dB.T, body)
-    ctrl = lambda a: spline.full_values(a)
+    ctrl = spline.full_values
     out = xr.Dataset(
         {
             "normal_force": (("time", "s"), N, attrs("N", "normal force N (positive in compression)")),
@@ -200,9 +213,12 @@ def reconstruct(frame: xr.Dataset, morph: xr.Dataset, force, moment, n_control=1
             "shear_force_control": (("time", "control"), ctrl(cQ), attrs("N", "control-point values of Q")),
             "bending_moment_control": (("time", "control"), ctrl(cM), attrs("N m", "control-point values of M")),
         },
-        coords={"time": frame.time, "s": frame.s, "component": ["x", "y"],
-                "s_control": ("control", spline.s_control, attrs("m", "control-point positions"))},
+        coords={
+            "time": frame.time,
+            "s": frame.s,
+            "component": ["x", "y"],
+            "s_control": ("control", spline.s_control, attrs("m", "control-point positions")),
+        },
     )
-    out.attrs.update({"solver": solver, "n_control": n_control, "spline_degree": degree,
-                      "fixed_ends": int(fixed_ends)})
+    out.attrs.update({"solver": solver, "n_control": n_control, "spline_degree": degree, "fixed_ends": int(fixed_ends)})
     return out

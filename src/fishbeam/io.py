@@ -80,9 +80,7 @@ def check_variable(
         raise InputError(f"{source}: variable '{name}' is missing (has: {sorted(ds.variables)})")
     da = ds[name]
     if dims is not None and set(da.dims) != set(dims):
-        raise InputError(
-            f"{source}: variable '{name}' has dimensions {da.dims}, expected {tuple(dims)}"
-        )
+        raise InputError(f"{source}: variable '{name}' has dimensions {da.dims}, expected {tuple(dims)}")
     if units is not None:
         got = da.attrs.get("units")
         if got is None:
@@ -97,9 +95,7 @@ def check_variable(
         if bad.any():
             idx = np.argwhere(bad)[0]
             where = ", ".join(f"{d}={i}" for d, i in zip(da.dims, idx))
-            raise InputError(
-                f"{source}: variable '{name}' has {int(bad.sum())} NaN/inf values (first at {where})"
-            )
+            raise InputError(f"{source}: variable '{name}' has {int(bad.sum())} NaN/inf values (first at {where})")
     return da
 
 

@@ -87,8 +87,10 @@ class KinematicsInterpolator:
         data's precision (fishbeam never extrapolates)."""
         lo, hi = self.t[0], self.t[-1]
         if t < lo - self.tolerance or t > hi + self.tolerance:
-            raise InputError(f"{source}: time {t:.9g} s lies outside the kinematics ({lo:.9g} .. {hi:.9g} s, "
-                             f"precision {self.tolerance:.2g} s); fishbeam does not extrapolate")
+            raise InputError(
+                f"{source}: time {t:.9g} s lies outside the kinematics ({lo:.9g} .. {hi:.9g} s, "
+                f"precision {self.tolerance:.2g} s); fishbeam does not extrapolate"
+            )
         return float(np.clip(t, lo, hi))
 
     def centreline(self, t):

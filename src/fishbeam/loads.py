@@ -23,9 +23,11 @@ def overlap(times, window_times, source="fluid forces"):
     tol = max(time_precision(times), time_precision(window_times), 1e-9 * max(hi - lo, 1e-30))
     mask = (times >= lo - tol) & (times <= hi + tol)
     if mask.sum() < 3:
-        raise InputError(f"{source} cover {lo:.6g} .. {hi:.6g} s and the kinematics "
-                         f"{times[0]:.6g} .. {times[-1]:.6g} s: the time grids do not overlap "
-                         "(at least 3 common samples needed)")
+        raise InputError(
+            f"{source} cover {lo:.6g} .. {hi:.6g} s and the kinematics "
+            f"{times[0]:.6g} .. {times[-1]:.6g} s: the time grids do not overlap "
+            "(at least 3 common samples needed)"
+        )
     return mask
 
 

@@ -114,8 +114,9 @@ def larva_profile(u, tip_fraction=0.1, widest=0.2, snout_fraction=0.5):
     return np.where(u < widest, head, tail)
 
 
-def larva_morphology(length=3.8e-3, n=101, max_width=0.45e-3, max_height=0.55e-3, density=1000.0,
-                     tip_fraction=0.1, widest=0.2) -> xr.Dataset:
+def larva_morphology(
+    length=3.8e-3, n=101, max_width=0.45e-3, max_height=0.55e-3, density=1000.0, tip_fraction=0.1, widest=0.2
+) -> xr.Dataset:
     """A zebrafish-larva-like body of ``n`` stations: smooth profile :func:`larva_profile` for
     width and height, uniform density."""
     s = np.linspace(0.0, length, n)

@@ -41,10 +41,16 @@ def cantilever_figure(sim, summary):
     c = sim.centreline.values[-1]
     ax.plot(c[:, 0] * 1e3, c[:, 1] * 1e3, "-", color="0.4", lw=1.5, label=f"simulated, n = {summary['n']}")
     ax.plot(*(np.array(summary["elastica_tip"]) * 1e3), "o", mfc="none", color="g", label="elastica tip")
-    ax.annotate("", xy=(c[-1, 0] * 1e3, c[-1, 1] * 1e3 - 25), xytext=(c[-1, 0] * 1e3, c[-1, 1] * 1e3),
-                arrowprops=dict(arrowstyle="->", color="g", lw=2))
+    ax.annotate(
+        "",
+        xy=(c[-1, 0] * 1e3, c[-1, 1] * 1e3 - 25),
+        xytext=(c[-1, 0] * 1e3, c[-1, 1] * 1e3),
+        arrowprops=dict(arrowstyle="->", color="g", lw=2),
+    )
     for x, y in c[::8]:
-        ax.annotate("", xy=(x * 1e3, y * 1e3 - 10), xytext=(x * 1e3, y * 1e3), arrowprops=dict(arrowstyle="->", color="r"))
+        ax.annotate(
+            "", xy=(x * 1e3, y * 1e3 - 10), xytext=(x * 1e3, y * 1e3), arrowprops=dict(arrowstyle="->", color="r")
+        )
     ax.set_aspect("equal")
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("y [mm]")
@@ -66,7 +72,11 @@ def swimmer_figures(ref, out):
         ax.plot(c[i, :, 0], c[i, :, 1], color="0.6", lw=0.7)
     ax.plot(c[:, 0, 0], c[:, 0, 1], color="g", label="head")
     ax.plot(c[:, -1, 0], c[:, -1, 1], color="purple", label="tail")
-    ax.set_aspect("equal"); ax.set_title("B: motion"); ax.set_xlabel("x [mm]"); ax.set_ylabel("y [mm]"); ax.legend()
+    ax.set_aspect("equal")
+    ax.set_title("B: motion")
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    ax.legend()
     ax = axs[0, 1]
     idx = np.flatnonzero(mask)
     cmap = plt.get_cmap("twilight")
@@ -74,7 +84,9 @@ def swimmer_figures(ref, out):
         phase = (t[j] - t[idx[0]]) / T
         ax.plot(c[j, :, 0], c[j, :, 1], color=cmap(phase), lw=1)
     ax.plot(c[idx, 0, 0], c[idx, 0, 1], "k", lw=1)
-    ax.set_aspect("equal"); ax.set_title("C: selected cycle, coloured by phase"); ax.set_xlabel("x [mm]")
+    ax.set_aspect("equal")
+    ax.set_title("C: selected cycle, coloured by phase")
+    ax.set_xlabel("x [mm]")
     _map(axs[1, 0], t[mask], ref.s.values, ref.elastic_moment.values[mask] * 1e9, "D: elastic moment", "nN m", T, L)
     _map(axs[1, 1], t[mask], ref.s.values, ref.muscle_moment.values[mask] * 1e9, "E: muscle moment", "nN m", T, L)
     fig.tight_layout()
@@ -88,8 +100,9 @@ def reconstruction_figure(out, summary):
     t = out.time.values
     mask = (t >= out.attrs["cycle_start"] - 1e-12) & (t <= out.attrs["cycle_end"] + 1e-12)
     fig, axs = plt.subplots(3, 3, figsize=(13, 10))
-    for col, (q, label, unit, k) in enumerate((("normal_force", "N", "uN", 1e6), ("shear_force", "Q", "uN", 1e6),
-                                               ("bending_moment", "M", "nN m", 1e9))):
+    for col, (q, label, unit, k) in enumerate(
+        (("normal_force", "N", "uN", 1e6), ("shear_force", "Q", "uN", 1e6), ("bending_moment", "M", "nN m", 1e9))
+    ):
         ref = out[f"reference_{q}"].values[mask] * k
         rec = out[f"reconstructed_{q}"].values[mask] * k
         vmax = np.abs(ref).max()
@@ -108,16 +121,40 @@ def trial_maps(kin_frame, internal, power, period, length, nondimensional=False)
     fig, axs = plt.subplots(2, 2, figsize=(12, 8))
     t = internal.time.values
     scale = (lambda k, unit: (1.0, "nondimensional")) if nondimensional else (lambda k, unit: (k, unit))
-    _map(axs[0, 0], t, internal.s.values, kin_frame.curvature.sel(time=internal.time).values * length,
-         "curvature", "kappa l [-]", period, length)
+    _map(
+        axs[0, 0],
+        t,
+        internal.s.values,
+        kin_frame.curvature.sel(time=internal.time).values * length,
+        "curvature",
+        "kappa l [-]",
+        period,
+        length,
+    )
     k, u = scale(1e9, "nN m")
     _map(axs[0, 1], t, internal.s.values, internal.bending_moment.values * k, "bending moment M", u, period, length)
     k, u = scale(1e6, "uW m-1")
-    _map(axs[1, 0], power.time.values, power.s.values, power.fluid_power.values * k, "power to the fluid (S17)",
-         u, period, length)
+    _map(
+        axs[1, 0],
+        power.time.values,
+        power.s.values,
+        power.fluid_power.values * k,
+        "power to the fluid (S17)",
+        u,
+        period,
+        length,
+    )
     k, u = scale(1e3, "mN m-1")
-    _map(axs[1, 1], t, internal.s.values, internal.fluid_force.sel(component="y").values * k,
-         "lateral fluid force (head frame)", u, period, length)
+    _map(
+        axs[1, 1],
+        t,
+        internal.s.values,
+        internal.fluid_force.sel(component="y").values * k,
+        "lateral fluid force (head frame)",
+        u,
+        period,
+        length,
+    )
     if nondimensional:
         fig.suptitle("nondimensional CFD units")
     fig.tight_layout()
@@ -160,10 +197,14 @@ def comparison_figure(a, b, label_a, label_b, period, length, title):
     j = a.sizes["s"] // 2
     axs[1, 0].plot(a.s / length, a.values[i] * 1e9, "k", label=label_a)
     axs[1, 0].plot(b.s / length, b.values[i] * 1e9, "r--", label=label_b)
-    axs[1, 0].set_xlabel("s / l"); axs[1, 0].set_ylabel("M [nN m]"); axs[1, 0].legend(); axs[1, 0].set_title("one time")
+    axs[1, 0].set_xlabel("s / l")
+    axs[1, 0].set_ylabel("M [nN m]")
+    axs[1, 0].legend()
+    axs[1, 0].set_title("one time")
     axs[1, 1].plot((a.time - a.time[0]) / period, a.values[:, j] * 1e9, "k", label=label_a)
     axs[1, 1].plot((b.time - b.time[0]) / period, b.values[:, j] * 1e9, "r--", label=label_b)
-    axs[1, 1].set_xlabel("t / T"); axs[1, 1].set_title("s = l/2")
+    axs[1, 1].set_xlabel("t / T")
+    axs[1, 1].set_title("s = l/2")
     fig.suptitle(title)
     fig.tight_layout()
     return fig
@@ -180,16 +221,43 @@ def model_comparison_figure(datasets, period, length):
     for i, lab in enumerate(labels):
         d = datasets[lab].sel(time=np.intersect1d(ref.time.values, datasets[lab].time.values))
         r = ref.sel(time=d.time)
-        _map(axs[i, 0], d.time.values, d.s.values, d.fluid_force.sel(component="y").values * 1e3,
-             f"{lab}: lateral fluid force", "mN m-1", period, length, vmax=fmax)
-        _map(axs[i, 1], d.time.values, d.s.values, d.bending_moment.values * 1e9, f"{lab}: bending moment", "nN m",
-             period, length, vmax=mmax)
+        _map(
+            axs[i, 0],
+            d.time.values,
+            d.s.values,
+            d.fluid_force.sel(component="y").values * 1e3,
+            f"{lab}: lateral fluid force",
+            "mN m-1",
+            period,
+            length,
+            vmax=fmax,
+        )
+        _map(
+            axs[i, 1],
+            d.time.values,
+            d.s.values,
+            d.bending_moment.values * 1e9,
+            f"{lab}: bending moment",
+            "nN m",
+            period,
+            length,
+            vmax=mmax,
+        )
         if i == 0:
             axs[i, 2].axis("off")
             axs[i, 2].text(0.5, 0.5, f"{lab}: the reference", ha="center", va="center", transform=axs[i, 2].transAxes)
             continue
-        _map(axs[i, 2], d.time.values, d.s.values, (d.bending_moment - r.bending_moment).values * 1e9,
-             f"{lab} - {labels[0]}: bending moment", "nN m", period, length, vmax=mmax)
+        _map(
+            axs[i, 2],
+            d.time.values,
+            d.s.values,
+            (d.bending_moment - r.bending_moment).values * 1e9,
+            f"{lab} - {labels[0]}: bending moment",
+            "nN m",
+            period,
+            length,
+            vmax=mmax,
+        )
     fig.tight_layout()
     return fig
 
@@ -207,8 +275,11 @@ def ibamr_force_figure(summary):
             ax.plot(t, np.array(r["raw_traction"])[:, k], "C3--s", label="raw traction (S1-S3)")
             ax.plot(t, np.array(r["corrected_force"])[:, k], "C0-^", label="control volume")
             ax.axhline(0, color="0.8", lw=0.8)
-            ax.set_title(f"F_{comp}, offset {r['offset_cells']:g} cells "
-                         f"(max error {r['max_corrected_error_over_peak']:.2f})" if k == 0 else f"F_{comp}")
+            ax.set_title(
+                f"F_{comp}, offset {r['offset_cells']:g} cells (max error {r['max_corrected_error_over_peak']:.2f})"
+                if k == 0
+                else f"F_{comp}"
+            )
             ax.set_ylabel(f"F_{comp} (nondimensional)")
             if k == 1:
                 ax.set_xlabel("t (nondimensional)")

@@ -36,13 +36,24 @@ def power(kin: xr.Dataset, morph: xr.Dataset, fluid_force_world, scheme="central
     p_fluid = -np.sum(np.asarray(fluid_force_world) * v, axis=-1)  # S17
     e_kin = 0.5 * rho_A[None, :] * np.sum(v**2, axis=-1)  # S18
     p_kin, _ = time_derivatives(e_kin, t, scheme, smoothing)  # S19
-    integ = lambda a: np.trapezoid(a, s, axis=-1)
+
+    def integ(a):
+        return np.trapezoid(a, s, axis=-1)
+
     return xr.Dataset(
         {
-            "fluid_power": (("time", "s"), p_fluid, attrs("W m-1", "power the fish delivers to the fluid per unit length (S17)")),
+            "fluid_power": (
+                ("time", "s"),
+                p_fluid,
+                attrs("W m-1", "power the fish delivers to the fluid per unit length (S17)"),
+            ),
             "kinetic_energy": (("time", "s"), e_kin, attrs("J m-1", "kinetic energy per unit length (S18)")),
             "kinetic_power": (("time", "s"), p_kin, attrs("W m-1", "rate of kinetic energy per unit length (S19)")),
-            "total_fluid_power": (("time",), integ(p_fluid), attrs("W", "power delivered to the fluid by the whole body")),
+            "total_fluid_power": (
+                ("time",),
+                integ(p_fluid),
+                attrs("W", "power delivered to the fluid by the whole body"),
+            ),
             "total_kinetic_power": (("time",), integ(p_kin), attrs("W", "rate of kinetic energy of the whole body")),
             "total_kinetic_energy": (("time",), integ(e_kin), attrs("J", "kinetic energy of the whole body")),
             "velocity": (("time", "s", "component_world"), v, attrs("m s-1", "centreline velocity", frame="world")),

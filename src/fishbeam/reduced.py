@@ -92,10 +92,19 @@ def resistive(v, t, n, z, width, height, rho, mu, length, c: ResistiveCoefficien
         CT = 2 * np.pi * mu / (L - 0.5)
         return -(CT[None, :, None] * vt + CN[None, :, None] * (vn + vz))
     P = ellipse_perimeter(width, height)
-    mag = lambda u: np.linalg.norm(u, axis=-1, keepdims=True)
-    return -0.5 * rho * (c.normal_drag * height[None, :, None] * mag(vn) * vn
-                         + c.normal_drag * width[None, :, None] * mag(vz) * vz
-                         + c.tangential_drag * P[None, :, None] * mag(vt) * vt)
+
+    def mag(u):
+        return np.linalg.norm(u, axis=-1, keepdims=True)
+
+    return (
+        -0.5
+        * rho
+        * (
+            c.normal_drag * height[None, :, None] * mag(vn) * vn
+            + c.normal_drag * width[None, :, None] * mag(vz) * vz
+            + c.tangential_drag * P[None, :, None] * mag(vt) * vt
+        )
+    )
 
 
 def added_mass(height, rho):
@@ -114,9 +123,16 @@ def reactive(v, t, n, s, times, m_a, scheme="central"):
     return -dmom + np.gradient(flux, s, axis=1, edge_order=2)
 
 
-def reduced_fluid_forces(kin: xr.Dataset, frame: xr.Dataset, morph: xr.Dataset, model: str, fluid_density: float,
-                         viscosity: float, coefficients: ResistiveCoefficients = ResistiveCoefficients(),
-                         scheme="central") -> xr.Dataset:
+def reduced_fluid_forces(
+    kin: xr.Dataset,
+    frame: xr.Dataset,
+    morph: xr.Dataset,
+    model: str,
+    fluid_density: float,
+    viscosity: float,
+    coefficients: ResistiveCoefficients = ResistiveCoefficients(),
+    scheme="central",
+) -> xr.Dataset:
     """``fluid_forces.nc`` from kinematics with ``model`` = ``rft`` or ``ebt``.
 
     ``frame`` is the fictitious-force stage's output (or :func:`fishbeam.frames.orientation_dataset`)
@@ -128,9 +144,13 @@ def reduced_fluid_forces(kin: xr.Dataset, frame: xr.Dataset, morph: xr.Dataset, 
         if not (np.isfinite(val) and val > 0):
             raise InputError(f"{name} must be a positive number (SI), got {val!r}")
     times, s = kin.time.values, kin.s.values
-    if frame.sizes["time"] != times.size or not np.allclose(frame.time.values, times, rtol=0, atol=1e-12 * max(1.0, abs(times[-1]))):
-        raise InputError("the head frame's times differ from the kinematics' (was fictitious_forces.nc made "
-                         "from this kinematics file?)")
+    if frame.sizes["time"] != times.size or not np.allclose(
+        frame.time.values, times, rtol=0, atol=1e-12 * max(1.0, abs(times[-1]))
+    ):
+        raise InputError(
+            "the head frame's times differ from the kinematics' (was fictitious_forces.nc made "
+            "from this kinematics file?)"
+        )
     morph = on_grid(morph, s)
     width, height = morph.width.values, morph.height.values
     x = kin.centreline.transpose("time", "s", "component").sel(component=["x", "y", "z"]).values
@@ -140,7 +160,15 @@ def reduced_fluid_forces(kin: xr.Dataset, frame: xr.Dataset, morph: xr.Dataset, 
     f = resistive(v, t, n, z, width, height, fluid_density, viscosity, float(s[-1]), coefficients)
     if model == "ebt":
         f = f + reactive(v, t, n, s, times, added_mass(height, fluid_density), scheme)
-    return fluid_forces_dataset(times, s, f, np.zeros(f.shape[:2]), source=model,
-                                resistive_model=coefficients.model, wavelength=coefficients.wavelength,
-                                normal_drag=coefficients.normal_drag, tangential_drag=coefficients.tangential_drag,
-                                moment_model="none (no reduced model gives a distributed in-plane moment)")
+    return fluid_forces_dataset(
+        times,
+        s,
+        f,
+        np.zeros(f.shape[:2]),
+        source=model,
+        resistive_model=coefficients.model,
+        wavelength=coefficients.wavelength,
+        normal_drag=coefficients.normal_drag,
+        tangential_drag=coefficients.tangential_drag,
+        moment_model="none (no reduced model gives a distributed in-plane moment)",
+    )

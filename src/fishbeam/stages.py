@@ -23,8 +23,22 @@ def fictitious(kin, morph, head_fraction=0.1, plane="global", derivative_scheme=
     return _frames.head_frame(kin, on_grid(morph, kin.s.values), head_fraction, plane, derivative_scheme, smoothing)
 
 
-def fluid_chunk(dumps_dir, chunk, n_chunks, kin, frame, morph, units: CFDUnits, fluid_density, viscosity,
-                surface: SurfaceParameters, control: ControlVolume, pressure="P", velocity="U", progress=None):
+def fluid_chunk(
+    dumps_dir,
+    chunk,
+    n_chunks,
+    kin,
+    frame,
+    morph,
+    units: CFDUnits,
+    fluid_density,
+    viscosity,
+    surface: SurfaceParameters,
+    control: ControlVolume,
+    pressure="P",
+    velocity="U",
+    progress=None,
+):
     """Per-dump fluid-force terms of chunk ``chunk`` (0-based) of ``n_chunks`` contiguous blocks of the dumps.
 
     The offset in cells refers to the finest cell of all the trial's dumps, so every chunk builds
@@ -32,12 +46,36 @@ def fluid_chunk(dumps_dir, chunk, n_chunks, kin, frame, morph, units: CFDUnits, 
     mine, every = trial_dumps(dumps_dir, chunk, n_chunks)
     if not mine:
         return xr.Dataset()
-    return ibamr_chunk(mine, kin, frame, morph, units, fluid_density, viscosity, surface, control,
-                       finest_cell(every, units), pressure, velocity, progress)
+    return ibamr_chunk(
+        mine,
+        kin,
+        frame,
+        morph,
+        units,
+        fluid_density,
+        viscosity,
+        surface,
+        control,
+        finest_cell(every, units),
+        pressure,
+        velocity,
+        progress,
+    )
 
 
-def fluid_forces(source, *, chunks=None, precomputed=None, kin=None, frame=None, morph=None, fluid_density=None,
-                 viscosity=None, reduced: ResistiveCoefficients | None = None, derivative_scheme="central"):
+def fluid_forces(
+    source,
+    *,
+    chunks=None,
+    precomputed=None,
+    kin=None,
+    frame=None,
+    morph=None,
+    fluid_density=None,
+    viscosity=None,
+    reduced: ResistiveCoefficients | None = None,
+    derivative_scheme="central",
+):
     """``fluid_forces.nc`` of a trial from its fluid source (see :mod:`fishbeam.fluid`).
 
     ``ibamr``: ``chunks`` (datasets from :func:`fluid_chunk`); ``precomputed``: the file
@@ -49,13 +87,15 @@ def fluid_forces(source, *, chunks=None, precomputed=None, kin=None, frame=None,
     if source == "precomputed":
         return _fluid.precomputed(precomputed, kin)
     if source in ("rft", "ebt"):
-        return reduced_fluid_forces(kin, frame, morph, source, fluid_density, viscosity,
-                                    reduced or ResistiveCoefficients(), derivative_scheme)
+        return reduced_fluid_forces(
+            kin, frame, morph, source, fluid_density, viscosity, reduced or ResistiveCoefficients(), derivative_scheme
+        )
     raise InputError(f"unknown fluid source {source!r}; choose one of {_fluid.SOURCES}")
 
 
-def internal_forces(frame: xr.Dataset, fluid: xr.Dataset, morph, n_control=12, spline_degree=5, fixed_ends=True,
-                    solver="linear") -> xr.Dataset:
+def internal_forces(
+    frame: xr.Dataset, fluid: xr.Dataset, morph, n_control=12, spline_degree=5, fixed_ends=True, solver="linear"
+) -> xr.Dataset:
     """Inverse dynamics at the kinematics times the fluid forces cover (``internal_forces.nc``).
 
     The world-frame fluid forces are interpolated to the kinematics' (time, s) grid and rotated
@@ -65,14 +105,27 @@ def internal_forces(frame: xr.Dataset, fluid: xr.Dataset, morph, n_control=12, s
     R = fr.head_orientation.transpose("time", "world", "axis").values
     loads = on_kinematics_grid(fluid, fr.time.values, fr.s.values, R)
     morph = on_grid(morph, fr.s.values)
-    out = _inverse.reconstruct(fr, morph, loads["force"] + fr.force.values, loads["moment"] + fr.moment.values,
-                               n_control, spline_degree, fixed_ends, solver)
-    out["fluid_force"] = (("time", "s", "component"), loads["force"],
-                          attrs("N m-1", "fluid force used (interpolated, head frame)", frame="head"))
+    out = _inverse.reconstruct(
+        fr,
+        morph,
+        loads["force"] + fr.force.values,
+        loads["moment"] + fr.moment.values,
+        n_control,
+        spline_degree,
+        fixed_ends,
+        solver,
+    )
+    out["fluid_force"] = (
+        ("time", "s", "component"),
+        loads["force"],
+        attrs("N m-1", "fluid force used (interpolated, head frame)", frame="head"),
+    )
     out["curvature"] = fr.curvature
-    out.attrs["fluid_force_interpolation"] = ("cubic spline in time from the fluid-force times, linear in s from "
-                                              "segment centres (end values held), then rotated into the head frame "
-                                              "of fictitious_forces.nc; no extrapolation")
+    out.attrs["fluid_force_interpolation"] = (
+        "cubic spline in time from the fluid-force times, linear in s from "
+        "segment centres (end values held), then rotated into the head frame "
+        "of fictitious_forces.nc; no extrapolation"
+    )
     return out
 
 

@@ -79,8 +79,19 @@ def _cap(rim, rim_normal, centre, t_end, radial, offset, n_cap):
     return verts, centres
 
 
-def body_surface(centreline, s, width, height, normal, n_segments=40, rings_per_segment=3,
-                 points_per_ring=24, offset=0.0, cap_rings=6, section_axis=None) -> BodySurface:
+def body_surface(
+    centreline,
+    s,
+    width,
+    height,
+    normal,
+    n_segments=40,
+    rings_per_segment=3,
+    points_per_ring=24,
+    offset=0.0,
+    cap_rings=6,
+    section_axis=None,
+) -> BodySurface:
     """Build the offset body surface.
 
     Parameters
@@ -116,8 +127,11 @@ def body_surface(centreline, s, width, height, normal, n_segments=40, rings_per_
     m = points_per_ring
     phi = np.linspace(0, 2 * np.pi, m, endpoint=False)
     radial = np.cos(phi)[None, :, None] * lat[:, None, :] + np.sin(phi)[None, :, None] * d[:, None, :]
-    skin = (c[:, None, :] + w[:, None, None] * np.cos(phi)[None, :, None] * lat[:, None, :]
-            + h[:, None, None] * np.sin(phi)[None, :, None] * d[:, None, :])
+    skin = (
+        c[:, None, :]
+        + w[:, None, None] * np.cos(phi)[None, :, None] * lat[:, None, :]
+        + h[:, None, None] * np.sin(phi)[None, :, None] * d[:, None, :]
+    )
     j = np.arange(m)
     jn = (j + 1) % m
     seg_body = np.minimum(np.arange(n_body - 1) // rings_per_segment, n_segments - 1)
@@ -151,8 +165,9 @@ def body_surface(centreline, s, width, height, normal, n_segments=40, rings_per_
     verts = np.concatenate([rings.reshape(-1, 3), ends])
     e0, e1 = n_rings * m, n_rings * m + 1
     last = (n_rings - 1) * m
-    faces = np.concatenate([tube_faces(n_rings), np.stack([np.full(m, e0), j, jn], 1),
-                            np.stack([np.full(m, e1), last + jn, last + j], 1)])
+    faces = np.concatenate(
+        [tube_faces(n_rings), np.stack([np.full(m, e0), j, jn], 1), np.stack([np.full(m, e1), last + jn, last + j], 1)]
+    )
     seg = np.concatenate([np.repeat(ring_segment, 2 * m), np.zeros(m, int), np.full(m, n_segments - 1)])
     mesh = trimesh.Trimesh(verts, faces, process=False)
     if mesh.volume < 0:

@@ -22,10 +22,19 @@ UNITS_ATTRIBUTE = "unit_system"
 
 # symbol -> (SI factor, exponents of (m, kg, s))
 _BASE = {
-    "m": (1.0, (1, 0, 0)), "metre": (1.0, (1, 0, 0)), "meter": (1.0, (1, 0, 0)),
-    "g": (1e-3, (0, 1, 0)), "s": (1.0, (0, 0, 1)), "sec": (1.0, (0, 0, 1)),
-    "N": (1.0, (1, 1, -2)), "Pa": (1.0, (-1, 1, -2)), "J": (1.0, (2, 1, -2)), "W": (1.0, (2, 1, -3)),
-    "rad": (1.0, (0, 0, 0)), "1": (1.0, (0, 0, 0)), "Hz": (1.0, (0, 0, -1)),
+    "m": (1.0, (1, 0, 0)),
+    "metre": (1.0, (1, 0, 0)),
+    "meter": (1.0, (1, 0, 0)),
+    "g": (1e-3, (0, 1, 0)),
+    "s": (1.0, (0, 0, 1)),
+    "sec": (1.0, (0, 0, 1)),
+    "N": (1.0, (1, 1, -2)),
+    "Pa": (1.0, (-1, 1, -2)),
+    "J": (1.0, (2, 1, -2)),
+    "W": (1.0, (2, 1, -3)),
+    "rad": (1.0, (0, 0, 0)),
+    "1": (1.0, (0, 0, 0)),
+    "Hz": (1.0, (0, 0, -1)),
 }
 _PREFIX = {"p": 1e-12, "n": 1e-9, "u": 1e-6, "µ": 1e-6, "μ": 1e-6, "m": 1e-3, "c": 1e-2, "d": 1e-1, "k": 1e3, "M": 1e6}
 _FACTOR = re.compile(r"^([A-Za-zµμ]+|1)\^?(-?\d+)?$")
@@ -71,8 +80,9 @@ def convert(da: xr.DataArray, target: str, source: str, name: str) -> xr.DataArr
     """``da`` in ``target`` units (values scaled, ``units`` attribute set), or an InputError."""
     got = da.attrs.get("units")
     if got is None:
-        raise InputError(f"{source}: variable '{name}' has no 'units' attribute (expected '{target}' or a unit "
-                         "of the same kind)")
+        raise InputError(
+            f"{source}: variable '{name}' has no 'units' attribute (expected '{target}' or a unit of the same kind)"
+        )
     try:
         k = si_factor(got, target)
     except ValueError as exc:

@@ -5,14 +5,23 @@ Each function runs one study and returns ``(dataset, summary)``; the workflow wr
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import xarray as xr
 
+from .amr import Sampler
+from .eel3d import read_table
+from .fluid import gather_ibamr
+from .fluidforces import CFDUnits, ControlVolume, SurfaceParameters, finest_cell, fluid_forces, ibamr_chunk
 from .forward import simulate
 from .frames import head_frame, world_to_head
+from .ibamr import VisItDump
 from .inverse import reconstruct
 from .io import attrs
+from .kinematics import KinematicsInterpolator
 from .reference.beams import Cantilever
+from .reference.stokeslet_body import StokesletBody
 from .reference.swimmer import SwimmerParameters, reference_dataset, simulate_swimmer
 
 
@@ -26,14 +35,22 @@ def cantilever_study(cantilever: Cantilever, n_default=41, refinement=(11, 21, 4
     el = cantilever.elastica()
     runs = {}
     for n in sorted(set(refinement) | {n_default}):
-        runs[n] = simulate(cantilever.model(n), cantilever.loads(n), cantilever.duration, dt,
-                           save_every=max(1, int(round(0.1 / dt))), progress=progress)
+        runs[n] = simulate(
+            cantilever.model(n),
+            cantilever.loads(n),
+            cantilever.duration,
+            dt,
+            save_every=max(1, int(round(0.1 / dt))),
+            progress=progress,
+        )
 
     def err(ds):
         return float(np.hypot(*(ds.centreline.values[-1, -1] - el["tip"])) / cantilever.length)
 
-    refine = [{"n": n, "error_fraction_of_length": err(runs[n]), "cpu_seconds": runs[n].attrs["cpu_seconds"]}
-              for n in sorted(runs)]
+    refine = [
+        {"n": n, "error_fraction_of_length": err(runs[n]), "cpu_seconds": runs[n].attrs["cpu_seconds"]}
+        for n in sorted(runs)
+    ]
     errs = np.array([r["error_fraction_of_length"] for r in refine])
     ns = np.array([r["n"] for r in refine])
     order = np.polyfit(np.log(ns - 1), np.log(errs), 1)[0] if len(ns) > 1 else float("nan")
@@ -74,8 +91,9 @@ def max_error_percent(ref, rec, mask):
     return float(100 * np.max(np.abs(a - b)) / np.max(np.abs(a)))
 
 
-def reconstruct_reference(ref: xr.Dataset, scheme="backward", head_fraction=0.1, n_control=12, degree=5,
-                          solver="linear"):
+def reconstruct_reference(
+    ref: xr.Dataset, scheme="backward", head_fraction=0.1, n_control=12, degree=5, solver="linear"
+):
     """Reconstruct N, Q, M of a reference swimmer from its kinematics and external loads only,
     through the head frame and its fictitious forces."""
     kin = ref[["centreline"]]
@@ -83,13 +101,19 @@ def reconstruct_reference(ref: xr.Dataset, scheme="backward", head_fraction=0.1,
     frame = head_frame(kin, morph, head_fraction=head_fraction, scheme=scheme)
     fluid = world_to_head(frame, ref.force_world.values)[..., :2]
     moment = ref.moment.values  # the muscle is internal: the reconstruction never sees it
-    rec = reconstruct(frame, morph, fluid + frame.force.values, moment + frame.moment.values,
-                      n_control=n_control, degree=degree, solver=solver)
+    rec = reconstruct(
+        frame,
+        morph,
+        fluid + frame.force.values,
+        moment + frame.moment.values,
+        n_control=n_control,
+        degree=degree,
+        solver=solver,
+    )
     return frame, rec
 
 
-def swimmer_study(p: SwimmerParameters, scheme="backward", head_fraction=0.1, n_control=12, degree=5,
-                  progress=None):
+def swimmer_study(p: SwimmerParameters, scheme="backward", head_fraction=0.1, n_control=12, degree=5, progress=None):
     """Method section 5.2: simulate the swimmer, reconstruct it, measure the errors.
 
     Also reports: the central-difference reconstruction at this and half the time step (its
@@ -103,9 +127,15 @@ def swimmer_study(p: SwimmerParameters, scheme="backward", head_fraction=0.1, n_
     names = ("normal_force", "shear_force", "bending_moment")
     bars = {"normal_force": 2.0, "shear_force": 2.0, "bending_moment": 0.3}
     method = {"normal_force": 7.0, "shear_force": 9.7, "bending_moment": 0.9}
-    summary = {q: {"max_error_percent_of_peak": max_error_percent(ref[q], rec[q], mask),
-                   "peak": float(np.abs(ref[q].values[mask]).max()),
-                   "bar_percent": bars[q], "method_percent": method[q]} for q in names}
+    summary = {
+        q: {
+            "max_error_percent_of_peak": max_error_percent(ref[q], rec[q], mask),
+            "peak": float(np.abs(ref[q].values[mask]).max()),
+            "bar_percent": bars[q],
+            "method_percent": method[q],
+        }
+        for q in names
+    }
     summary["derivative_scheme"] = scheme
 
     # central differences converge to the same answer at first order in dt
@@ -119,8 +149,7 @@ def swimmer_study(p: SwimmerParameters, scheme="backward", head_fraction=0.1, n_
     summary["central_differences_by_steps_per_cycle"] = central
 
     # literal S36: a distributed muscle moment with a net torque
-    pl = SwimmerParameters(**{**p.__dict__, "muscle": "distributed",
-                              "muscle_amplitude": p.muscle_amplitude / p.length})
+    pl = SwimmerParameters(**{**p.__dict__, "muscle": "distributed", "muscle_amplitude": p.muscle_amplitude / p.length})
     ref_l = reference_dataset(pl, simulate_swimmer(pl))
     _, rec_l = reconstruct_reference(ref_l, scheme, head_fraction, n_control, degree)
     ml = cycle_mask(ref_l)
@@ -128,19 +157,25 @@ def swimmer_study(p: SwimmerParameters, scheme="backward", head_fraction=0.1, n_
         "muscle_amplitude": pl.muscle_amplitude,
         **{q: {"max_error_percent_of_peak": max_error_percent(ref_l[q], rec_l[q], ml)} for q in names},
         "note": "S36 read as a distributed moment per unit length has net torque A_m l sin(2 pi f t); "
-                "M*(l) = -int m_muscle ds != 0 contradicts the free-end condition the reconstruction imposes",
+        "M*(l) = -int m_muscle ds != 0 contradicts the free-end condition the reconstruction imposes",
     }
 
     # energy budget over the selected cycle (forward simulation, discrete energies)
     i0, i1 = np.flatnonzero(mask)[[0, -1]]
-    d = lambda v: float(ref[v].values[i1] - ref[v].values[i0])
+
+    def d(v):
+        return float(ref[v].values[i1] - ref[v].values[i0])
+
     summary["energy_budget"] = {
         "external_work": d("external_work"),
         "kinetic_energy_change": d("kinetic_energy"),
         "elastic_energy_change": d("elastic_energy"),
         "numerical_dissipation": d("dissipated_energy"),
         "dissipation_fraction_of_work_input": d("dissipated_energy") / max(abs(d("external_work")), 1e-300),
-        "note": "work of the S34-S35 forces and the muscle moment = change of kinetic + elastic energy + backward-Euler dissipation; the dissipation is the remainder, reported to show its size (positive: the scheme dissipates)",
+        "note": (
+            "work of the S34-S35 forces and the muscle moment = change of kinetic + elastic energy + backward-Euler "
+            "dissipation; the dissipation is the remainder, reported to show its size (positive: the scheme dissipates)"
+        ),
     }
     c = ref.centreline.values
     summary["tail_amplitude_over_length"] = float(np.ptp(c[mask, -1, 1]) / 2 / p.length)
@@ -162,7 +197,6 @@ def offset_study(body, offsets, chosen, folder, surface_kw=None):
     solution (fluid at rest inside the skin), so that surfaces whose sampling stencils reach
     into the body are penalised as in the method.
     """
-    from .fluidforces import CFDUnits, SurfaceParameters, fluid_forces
 
     dump = body.write_dump(folder)
     kin, morph = body.kinematics([-1e-3, 1e-3]), body.morphology()
@@ -170,14 +204,26 @@ def offset_study(body, offsets, chosen, folder, surface_kw=None):
     table = []
     for off in sorted(set(list(offsets) + [chosen])):
         sp = SurfaceParameters(offset=off, offset_unit="m", **(surface_kw or {}))
-        ff = fluid_forces([dump], kin, morph, CFDUnits(), body.viscosity, sp)
+        with warnings.catch_warnings():  # the study sweeps offsets below 1.5 cells on purpose
+            warnings.simplefilter("ignore", UserWarning)
+            ff = fluid_forces([dump], kin, morph, CFDUnits(), body.viscosity, sp)
         F = ff.total_force.values[0]
-        table.append({"offset": off, "error_percent": float(100 * np.linalg.norm(F - exact) / np.linalg.norm(exact)),
-                      "force": F.tolist()})
+        table.append(
+            {
+                "offset": off,
+                "error_percent": float(100 * np.linalg.norm(F - exact) / np.linalg.norm(exact)),
+                "force": F.tolist(),
+            }
+        )
     fine_dx = float(body.max_width / body.cells_across)
-    summary = {"exact_force": exact.tolist(), "table": table, "chosen_offset": chosen, "finest_cell": fine_dx,
-               "interior": body.interior,
-               "chosen_error_percent": next(r["error_percent"] for r in table if r["offset"] == chosen)}
+    summary = {
+        "exact_force": exact.tolist(),
+        "table": table,
+        "chosen_offset": chosen,
+        "finest_cell": fine_dx,
+        "interior": body.interior,
+        "chosen_error_percent": next(r["error_percent"] for r in table if r["offset"] == chosen),
+    }
     return summary
 
 
@@ -194,9 +240,11 @@ def map_differences(reference, others, names=("fluid_force", "bending_moment")):
             va = a[q].sel(component="y").values if "component" in a[q].dims else a[q].values
             vb = b[q].sel(component="y").values if "component" in b[q].dims else b[q].values
             peak = float(np.abs(va).max())
-            row[q] = {"max_difference_percent_of_reference_peak": float(100 * np.abs(va - vb).max() / peak),
-                      "rms_difference_percent_of_reference_peak": float(100 * np.sqrt(np.mean((va - vb) ** 2)) / peak),
-                      "reference_peak": peak}
+            row[q] = {
+                "max_difference_percent_of_reference_peak": float(100 * np.abs(va - vb).max() / peak),
+                "rms_difference_percent_of_reference_peak": float(100 * np.sqrt(np.mean((va - vb) ** 2)) / peak),
+                "reference_peak": peak,
+            }
         out[label] = row
     return out
 
@@ -206,15 +254,20 @@ def grid_study(cells_across, offset, folder, surface_kw=None):
     the finest cell size, at a fixed surface offset and a fine surface mesh."""
     from pathlib import Path
 
-    from .fluidforces import CFDUnits, SurfaceParameters, fluid_forces
-    from .reference.stokeslet_body import StokesletBody
-
     table = []
     for c in cells_across:
         body = StokesletBody(cells_across=c)
         dump = body.write_dump(Path(folder) / f"cells{c}" / "visit_dump.00000")
-        ff = fluid_forces([dump], body.kinematics([-1e-3, 1e-3]), body.morphology(), CFDUnits(), body.viscosity,
-                          SurfaceParameters(offset=offset, offset_unit="m", **(surface_kw or {})))
+        with warnings.catch_warnings():  # coarse grids of the study put the offset under 1.5 cells
+            warnings.simplefilter("ignore", UserWarning)
+            ff = fluid_forces(
+                [dump],
+                body.kinematics([-1e-3, 1e-3]),
+                body.morphology(),
+                CFDUnits(),
+                body.viscosity,
+                SurfaceParameters(offset=offset, offset_unit="m", **(surface_kw or {})),
+            )
         exact = body.net_force()
         err = np.linalg.norm(ff.total_force.values[0] - exact) / np.linalg.norm(exact)
         table.append({"cells_across": c, "finest_cell": body.max_width / c, "error_percent": float(100 * err)})
@@ -223,7 +276,6 @@ def grid_study(cells_across, offset, folder, surface_kw=None):
 
 def ibamr_force_table(path):
     """IBAMR's ``*_Drag_force_struct_no_*`` table: t, inertia force (3), constraint force (3)."""
-    from .eel3d import read_table
 
     return read_table(path, 7)
 
@@ -233,9 +285,6 @@ def interior_velocity_check(dump_paths, kin, shift=3.0):
     centreline (inside the immersed body) against the centreline velocity, at every dump after
     the first; and the same with the points shifted sideways by ``shift`` finest cells (a
     control that must fit worse)."""
-    from .amr import Sampler
-    from .ibamr import VisItDump
-    from .kinematics import KinematicsInterpolator
 
     ki = KinematicsInterpolator(kin)
     rows = []
@@ -249,31 +298,54 @@ def interior_velocity_check(dump_paths, kin, shift=3.0):
             for label, dx in (("on_body", 0.0), ("shifted", shift * float(np.max(d.dx[-1])))):
                 u, _, _ = Sampler(d, "U").sample(x + np.array([0.0, dx, 0.0]))
                 a, b = v[:, :2].ravel(), u[:, :2].ravel()
-                row[label] = {"correlation": float(np.corrcoef(a, b)[0, 1]), "slope": float(a @ b / (a @ a)),
-                              "rms_misfit": float(np.sqrt(np.mean((a - b) ** 2)))}
+                row[label] = {
+                    "correlation": float(np.corrcoef(a, b)[0, 1]),
+                    "slope": float(a @ b / (a @ a)),
+                    "rms_misfit": float(np.sqrt(np.mean((a - b) ** 2))),
+                }
             rows.append(row)
     return rows
 
 
-def ibamr_eel3d_study(dump_paths, kin, frame, morph, fluid_density, viscosity, drag_table, offsets, surface_kw,
-                      control_kw, window=(0.04, 0.2), progress=None):
+def ibamr_eel3d_study(
+    dump_paths,
+    kin,
+    frame,
+    morph,
+    fluid_density,
+    viscosity,
+    drag_table,
+    offsets,
+    surface_kw,
+    control_kw,
+    window=(0.04, 0.2),
+    progress=None,
+):
     """Net fluid force on IBAMR's eel against IBAMR's own momentum-balance force.
 
     For every offset (finest cells): the raw offset-surface traction (the method's S1-S3) and the
     control-volume force on the body, at every dump, against IBAMR's "inertia force" (x, y), the
     rate of the free body's momentum; errors as |F - F_IBAMR| / max |F_IBAMR| over ``window``.
     """
-    from .fluid import gather_ibamr
-    from .fluidforces import CFDUnits, ControlVolume, SurfaceParameters, finest_cell, ibamr_chunk
 
     units = CFDUnits(nondimensional=True)
     finest = finest_cell(dump_paths, units)
     table = np.asarray(drag_table)
     out = {"offsets": [], "window": list(window), "finest_cell": finest}
     for cells in offsets:
-        ch = ibamr_chunk(dump_paths, kin, frame, morph, units, fluid_density, viscosity,
-                         SurfaceParameters(cells, "cells", **surface_kw), ControlVolume(**control_kw), finest,
-                         progress=progress)
+        ch = ibamr_chunk(
+            dump_paths,
+            kin,
+            frame,
+            morph,
+            units,
+            fluid_density,
+            viscosity,
+            SurfaceParameters(cells, "cells", **surface_kw),
+            ControlVolume(**control_kw),
+            finest,
+            progress=progress,
+        )
         ff = gather_ibamr([ch])
         t = ff.time.values
         idx = [int(np.argmin(np.abs(table[:, 0] - ti))) for ti in t]
@@ -283,17 +355,25 @@ def ibamr_eel3d_study(dump_paths, kin, frame, morph, fluid_density, viscosity, d
         F, R = ff.total_force.values[:, :2], ff.total_surface_traction.values[:, :2]
         err = np.linalg.norm(F - ref, axis=1) / peak
         raw = np.linalg.norm(R - ref, axis=1) / peak
-        out["offsets"].append({
-            "offset_cells": float(cells), "offset": float(cells * finest),
-            "times": t[inside].tolist(), "ibamr_force": ref[inside].tolist(),
-            "corrected_force": F[inside].tolist(), "raw_traction": R[inside].tolist(),
-            "momentum_flux": ff.total_momentum_flux.values[inside, :2].tolist(),
-            "momentum_rate": ff.total_momentum_rate.values[inside, :2].tolist(),
-            "corrected_error_over_peak": err[inside].tolist(), "raw_error_over_peak": raw[inside].tolist(),
-            "max_corrected_error_over_peak": float(err[inside].max()),
-            "raw_over_ibamr_magnitude": (np.linalg.norm(R, axis=1)[inside] / np.linalg.norm(ref, axis=1)[inside]).tolist(),
-            "rate_scheme": [str(v) for v in ff.rate_scheme.values[inside]],
-            "body_volume_used": ff.attrs.get("body_volume_used"),
-            "enclosed_volume": float(ff.enclosed_volume.values.mean()),
-        })
+        out["offsets"].append(
+            {
+                "offset_cells": float(cells),
+                "offset": float(cells * finest),
+                "times": t[inside].tolist(),
+                "ibamr_force": ref[inside].tolist(),
+                "corrected_force": F[inside].tolist(),
+                "raw_traction": R[inside].tolist(),
+                "momentum_flux": ff.total_momentum_flux.values[inside, :2].tolist(),
+                "momentum_rate": ff.total_momentum_rate.values[inside, :2].tolist(),
+                "corrected_error_over_peak": err[inside].tolist(),
+                "raw_error_over_peak": raw[inside].tolist(),
+                "max_corrected_error_over_peak": float(err[inside].max()),
+                "raw_over_ibamr_magnitude": (
+                    np.linalg.norm(R, axis=1)[inside] / np.linalg.norm(ref, axis=1)[inside]
+                ).tolist(),
+                "rate_scheme": [str(v) for v in ff.rate_scheme.values[inside]],
+                "body_volume_used": ff.attrs.get("body_volume_used"),
+                "enclosed_volume": float(ff.enclosed_volume.values.mean()),
+            }
+        )
     return out

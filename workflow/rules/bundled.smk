@@ -9,16 +9,16 @@ rule bundled_larva:
         morphology="results/bundled/larva/morphology.nc",
         truth="results/bundled/larva/true_fluid_forces.nc",
         dumps=directory("results/bundled/larva/viz_larva"),
-    params:
-        cfg=config["bundled"]["larva"],
-        lib=lib_hash("bundled_larva.py"),
-    conda:
-        "../envs/fishbeam.yaml"
     log:
         "logs/bundled/larva.log",
+    conda:
+        "../envs/fishbeam.yaml"
     resources:
         mem_mb=2000,
         runtime=30,
+    params:
+        cfg=config["bundled"]["larva"],
+        lib=lib_hash("bundled_larva.py"),
     script:
         "../scripts/bundled_larva.py"
 
@@ -38,11 +38,11 @@ rule eel3d_inputs:
     output:
         kinematics="results/bundled/eel3d/kinematics.nc",
         morphology="results/bundled/eel3d/morphology.nc",
-    params:
-        lib=lib_hash("eel3d_inputs.py"),
-    conda:
-        "../envs/fishbeam.yaml"
     log:
         "logs/bundled/eel3d.log",
+    conda:
+        "../envs/fishbeam.yaml"
+    params:
+        lib=lib_hash("eel3d_inputs.py"),
     script:
         "../scripts/eel3d_inputs.py"

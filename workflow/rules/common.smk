@@ -108,7 +108,9 @@ def load_manifest(path):
         if col not in df.columns:
             df[col] = default
     if df["trial"].duplicated().any():
-        raise ValueError(f"trial manifest {path}: trial '{df['trial'][df['trial'].duplicated()].iloc[0]}' appears twice")
+        raise ValueError(
+            f"trial manifest {path}: trial '{df['trial'][df['trial'].duplicated()].iloc[0]}' appears twice"
+        )
     rows = {}
     for _, r in df.iterrows():
         row = dict(r)
@@ -119,7 +121,9 @@ def load_manifest(path):
             except ValueError:
                 raise ValueError(f"trial manifest {path}: trial '{t}', column '{col}': '{row[col]}' is not a number")
             if not (math.isfinite(row[col]) and row[col] > 0):
-                raise ValueError(f"trial manifest {path}: trial '{t}', column '{col}': {row[col]} must be a positive number (SI)")
+                raise ValueError(
+                    f"trial manifest {path}: trial '{t}', column '{col}': {row[col]} must be a positive number (SI)"
+                )
         for col in ("nondimensional", "control_volume"):
             v = row[col].strip().lower()
             if v in ("", "default"):
@@ -129,15 +133,19 @@ def load_manifest(path):
             elif v in ("false", "no", "0"):
                 row[col] = False
             else:
-                raise ValueError(f"trial manifest {path}: trial '{t}', column '{col}': '{row[col]}' is not true or false")
+                raise ValueError(
+                    f"trial manifest {path}: trial '{t}', column '{col}': '{row[col]}' is not true or false"
+                )
         if row["nondimensional"] is None:
             row["nondimensional"] = False
         if row["cfd_body_volume"].strip():
             try:
                 row["cfd_body_volume"] = float(row["cfd_body_volume"])
             except ValueError:
-                raise ValueError(f"trial manifest {path}: trial '{t}', column 'cfd_body_volume': "
-                                 f"'{row['cfd_body_volume']}' is not a number (m3)")
+                raise ValueError(
+                    f"trial manifest {path}: trial '{t}', column 'cfd_body_volume': "
+                    f"'{row['cfd_body_volume']}' is not a number (m3)"
+                )
             if not (math.isfinite(row["cfd_body_volume"]) and row["cfd_body_volume"] > 0):
                 raise ValueError(f"trial manifest {path}: trial '{t}', column 'cfd_body_volume' must be positive (m3)")
         else:
@@ -149,7 +157,9 @@ def load_manifest(path):
             if when != "always" and row["fluid_source"] != when:
                 continue
             if not row[col]:
-                raise ValueError(f"trial manifest {path}: trial '{t}', column '{col}' is empty but fluid_source is '{row['fluid_source']}'")
+                raise ValueError(
+                    f"trial manifest {path}: trial '{t}', column '{col}' is empty but fluid_source is '{row['fluid_source']}'"
+                )
             full = os.path.normpath(os.path.join(path.parent, row[col]))
             rel = os.path.relpath(full, os.getcwd())
             if not os.path.exists(full) and not _produced_here(full):
@@ -188,8 +198,12 @@ def control_volume_params(w):
 
 def trial_units(w):
     row = TRIALS[w.trial]
-    return {"length": row["cfd_length_unit"], "time": row["cfd_time_unit"], "mass": row["cfd_mass_unit"],
-            "nondimensional": row["nondimensional"]}
+    return {
+        "length": row["cfd_length_unit"],
+        "time": row["cfd_time_unit"],
+        "mass": row["cfd_mass_unit"],
+        "nondimensional": row["nondimensional"],
+    }
 
 
 def trial_dumps(w):
@@ -210,6 +224,15 @@ def validation_targets():
 def trial_targets():
     out = []
     for t in TRIALS:
-        out += [f"results/{t}/{f}" for f in ("fluid_forces.nc", "fictitious_forces.nc", "internal_forces.nc",
-                                             "power.nc", "maps.png", "maps.pdf")]
+        out += [
+            f"results/{t}/{f}"
+            for f in (
+                "fluid_forces.nc",
+                "fictitious_forces.nc",
+                "internal_forces.nc",
+                "power.nc",
+                "maps.png",
+                "maps.pdf",
+            )
+        ]
     return out

@@ -15,12 +15,12 @@ rule trial_maps:
             subcategory="{trial}",
         ),
         pdf="results/{trial}/maps.pdf",
+    log:
+        "logs/{trial}/maps.log",
+    conda:
+        "../envs/fishbeam.yaml"
     params:
         units=trial_units,
         lib=lib_hash("trial_maps.py"),
-    conda:
-        "../envs/fishbeam.yaml"
-    log:
-        "logs/{trial}/maps.log",
     script:
         "../scripts/trial_maps.py"

@@ -13,6 +13,13 @@ rule fluid_forces_chunk:
         frame=rules.fictitious_forces.output[0],
     output:
         temp("results/{trial}/fluid_chunks/chunk{chunk}.nc"),
+    log:
+        "logs/{trial}/fluid_chunk{chunk}.log",
+    conda:
+        "../envs/fishbeam.yaml"
+    resources:
+        mem_mb=4000,
+        runtime=120,
     params:
         dumps=trial_file("dumps"),
         chunk=lambda w: int(w.chunk),
@@ -23,13 +30,6 @@ rule fluid_forces_chunk:
         fluid=lambda w: {k: TRIALS[w.trial][k] for k in ("fluid_density", "viscosity")},
         units=trial_units,
         lib=lib_hash("fluid_forces_chunk.py"),
-    conda:
-        "../envs/fishbeam.yaml"
-    log:
-        "logs/{trial}/fluid_chunk{chunk}.log",
-    resources:
-        mem_mb=4000,
-        runtime=120,
     script:
         "../scripts/fluid_forces_chunk.py"
 
@@ -53,21 +53,19 @@ rule fluid_forces:
         unpack(fluid_inputs),
     output:
         "results/{trial}/fluid_forces.nc",
-    params:
-        source=lambda w: TRIALS[w.trial]["fluid_source"],
-        fluid=lambda w: {k: TRIALS[w.trial][k] for k in ("fluid_density", "viscosity")},
-        reduced=lambda w: (
-            config["reduced_order"] if TRIALS[w.trial]["fluid_source"] in ("rft", "ebt") else {}
-        ),
-        derivative_scheme=config["frames"]["derivative_scheme"],
-        units=trial_units,
-        lib=lib_hash("fluid_forces.py"),
-    conda:
-        "../envs/fishbeam.yaml"
     log:
         "logs/{trial}/fluid_forces.log",
+    conda:
+        "../envs/fishbeam.yaml"
     resources:
         mem_mb=2000,
         runtime=20,
+    params:
+        source=lambda w: TRIALS[w.trial]["fluid_source"],
+        fluid=lambda w: {k: TRIALS[w.trial][k] for k in ("fluid_density", "viscosity")},
+        reduced=lambda w: (config["reduced_order"] if TRIALS[w.trial]["fluid_source"] in ("rft", "ebt") else {}),
+        derivative_scheme=config["frames"]["derivative_scheme"],
+        units=trial_units,
+        lib=lib_hash("fluid_forces.py"),
     script:
         "../scripts/fluid_forces.py"

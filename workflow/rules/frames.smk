@@ -7,16 +7,16 @@ rule fictitious_forces:
         morphology=trial_file("morphology"),
     output:
         "results/{trial}/fictitious_forces.nc",
+    log:
+        "logs/{trial}/fictitious_forces.log",
+    conda:
+        "../envs/fishbeam.yaml"
+    resources:
+        mem_mb=2000,
+        runtime=20,
     params:
         frames=config["frames"],
         units=trial_units,
         lib=lib_hash("fictitious_forces.py"),
-    conda:
-        "../envs/fishbeam.yaml"
-    log:
-        "logs/{trial}/fictitious_forces.log",
-    resources:
-        mem_mb=2000,
-        runtime=20,
     script:
         "../scripts/fictitious_forces.py"

@@ -8,16 +8,16 @@ rule internal_forces:
         morphology=trial_file("morphology"),
     output:
         "results/{trial}/internal_forces.nc",
+    log:
+        "logs/{trial}/internal_forces.log",
+    conda:
+        "../envs/fishbeam.yaml"
+    resources:
+        mem_mb=2000,
+        runtime=20,
     params:
         inverse=config["inverse"],
         units=trial_units,
         lib=lib_hash("internal_forces.py"),
-    conda:
-        "../envs/fishbeam.yaml"
-    log:
-        "logs/{trial}/internal_forces.log",
-    resources:
-        mem_mb=2000,
-        runtime=20,
     script:
         "../scripts/internal_forces.py"

@@ -8,17 +8,17 @@ rule power:
         fluid=rules.fluid_forces.output[0],
     output:
         "results/{trial}/power.nc",
+    log:
+        "logs/{trial}/power.log",
+    conda:
+        "../envs/fishbeam.yaml"
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         derivative_scheme=config["frames"]["derivative_scheme"],
         smoothing=config["frames"]["smoothing"],
         units=trial_units,
         lib=lib_hash("power.py"),
-    conda:
-        "../envs/fishbeam.yaml"
-    log:
-        "logs/{trial}/power.log",
-    resources:
-        mem_mb=1000,
-        runtime=10,
     script:
         "../scripts/power.py"

@@ -8,13 +8,13 @@ rule cantilever:
         json="results/validation/cantilever.json",
         png=report("results/validation/cantilever.png", caption="../report/cantilever.rst", category="Validation"),
         pdf="results/validation/cantilever.pdf",
+    log:
+        "logs/validation/cantilever.log",
+    conda:
+        "../envs/fishbeam.yaml"
     params:
         cfg=config["validation"]["cantilever"],
         lib=lib_hash("cantilever.py"),
-    conda:
-        "../envs/fishbeam.yaml"
-    log:
-        "logs/validation/cantilever.log",
     script:
         "../scripts/cantilever.py"
 
@@ -26,17 +26,19 @@ rule reference_swimmer:
         json="results/validation/reconstruction.json",
         s2=report("results/validation/reference_swimmer.png", caption="../report/swimmer.rst", category="Validation"),
         s2pdf="results/validation/reference_swimmer.pdf",
-        png=report("results/validation/reconstruction.png", caption="../report/reconstruction.rst", category="Validation"),
+        png=report(
+            "results/validation/reconstruction.png", caption="../report/reconstruction.rst", category="Validation"
+        ),
         pdf="results/validation/reconstruction.pdf",
+    log:
+        "logs/validation/reference_swimmer.log",
+    conda:
+        "../envs/fishbeam.yaml"
     params:
         cfg=config["validation"]["swimmer"],
         head_fraction=config["frames"]["head_fraction"],
         spline={k: config["inverse"][k] for k in ("n_control", "spline_degree")},
         lib=lib_hash("reference_swimmer.py"),
-    conda:
-        "../envs/fishbeam.yaml"
-    log:
-        "logs/validation/reference_swimmer.log",
     script:
         "../scripts/reference_swimmer.py"
 
@@ -46,15 +48,15 @@ rule offset_study:
         json="results/validation/offset.json",
         png=report("results/validation/offset.png", caption="../report/offset.rst", category="Validation"),
         pdf="results/validation/offset.pdf",
+    log:
+        "logs/validation/offset.log",
+    conda:
+        "../envs/fishbeam.yaml"
     params:
         chosen={k: config["fluid"][k] for k in ("offset", "offset_unit")},
         cfg=config["validation"]["offset_study"],
         surface={k: v for k, v in surface_params().items() if k not in ("offset", "offset_unit")},
         lib=lib_hash("offset_study.py"),
-    conda:
-        "../envs/fishbeam.yaml"
-    log:
-        "logs/validation/offset.log",
     script:
         "../scripts/offset_study.py"
 
@@ -65,14 +67,16 @@ rule larva_comparison:
         truth=rules.internal_forces.output[0].format(trial="larva-truth"),
     output:
         json="results/validation/larva_comparison.json",
-        png=report("results/validation/larva_comparison.png", caption="../report/larva_comparison.rst", category="Validation"),
+        png=report(
+            "results/validation/larva_comparison.png", caption="../report/larva_comparison.rst", category="Validation"
+        ),
         pdf="results/validation/larva_comparison.pdf",
-    params:
-        lib=lib_hash("larva_comparison.py"),
-    conda:
-        "../envs/fishbeam.yaml"
     log:
         "logs/validation/larva_comparison.log",
+    conda:
+        "../envs/fishbeam.yaml"
+    params:
+        lib=lib_hash("larva_comparison.py"),
     script:
         "../scripts/larva_comparison.py"
 
@@ -84,14 +88,18 @@ rule reduced_comparison:
         ebt=rules.internal_forces.output[0].format(trial="larva-ebt"),
     output:
         json="results/validation/reduced_comparison.json",
-        png=report("results/validation/reduced_comparison.png", caption="../report/reduced_comparison.rst", category="Validation"),
+        png=report(
+            "results/validation/reduced_comparison.png",
+            caption="../report/reduced_comparison.rst",
+            category="Validation",
+        ),
         pdf="results/validation/reduced_comparison.pdf",
-    params:
-        lib=lib_hash("reduced_comparison.py"),
-    conda:
-        "../envs/fishbeam.yaml"
     log:
         "logs/validation/reduced_comparison.log",
+    conda:
+        "../envs/fishbeam.yaml"
+    params:
+        lib=lib_hash("reduced_comparison.py"),
     script:
         "../scripts/reduced_comparison.py"
 
@@ -114,6 +122,13 @@ rule ibamr_eel3d:
             category="Validation",
         ),
         pdf="results/validation/ibamr_eel3d.pdf",
+    log:
+        "logs/validation/ibamr_eel3d.log",
+    conda:
+        "../envs/fishbeam.yaml"
+    resources:
+        mem_mb=4000,
+        runtime=30,
     params:
         dumps=f"{EEL3D}/viz_eel3d",
         cfg=config["validation"]["ibamr_eel3d"],
@@ -121,12 +136,5 @@ rule ibamr_eel3d:
         control=lambda w: control_volume_params(type("W", (), {"trial": "eel3d"})),
         fluid=lambda w: {k: TRIALS["eel3d"][k] for k in ("fluid_density", "viscosity")},
         lib=lib_hash("ibamr_eel3d.py"),
-    conda:
-        "../envs/fishbeam.yaml"
-    log:
-        "logs/validation/ibamr_eel3d.log",
-    resources:
-        mem_mb=4000,
-        runtime=30,
     script:
         "../scripts/ibamr_eel3d.py"

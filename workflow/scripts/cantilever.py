@@ -9,8 +9,9 @@ from fishbeam.validation import cantilever_study
 
 log = setup_logging(snakemake)
 cfg = snakemake.params.cfg
-sim, summary = cantilever_study(Cantilever(), n_default=cfg["n"], refinement=cfg["refinement"],
-                                dt=cfg["time_step"], progress=log.info)
+sim, summary = cantilever_study(
+    Cantilever(), n_default=cfg["n"], refinement=cfg["refinement"], dt=cfg["time_step"], progress=log.info
+)
 log.info("tip error %.3e of the length", summary["error_fraction_of_length"])
 save_dataset(sim, snakemake.output.nc, "cantilever", cfg)
 write_json(summary, snakemake.output.json)

@@ -27,7 +27,9 @@ ds = fluid_forces(
     morph=open_morphology(i.morphology) if "morphology" in i.keys() else None,
     fluid_density=p.fluid["fluid_density"],
     viscosity=p.fluid["viscosity"],
-    reduced=ResistiveCoefficients(r["resistive_model"], r["wavelength"], r["normal_drag"], r["tangential_drag"]) if r else None,
+    reduced=ResistiveCoefficients(r["resistive_model"], r["wavelength"], r["normal_drag"], r["tangential_drag"])
+    if r
+    else None,
     derivative_scheme=p.derivative_scheme,
 )
 ds.attrs.update(unit_attributes(p))

@@ -12,11 +12,24 @@ log = setup_logging(snakemake)
 p = snakemake.params
 with xr.open_dataset(snakemake.input.frame) as fr:
     frame = fr.load()
-ds = fluid_chunk(p.dumps, p.chunk, p.n_chunks, open_kinematics(snakemake.input.kinematics), frame,
-                 open_morphology(snakemake.input.morphology), cfd_units(p), p.fluid["fluid_density"],
-                 p.fluid["viscosity"], SurfaceParameters(**p.surface), ControlVolume(**p.control),
-                 p.variables["pressure"], p.variables["velocity"], progress=log.info)
+ds = fluid_chunk(
+    p.dumps,
+    p.chunk,
+    p.n_chunks,
+    open_kinematics(snakemake.input.kinematics),
+    frame,
+    open_morphology(snakemake.input.morphology),
+    cfd_units(p),
+    p.fluid["fluid_density"],
+    p.fluid["viscosity"],
+    SurfaceParameters(**p.surface),
+    ControlVolume(**p.control),
+    p.variables["pressure"],
+    p.variables["velocity"],
+    progress=log.info,
+)
 if "time" not in ds.dims:
     log.info("no dumps in this chunk")
-save_dataset(ds, snakemake.output[0], "fluid_forces_chunk",
-             {**p.surface, **p.control, **p.variables, **p.fluid, **p.units})
+save_dataset(
+    ds, snakemake.output[0], "fluid_forces_chunk", {**p.surface, **p.control, **p.variables, **p.fluid, **p.units}
+)

@@ -3,7 +3,6 @@ corrected, at several offsets; the kinematics against the fluid inside the body;
 
 import os
 
-import numpy as np
 import xarray as xr
 from _common import setup_logging
 
@@ -22,16 +21,35 @@ with xr.open_dataset(i.frame) as fr, xr.open_dataset(i.fluid) as fl, xr.open_dat
 dumps = list_dumps(p.dumps)
 drag = ibamr_force_table(i.drag)
 cfg = p.cfg
-summary = ibamr_eel3d_study(dumps, kin, frame, morph, p.fluid["fluid_density"], p.fluid["viscosity"], drag,
-                            cfg["offsets"], p.surface, p.control, tuple(cfg["window"]), progress=log.info)
+summary = ibamr_eel3d_study(
+    dumps,
+    kin,
+    frame,
+    morph,
+    p.fluid["fluid_density"],
+    p.fluid["viscosity"],
+    drag,
+    cfg["offsets"],
+    p.surface,
+    p.control,
+    tuple(cfg["window"]),
+    progress=log.info,
+)
 for row in summary["offsets"]:
-    log.info("offset %.2f cells: corrected max error %.3f of max |F_IBAMR|; raw %.2f-%.2f x |F_IBAMR|",
-             row["offset_cells"], row["max_corrected_error_over_peak"], min(row["raw_over_ibamr_magnitude"]),
-             max(row["raw_over_ibamr_magnitude"]))
+    log.info(
+        "offset %.2f cells: corrected max error %.3f of max |F_IBAMR|; raw %.2f-%.2f x |F_IBAMR|",
+        row["offset_cells"],
+        row["max_corrected_error_over_peak"],
+        min(row["raw_over_ibamr_magnitude"]),
+        max(row["raw_over_ibamr_magnitude"]),
+    )
 bars = {float(k): v for k, v in cfg["bars"].items()}
 summary["bars"] = {str(k): v for k, v in bars.items()}
-summary["passed"] = {str(r["offset_cells"]): r["max_corrected_error_over_peak"] <= bars[r["offset_cells"]]
-                     for r in summary["offsets"] if r["offset_cells"] in bars}
+summary["passed"] = {
+    str(r["offset_cells"]): r["max_corrected_error_over_peak"] <= bars[r["offset_cells"]]
+    for r in summary["offsets"]
+    if r["offset_cells"] in bars
+}
 summary["trial_offset_cells"] = trial_fluid.attrs.get("surface_offset_in_finest_cells")
 summary["interior_velocity"] = interior_velocity_check(dumps, kin)
 # body momentum from the kinematics against IBAMR's own (structure volume x rigid velocity)
@@ -40,11 +58,18 @@ pb = trial_fluid.body_momentum.values.sum(axis=1) * seg
 summary["body_momentum"] = {"times": trial_fluid.time.values.tolist(), "kinematics": pb[:, :2].tolist()}
 size = os.path.getsize(i.ibamr_power)
 summary["ibamr_power_file"] = (
-    {"bytes": 0, "note": "IBAMR wrote an empty power file in this run (no power output was enabled), so there is "
-                         "nothing to compare fishbeam's power with"}
-    if size == 0 else {"bytes": size, "note": "compare its component sum with total_kinetic_power"})
-summary["fishbeam_power"] = {"times": trial_power.time.values.tolist(),
-                             "total_kinetic_power": trial_power.total_kinetic_power.values.tolist(),
-                             "total_fluid_power": trial_power.total_fluid_power.values.tolist()}
+    {
+        "bytes": 0,
+        "note": "IBAMR wrote an empty power file in this run (no power output was enabled), so there is "
+        "nothing to compare fishbeam's power with",
+    }
+    if size == 0
+    else {"bytes": size, "note": "compare its component sum with total_kinetic_power"}
+)
+summary["fishbeam_power"] = {
+    "times": trial_power.time.values.tolist(),
+    "total_kinetic_power": trial_power.total_kinetic_power.values.tolist(),
+    "total_fluid_power": trial_power.total_fluid_power.values.tolist(),
+}
 write_json(summary, snakemake.output.json)
 plots.save(plots.ibamr_force_figure(summary), snakemake.output.png, snakemake.output.pdf)

@@ -10,8 +10,15 @@ from fishbeam.stages import internal_forces
 log = setup_logging(snakemake)
 inv = snakemake.params.inverse
 with xr.open_dataset(snakemake.input.fictitious) as fr, xr.open_dataset(snakemake.input.fluid) as fl:
-    ds = internal_forces(fr.load(), fl.load(), open_morphology(snakemake.input.morphology), inv["n_control"],
-                         inv["spline_degree"], inv["fixed_ends"], inv["solver"])
+    ds = internal_forces(
+        fr.load(),
+        fl.load(),
+        open_morphology(snakemake.input.morphology),
+        inv["n_control"],
+        inv["spline_degree"],
+        inv["fixed_ends"],
+        inv["solver"],
+    )
 ds.attrs.update(unit_attributes(snakemake.params))
 log.info("reconstructed %d time steps; max |M| = %.3g N m", ds.sizes["time"], float(abs(ds.bending_moment).max()))
 save_dataset(ds, snakemake.output[0], "internal_forces", inv)

@@ -19,8 +19,9 @@ chosen = p.chosen["offset"] * (dx if p.chosen["offset_unit"] == "cells" else 1.0
 offsets = [f * dx for f in cfg["offsets_in_cells"]]
 with tempfile.TemporaryDirectory() as tmp:
     summary = offset_study(body, offsets, chosen, Path(tmp) / "visit_dump.00000", p.surface)
-    summary["grid"] = grid_study(cfg["grid_cells_across"], chosen, tmp,
-                                 {"n_segments": 80, "rings_per_segment": 6, "points_per_ring": 96})
+    summary["grid"] = grid_study(
+        cfg["grid_cells_across"], chosen, tmp, {"n_segments": 80, "rings_per_segment": 6, "points_per_ring": 96}
+    )
 summary["chosen_offset_in_cells"] = chosen / dx
 ok = [r["offset"] for r in summary["table"] if r["error_percent"] < 1.0]
 summary["smallest_offset_below_1_percent"] = min(ok) if ok else None

@@ -10,8 +10,13 @@ from fishbeam.stages import open_kinematics, power
 log = setup_logging(snakemake)
 p = snakemake.params
 with xr.open_dataset(snakemake.input.fluid) as fl:
-    ds = power(open_kinematics(snakemake.input.kinematics), open_morphology(snakemake.input.morphology), fl.load(),
-               p.derivative_scheme, p.smoothing)
+    ds = power(
+        open_kinematics(snakemake.input.kinematics),
+        open_morphology(snakemake.input.morphology),
+        fl.load(),
+        p.derivative_scheme,
+        p.smoothing,
+    )
 ds.attrs.update(unit_attributes(p))
 log.info("mean power to the fluid: %.3g W", float(ds.total_fluid_power.mean()))
 save_dataset(ds, snakemake.output[0], "power", {"derivative_scheme": p.derivative_scheme, "smoothing": p.smoothing})

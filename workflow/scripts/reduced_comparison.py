@@ -16,9 +16,13 @@ for label, path in (("CFD", i.cfd), ("RFT", i.rft), ("EBT", i.ebt)):
         data[label] = ds.load()
 summary = map_differences(data["CFD"], {"RFT": data["RFT"], "EBT": data["EBT"]})
 for model, row in summary.items():
-    log.info("%s: bending moment differs by max %.1f %% of the CFD peak", model,
-             row["bending_moment"]["max_difference_percent_of_reference_peak"])
+    log.info(
+        "%s: bending moment differs by max %.1f %% of the CFD peak",
+        model,
+        row["bending_moment"]["max_difference_percent_of_reference_peak"],
+    )
 period = dominant_period(data["CFD"].time.values, data["CFD"].curvature.values)
 write_json(summary, snakemake.output.json)
-plots.save(plots.model_comparison_figure(data, period, float(data["CFD"].s[-1])), snakemake.output.png,
-           snakemake.output.pdf)
+plots.save(
+    plots.model_comparison_figure(data, period, float(data["CFD"].s[-1])), snakemake.output.png, snakemake.output.pdf
+)

@@ -12,8 +12,14 @@ cfg = dict(snakemake.params.cfg)
 scheme = cfg.pop("derivative_scheme", "backward")
 head_fraction, spline = snakemake.params.head_fraction, snakemake.params.spline
 p = SwimmerParameters(**cfg)
-ref, rec, summary = swimmer_study(p, scheme=scheme, head_fraction=head_fraction, n_control=spline["n_control"],
-                                  degree=spline["spline_degree"], progress=log.info)
+ref, rec, summary = swimmer_study(
+    p,
+    scheme=scheme,
+    head_fraction=head_fraction,
+    n_control=spline["n_control"],
+    degree=spline["spline_degree"],
+    progress=log.info,
+)
 for q in ("normal_force", "shear_force", "bending_moment"):
     log.info("%s: max error %.3f %% of peak", q, summary[q]["max_error_percent_of_peak"])
 params = {**snakemake.params.cfg, "head_fraction": head_fraction, **spline}

@@ -10,6 +10,7 @@ log = setup_logging(snakemake)
 i = snakemake.input
 with xr.open_dataset(i.fictitious) as fr, xr.open_dataset(i.internal) as inv, xr.open_dataset(i.power) as pw:
     period = dominant_period(fr.time.values, fr.curvature.values)  # the beat period
-    fig = plots.trial_maps(fr.load(), inv.load(), pw.load(), period, float(fr.s[-1]),
-                           bool(snakemake.params.units["nondimensional"]))
+    fig = plots.trial_maps(
+        fr.load(), inv.load(), pw.load(), period, float(fr.s[-1]), bool(snakemake.params.units["nondimensional"])
+    )
 plots.save(fig, snakemake.output.png, snakemake.output.pdf)

@@ -109,14 +109,21 @@ class AcceleratingSphere:
     def kinematics(self, times) -> xr.Dataset:
         s = self.stations()
         cl = np.stack([np.stack([self.centre(t)[0] - self.radius + s, 0 * s, 0 * s], -1) for t in times])
-        return xr.Dataset({"centreline": (("time", "s", "component"), cl, attrs("m", "centreline"))},
-                          coords={"time": ("time", np.asarray(times, float), attrs("s", "time")),
-                                  "s": ("s", s, attrs("m", "arc length")), "component": ["x", "y", "z"]})
+        return xr.Dataset(
+            {"centreline": (("time", "s", "component"), cl, attrs("m", "centreline"))},
+            coords={
+                "time": ("time", np.asarray(times, float), attrs("s", "time")),
+                "s": ("s", s, attrs("m", "arc length")),
+                "component": ["x", "y", "z"],
+            },
+        )
 
     def frame(self, times) -> xr.Dataset:
         R = np.broadcast_to(np.eye(3), (len(times), 3, 3)).copy()
-        return xr.Dataset({"head_orientation": (("time", "world", "axis"), R, attrs("1", "head axes"))},
-                          coords={"time": np.asarray(times, float), "world": ["x", "y", "z"], "axis": ["x", "y", "z"]})
+        return xr.Dataset(
+            {"head_orientation": (("time", "world", "axis"), R, attrs("1", "head axes"))},
+            coords={"time": np.asarray(times, float), "world": ["x", "y", "z"], "axis": ["x", "y", "z"]},
+        )
 
     def morphology(self) -> xr.Dataset:
         s = self.stations()
@@ -141,5 +148,6 @@ class AcceleratingSphere:
             t = times[i]
             return {"P": (lambda x: self.field(x, t)[0][:, None], False), "U": (lambda x: self.field(x, t)[1], False)}
 
-        return write_dumps(viz_dir, np.asarray(times, float), np.arange(len(times)) * 10, xlo_, lambda i: levels,
-                           fields_for)
+        return write_dumps(
+            viz_dir, np.asarray(times, float), np.arange(len(times)) * 10, xlo_, lambda i: levels, fields_for
+        )

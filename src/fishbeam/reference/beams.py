@@ -11,10 +11,14 @@ from scipy.optimize import brentq
 
 from ..forward import BeamModel, Loads
 
+
 # beta_k l of a clamped-free Euler-Bernoulli beam: roots of 1 + cos(x) cosh(x) = 0
 def clamped_free_beta_l(k: int) -> float:
     """k-th root (k = 1, 2, ...) of ``1 + cos(x) cosh(x) = 0``."""
-    f = lambda x: 1.0 + np.cos(x) * np.cosh(x)
+
+    def f(x):
+        return 1.0 + np.cos(x) * np.cosh(x)
+
     guess = (k - 0.5) * np.pi
     return brentq(f, guess - 1.0, guess + 1.0, xtol=1e-14)
 
@@ -30,7 +34,10 @@ def clamped_free_mode(k, s, length):
     b = clamped_free_beta_l(k) / length
     bl = b * length
     sig = (np.cosh(bl) + np.cos(bl)) / (np.sinh(bl) + np.sin(bl))
-    w = lambda x: np.cosh(b * x) - np.cos(b * x) - sig * (np.sinh(b * x) - np.sin(b * x))
+
+    def w(x):
+        return np.cosh(b * x) - np.cos(b * x) - sig * (np.sinh(b * x) - np.sin(b * x))
+
     return w(np.asarray(s)) / w(length)
 
 
@@ -68,8 +75,15 @@ def elastica_cantilever(length, YI, tip_load, distributed_load, n=2001, tol=1e-1
         raise RuntimeError(f"elastica solve failed: {sol.message}")
     ss = np.linspace(0.0, L, n)
     th, k, x, y = sol.sol(ss)
-    return {"s": ss, "x": x, "y": y, "theta": th, "tip": np.array([x[-1], y[-1]]),
-            "tip_angle": float(th[-1]), "root_moment": float(-YI * k[0])}
+    return {
+        "s": ss,
+        "x": x,
+        "y": y,
+        "theta": th,
+        "tip": np.array([x[-1], y[-1]]),
+        "tip_angle": float(th[-1]),
+        "root_moment": float(-YI * k[0]),
+    }
 
 
 @dataclass
@@ -99,8 +113,9 @@ class Cantilever:
         return self.youngs_modulus * self.second_moment
 
     def model(self, n: int) -> BeamModel:
-        return BeamModel.from_sections(self.length, n, self.area, self.second_moment, self.density,
-                                       self.youngs_modulus, clamped=True)
+        return BeamModel.from_sections(
+            self.length, n, self.area, self.second_moment, self.density, self.youngs_modulus, clamped=True
+        )
 
     def ramp(self, t):
         """Smooth load factor: 0 -> 1 over ``ramp_time`` (half cosine), then 1."""
@@ -109,12 +124,14 @@ class Cantilever:
 
     def loads(self, n: int):
         """Load function t -> Loads: gravity-like distributed load and tip force, both -y."""
+
         def at(t):
             r = self.ramp(t)
             ld = Loads.zeros(n)
             ld.f[:, 1] = -self.distributed_load * r
             ld.point_force[-1, 1] = -self.tip_load * r
             return ld
+
         return at
 
     @property

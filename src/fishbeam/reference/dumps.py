@@ -1,7 +1,7 @@
 """A writer of IBAMR-format VisIt dumps (SAMRAI VisItDataWriter layout, multi-level).
 
 Used by the tests and the bundled default trial. It writes what real IBAMR output holds
-(compare shared/data/ibamr-eel3d-3level): ``summary.samrai`` with ``BASIC_INFO`` (big-endian
+(compare the real IBAMR output in data/ibamr-eel3d): ``summary.samrai`` with ``BASIC_INFO`` (big-endian
 scalars with an int8 ``Type`` attribute; little-endian ``dx`` and ratio tables) and ``extents``
 (compound ``patch_map``, ``patch_extents`` and per-component min/max), and
 ``processor_cluster.CCCCC.samrai`` files of 1-D big-endian float32 patch data, chunked, with
@@ -109,7 +109,9 @@ def write_visit_dump(folder, time, iteration, xlo, levels, fields: dict, n_clust
                 fn, cell = fields[name]
                 extra = 0 if cell else 1
                 shape = tuple(hi - lo + 1 + extra)
-                grids = [xlo[d] + (np.arange(lo[d], lo[d] + shape[d]) + (0.5 if cell else 0.0)) * dx[d] for d in range(dim)]
+                grids = [
+                    xlo[d] + (np.arange(lo[d], lo[d] + shape[d]) + (0.5 if cell else 0.0)) * dx[d] for d in range(dim)
+                ]
                 mesh = np.stack(np.meshgrid(*grids, indexing="ij"), axis=-1).reshape(-1, dim, order="F")
                 vals = np.asarray(fn(mesh), float).reshape(mesh.shape[0], -1)
                 depth = vals.shape[1]
@@ -117,8 +119,14 @@ def write_visit_dump(folder, time, iteration, xlo, levels, fields: dict, n_clust
                 evaluated[name] = (depth, cell)
                 for k, comp in enumerate(comps):
                     data = vals[:, k].astype(">f4")
-                    ds = g.create_dataset(comp, data=data, chunks=(min(4096, data.size),), shuffle=True,
-                                          compression="gzip", compression_opts=4)
+                    ds = g.create_dataset(
+                        comp,
+                        data=data,
+                        chunks=(min(4096, data.size),),
+                        shuffle=True,
+                        compression="gzip",
+                        compression_opts=4,
+                    )
                     ds.attrs.create("Type", np.int8(TYPE_FLOAT), dtype=">i1")
                     key = (comp, L, pn)
                     mins[key], maxs[key] = float(data.min()), float(data.max())
@@ -151,23 +159,40 @@ def write_visit_dump(folder, time, iteration, xlo, levels, fields: dict, n_clust
         _put(b, "var_number_components", [evaluated[n][0] for n in names], "i4", TYPE_INT)
         b.create_dataset("var_number_ghosts", data=np.zeros((len(names), 3), dtype="<i4"))
         e = f.create_group("extents")
-        pm = np.array([(r[2], r[2], r[0], r[1]) for r in patch_rows],
-                      dtype=[("processor_number", "<i4"), ("file_cluster_number", "<i4"), ("level_number", "<i4"), ("patch_number", "<i4")])
+        pm = np.array(
+            [(r[2], r[2], r[0], r[1]) for r in patch_rows],
+            dtype=[
+                ("processor_number", "<i4"),
+                ("file_cluster_number", "<i4"),
+                ("level_number", "<i4"),
+                ("patch_number", "<i4"),
+            ],
+        )
         e.create_dataset("patch_map", data=pm)
-        pe = np.zeros(len(patch_rows), dtype=[("lower", "<i4", (3,)), ("upper", "<i4", (3,)), ("xlo", "<f8", (3,)), ("xup", "<f8", (3,))])
+        pe = np.zeros(
+            len(patch_rows),
+            dtype=[("lower", "<i4", (3,)), ("upper", "<i4", (3,)), ("xlo", "<f8", (3,)), ("xup", "<f8", (3,))],
+        )
         for i, (L, _pn, _proc, lo, hi) in enumerate(patch_rows):
             dx = levels[L].dx
             pe[i]["lower"][:dim], pe[i]["upper"][:dim] = lo, hi
             pe[i]["xlo"][:dim] = xlo + dx * lo
             pe[i]["xup"][:dim] = xlo + dx * (hi + 1)
         e.create_dataset("patch_extents", data=pe)
-        ext_dtype = [("data_is_defined", "i1"), ("material_composition_flag", "<i4"), ("species_composition_flag", "<i4"),
-                     ("min", "<f8"), ("max", "<f8")]
+        ext_dtype = [
+            ("data_is_defined", "i1"),
+            ("material_composition_flag", "<i4"),
+            ("species_composition_flag", "<i4"),
+            ("min", "<f8"),
+            ("max", "<f8"),
+        ]
         for name in names:
             depth, _ = evaluated[name]
             comps = [name] if depth == 1 else [f"{name}.{k:02d}" for k in range(depth)]
             for comp in comps:
-                rows = np.array([(1, 2, 2, mins[(comp, r[0], r[1])], maxs[(comp, r[0], r[1])]) for r in patch_rows], dtype=ext_dtype)
+                rows = np.array(
+                    [(1, 2, 2, mins[(comp, r[0], r[1])], maxs[(comp, r[0], r[1])]) for r in patch_rows], dtype=ext_dtype
+                )
                 e.create_dataset(f"{comp}-Extents", data=rows)
     return folder
 

@@ -30,8 +30,9 @@ def stokes_sphere(points, centre, radius, velocity, mu):
     a = radius
     r = np.maximum(np.linalg.norm(x, axis=1), 1e-6 * a)  # the centre node is inside the body anyway
     Ux = x @ U
-    u = (0.75 * a * (U[None] / r[:, None] + Ux[:, None] * x / r[:, None] ** 3)
-         + 0.25 * a**3 * (U[None] / r[:, None] ** 3 - 3 * Ux[:, None] * x / r[:, None] ** 5))
+    u = 0.75 * a * (U[None] / r[:, None] + Ux[:, None] * x / r[:, None] ** 3) + 0.25 * a**3 * (
+        U[None] / r[:, None] ** 3 - 3 * Ux[:, None] * x / r[:, None] ** 5
+    )
     p = 1.5 * mu * a * Ux / r**3
     return p, u
 
@@ -49,11 +50,13 @@ def regularized_stokeslets(points, centres, strengths, eps, mu, chunk=4096):
     p = np.zeros(len(pts))
     u = np.zeros((len(pts), 3))
     for a in range(0, len(pts), chunk):
-        x = pts[a:a + chunk, None, :] - c[None]  # (n, K, 3)
+        x = pts[a : a + chunk, None, :] - c[None]  # (n, K, 3)
         r2 = np.sum(x * x, axis=-1)
         d2 = r2 + eps**2
         d3 = d2**1.5
         fx = np.einsum("nkj,kj->nk", x, f)
-        u[a:a + chunk] = (np.einsum("nk,kj->nj", (r2 + 2 * eps**2) / d3, f) + np.einsum("nk,nkj->nj", fx / d3, x)) / (8 * np.pi * mu)
-        p[a:a + chunk] = np.sum(fx * (2 * r2 + 5 * eps**2) / d2**2.5, axis=1) / (8 * np.pi)
+        u[a : a + chunk] = (np.einsum("nk,kj->nj", (r2 + 2 * eps**2) / d3, f) + np.einsum("nk,nkj->nj", fx / d3, x)) / (
+            8 * np.pi * mu
+        )
+        p[a : a + chunk] = np.sum(fx * (2 * r2 + 5 * eps**2) / d2**2.5, axis=1) / (8 * np.pi)
     return p, u

@@ -100,8 +100,11 @@ class LarvaTrial:
         c = np.stack([self.centreline_world(ti, s) for ti in t])
         return xr.Dataset(
             {"centreline": (("time", "s", "component"), c, attrs("m", "body neutral line", frame="world"))},
-            coords={"time": ("time", t, attrs("s", "time")), "s": ("s", s, attrs("m", "arc length from the snout")),
-                    "component": ["x", "y", "z"]},
+            coords={
+                "time": ("time", t, attrs("s", "time")),
+                "s": ("s", s, attrs("m", "arc length from the snout")),
+                "component": ["x", "y", "z"],
+            },
             attrs={"description": "fishbeam bundled larva trial: travelling curvature wave"},
         )
 
@@ -132,9 +135,19 @@ class LarvaTrial:
         t = self.times()
         f = -np.stack([self.line_density(ti, s) for ti in t])
         return xr.Dataset(
-            {"force_world": (("time", "s", "component"), f, attrs("N m-1", "fluid force per unit length on the body", frame="world")),
-             "moment": (("time", "s"), np.zeros(f.shape[:2]), attrs("N", "in-plane fluid moment per unit length"))},
-            coords={"time": ("time", t, attrs("s", "time")), "s": ("s", s, attrs("m", "arc length")), "component": ["x", "y", "z"]},
+            {
+                "force_world": (
+                    ("time", "s", "component"),
+                    f,
+                    attrs("N m-1", "fluid force per unit length on the body", frame="world"),
+                ),
+                "moment": (("time", "s"), np.zeros(f.shape[:2]), attrs("N", "in-plane fluid moment per unit length")),
+            },
+            coords={
+                "time": ("time", t, attrs("s", "time")),
+                "s": ("s", s, attrs("m", "arc length")),
+                "component": ["x", "y", "z"],
+            },
         )
 
     def hierarchy(self):

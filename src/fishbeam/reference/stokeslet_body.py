@@ -54,8 +54,14 @@ class StokesletBody:
         # re-parametrise by arc length so that s is the arc length of the curve
         d = np.hypot(np.diff(x), np.diff(y))
         arc = np.concatenate([[0], np.cumsum(d)])
-        return np.stack([np.interp(s, arc * s[-1] / arc[-1], x * s[-1] / arc[-1]),
-                         np.interp(s, arc * s[-1] / arc[-1], y * s[-1] / arc[-1]), 0 * s], -1)
+        return np.stack(
+            [
+                np.interp(s, arc * s[-1] / arc[-1], x * s[-1] / arc[-1]),
+                np.interp(s, arc * s[-1] / arc[-1], y * s[-1] / arc[-1]),
+                0 * s,
+            ],
+            -1,
+        )
 
     def line_density(self, s):
         g = np.exp(-0.5 * ((s / self.length - self.centre) / self.sigma) ** 2)
@@ -73,9 +79,14 @@ class StokesletBody:
     def kinematics(self, times, phase_speed=0.0, n=101) -> xr.Dataset:
         s = np.linspace(0, self.length, n)
         c = np.stack([self.centreline(s, phase_speed * t) for t in times])
-        return xr.Dataset({"centreline": (("time", "s", "component"), c, attrs("m", "centreline", frame="world"))},
-                          coords={"time": ("time", np.asarray(times, float), attrs("s", "time")),
-                                  "s": ("s", s, attrs("m", "arc length")), "component": ["x", "y", "z"]})
+        return xr.Dataset(
+            {"centreline": (("time", "s", "component"), c, attrs("m", "centreline", frame="world"))},
+            coords={
+                "time": ("time", np.asarray(times, float), attrs("s", "time")),
+                "s": ("s", s, attrs("m", "arc length")),
+                "component": ["x", "y", "z"],
+            },
+        )
 
     def hierarchy(self, phase=0.0):
         s = np.linspace(0, self.length, 201)
@@ -95,8 +106,9 @@ class StokesletBody:
         half = np.maximum((mid_hi - mid_lo) / 2 + 4 * dx0 * ratio, self.domain_lengths * self.length / 2)
         n0 = np.ceil(2 * half / dx0).astype(int)
         xlo = centre - n0 * dx0 / 2
-        return uniform_hierarchy(xlo, xlo + n0 * dx0, n0, [(mid_lo, mid_hi), (lo, hi)], ratio=ratio,
-                                 split=self.patches_per_level)
+        return uniform_hierarchy(
+            xlo, xlo + n0 * dx0, n0, [(mid_lo, mid_hi), (lo, hi)], ratio=ratio, split=self.patches_per_level
+        )
 
     def write_dump(self, folder, time=0.0, iteration=0, phase=0.0, units_length=1.0, units_time=1.0, units_mass=1.0):
         """One dump in CFD units (SI sizes ``units_*`` of one CFD unit)."""
@@ -133,8 +145,9 @@ class StokesletBody:
 
         for lev in levels:
             lev.dx = lev.dx / units_length
-        return write_visit_dump(folder, time / units_time, iteration, xlo / units_length, levels,
-                                {"P": (P, False), "U": (U, False)})
+        return write_visit_dump(
+            folder, time / units_time, iteration, xlo / units_length, levels, {"P": (P, False), "U": (U, False)}
+        )
 
     def inside(self, x, phase=0.0):
         """Which points (N, 3) lie inside the skin (elliptical sections about the centreline), and

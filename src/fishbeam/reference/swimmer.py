@@ -85,14 +85,21 @@ def simulate_swimmer(p: SwimmerParameters, progress=None) -> xr.Dataset:
     """
     T = 1.0 / p.frequency
     model, loads = p.model(), p.loads()
-    spin = simulate(model, loads, p.spinup_cycles * T - p.margin_fraction * T, T / p.spinup_steps_per_cycle,
-                    save_every=10**9, progress=progress)
+    spin = simulate(
+        model,
+        loads,
+        p.spinup_cycles * T - p.margin_fraction * T,
+        T / p.spinup_steps_per_cycle,
+        save_every=10**9,
+        progress=progress,
+    )
     last = final_state(spin, model)
     t0 = float(spin.time[-1])
     dt = T / p.steps_per_cycle
     n_margin = int(round(p.margin_fraction * p.steps_per_cycle))
-    fine = simulate(model, loads, t0 + (p.steps_per_cycle + 2 * n_margin) * dt, dt, initial=last, t_start=t0,
-                    progress=progress)
+    fine = simulate(
+        model, loads, t0 + (p.steps_per_cycle + 2 * n_margin) * dt, dt, initial=last, t_start=t0, progress=progress
+    )
     fine.attrs["cycle_start"] = p.spinup_cycles * T
     fine.attrs["cycle_end"] = (p.spinup_cycles + 1) * T
     fine.attrs["spinup_dissipated_energy"] = float(spin.dissipated_energy[-1])
@@ -111,10 +118,16 @@ def reference_dataset(p: SwimmerParameters, sim: xr.Dataset) -> xr.Dataset:
     F = np.stack([loads(ti).f for ti in t])
     F3 = np.concatenate([F, np.zeros(F.shape[:-1] + (1,))], axis=-1)
     w = 2 * np.pi * p.frequency
-    muscle = (p.muscle_amplitude * np.sin(w * t)[:, None] * p.muscle_profile(s)[None, :]
-              if p.muscle == "bending_moment" else np.zeros((t.size, s.size)))
-    m_dist = (p.muscle_amplitude * np.sin(w * t)[:, None] * p.muscle_profile(s)[None, :]
-              if p.muscle == "distributed" else np.zeros((t.size, s.size)))
+    muscle = (
+        p.muscle_amplitude * np.sin(w * t)[:, None] * p.muscle_profile(s)[None, :]
+        if p.muscle == "bending_moment"
+        else np.zeros((t.size, s.size))
+    )
+    m_dist = (
+        p.muscle_amplitude * np.sin(w * t)[:, None] * p.muscle_profile(s)[None, :]
+        if p.muscle == "distributed"
+        else np.zeros((t.size, s.size))
+    )
     morph = p.morphology()
     M = sim.bending_moment.values
     if p.muscle == "distributed":
@@ -125,18 +138,31 @@ def reference_dataset(p: SwimmerParameters, sim: xr.Dataset) -> xr.Dataset:
     ds = xr.Dataset(
         {
             "centreline": (("time", "s", "component"), c3, attrs("m", "centreline position", frame="world")),
-            "force_world": (("time", "s", "component"), F3, attrs("N m-1", "external (fluid) force per unit length S34-S35", frame="world")),
+            "force_world": (
+                ("time", "s", "component"),
+                F3,
+                attrs("N m-1", "external (fluid) force per unit length S34-S35", frame="world"),
+            ),
             "moment": (("time", "s"), np.zeros((t.size, s.size)), attrs("N", "external fluid moment per unit length")),
-            "muscle_distributed_moment": (("time", "s"), m_dist, attrs("N", "muscle moment per unit length (literal S36)")),
+            "muscle_distributed_moment": (
+                ("time", "s"),
+                m_dist,
+                attrs("N", "muscle moment per unit length (literal S36)"),
+            ),
             "normal_force": (("time", "s"), sim.normal_force.values, attrs("N", "true normal force")),
             "shear_force": (("time", "s"), sim.shear_force.values, attrs("N", "true shear force")),
             "bending_moment": (("time", "s"), M_star, attrs("N m", "true total bending moment M* (S16)")),
             "elastic_moment": (("time", "s"), M - muscle, attrs("N m", "elastic contribution to M (Fig. S2D)")),
             "muscle_moment": (("time", "s"), muscle, attrs("N m", "muscle contribution to M (Fig. S2E)")),
-            "kinetic_energy": sim.kinetic_energy, "elastic_energy": sim.elastic_energy,
-            "external_work": sim.external_work, "dissipated_energy": sim.dissipated_energy,
-            "width": morph.width, "height": morph.height, "density": morph.density,
-            "area": morph.area, "second_moment": morph.second_moment,
+            "kinetic_energy": sim.kinetic_energy,
+            "elastic_energy": sim.elastic_energy,
+            "external_work": sim.external_work,
+            "dissipated_energy": sim.dissipated_energy,
+            "width": morph.width,
+            "height": morph.height,
+            "density": morph.density,
+            "area": morph.area,
+            "second_moment": morph.second_moment,
         },
         coords={"time": sim.time, "s": sim.s, "component": ["x", "y", "z"]},
     )

@@ -1,0 +1,139 @@
+"""IBAMR's own eel3d run: the kinematics tool against the files IBAMR wrote, the fluid inside the
+body, IBAMR's body momentum, and the data-precision rules the real files need."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fishbeam.eel3d import EelRun, eel_inputs, read_vertex, structure_volume, table_names
+from fishbeam.fluidforces import CFDUnits, SurfaceParameters, finest_cell
+from fishbeam.ibamr import list_dumps
+from fishbeam.io import InputError
+from fishbeam.kinematics import KinematicsInterpolator, time_precision
+from fishbeam.validation import interior_velocity_check
+
+RUN = Path(__file__).parents[1] / "data" / "ibamr-eel3d"
+
+
+@pytest.fixture(scope="module")
+def eel():
+    n = table_names(RUN)
+    kin, morph, info = eel_inputs(
+        RUN / "input3d_small",
+        RUN / "eel3d.vertex",
+        n["com"],
+        n["rot"],
+        n["trans"],
+        RUN / "viz_eel3d" / "visit_dump.00040",
+        RUN / "console.log",
+    )
+    return kin, morph, info
+
+
+def test_initial_points_are_ibamrs_vertex_file(eel):
+    """The Lagrangian points rebuilt from the eel definition are the 2333 points IBAMR's generator
+    wrote, to the file's 6 significant digits."""
+    _, _, info = eel
+    assert info["vertex_misfit"] < 6e-6
+    assert len(read_vertex(RUN / "eel3d.vertex")) == 2333
+
+
+def test_structure_volume_and_mass_distribution(eel):
+    _, morph, _ = eel
+    assert structure_volume(RUN / "console.log") == pytest.approx(0.00339508)
+    # the section areas of IBAMR's points integrate to its structure volume
+    assert np.trapezoid(morph.area.values, morph.s.values) == pytest.approx(0.00339508, rel=1e-12)
+    assert morph.attrs["lagrangian_points"] == 2333
+
+
+def test_centre_of_mass_follows_ibamrs_table(eel):
+    """The integrated translational velocity reproduces IBAMR's COM table within its precision."""
+    _, _, info = eel
+    assert info["com_table_misfit"] < 2e-5
+
+
+def test_body_momentum_equals_ibamrs(eel):
+    """Momentum of the rebuilt body (kinematics x IBAMR's point masses) = IBAMR's structure volume
+    x its rigid translational velocity, at every step."""
+    kin, morph, _ = eel
+    ki = KinematicsInterpolator(kin)
+    trans = np.loadtxt(table_names(RUN)["trans"])
+    rhoA = (morph.density * morph.area).values
+    s = kin.s.values
+    for row in trans[9::20]:
+        P = np.trapezoid(rhoA[:, None] * ki.velocity(row[0]), s, axis=0)
+        np.testing.assert_allclose(
+            P[:2], 0.00339508 * row[1:3], rtol=0, atol=2e-3 * np.abs(0.00339508 * trans[:, 2]).max()
+        )
+
+
+def test_fluid_inside_the_body_moves_with_the_kinematics(eel):
+    """IBAMR's velocity sampled on the rebuilt centreline matches the kinematics (a 3-cell shift,
+    the control, fits far worse)."""
+    kin, _, _ = eel
+    rows = interior_velocity_check(list_dumps(RUN / "viz_eel3d"), kin)
+    assert len(rows) == 5
+    for r in rows:
+        assert r["on_body"]["correlation"] > 0.995 and 0.95 < r["on_body"]["slope"] < 1.05
+        assert r["shifted"]["rms_misfit"] > 5 * r["on_body"]["rms_misfit"]
+
+
+def test_times_within_the_precision_of_the_data_are_accepted():
+    """IBAMR's tables carry 6 significant digits: a dump at 0.19977144 lies at the end of
+    kinematics ending at 0.199771 (clipped, not extrapolated); one further out is refused."""
+    assert time_precision(np.array([0.0, 0.1, 0.199771])) == pytest.approx(5e-7)
+    import xarray as xr
+
+    t = np.array([0.0, 0.1, 0.15, 0.199771])
+    s = np.linspace(0, 1, 5)
+    kin = xr.Dataset(
+        {"centreline": (("time", "s", "component"), np.zeros((4, 5, 3)))},
+        coords={"time": t, "s": s, "component": ["x", "y", "z"]},
+    )
+    ki = KinematicsInterpolator(kin)
+    assert ki.check(0.19977144, "dump") == pytest.approx(0.199771)
+    with pytest.raises(InputError, match="outside the kinematics"):
+        ki.check(0.1998, "dump")
+
+
+def test_offset_cells_use_the_largest_spacing():
+    """The finest level here has dx = dy = 2 dz: one cell is dx, not dz."""
+    dumps = list_dumps(RUN / "viz_eel3d")
+    cell = finest_cell(dumps, CFDUnits(nondimensional=True))
+    assert cell == pytest.approx(0.015625)
+    assert SurfaceParameters(1.0, "cells").offset_m(cell) == pytest.approx(0.015625)
+
+
+def test_bad_eel_files_are_refused(tmp_path):
+    bad = tmp_path / "com"
+    bad.write_text("0.001 1 2\n")
+    n = table_names(RUN)
+    with pytest.raises(InputError, match="expected 4 columns"):
+        EelRun.from_files(RUN / "input3d_small", RUN / "eel3d.vertex", bad, n["rot"], n["trans"], [0.015625] * 3)
+    with pytest.raises(InputError, match="not found"):
+        EelRun.from_files(RUN / "eel3d.vertex", RUN / "eel3d.vertex", n["com"], n["rot"], n["trans"], [0.015625] * 3)
+
+
+def test_eel3d_inputs_command_writes_files_the_stages_accept(tmp_path):
+    from fishbeam.cli import main
+    from fishbeam.kinematics import open_kinematics
+    from fishbeam.morphology import open_morphology
+
+    assert main(["eel3d-inputs", str(RUN), str(tmp_path)]) == 0
+    kin, morph = open_kinematics(tmp_path / "kinematics.nc"), open_morphology(tmp_path / "morphology.nc")
+    assert kin.sizes["time"] == 201 and "section_axis" in kin and morph.attrs["lagrangian_points"] == 2333
+    assert main(["eel3d-inputs", str(tmp_path), str(tmp_path / "out")]) == 2  # not a run folder
+
+
+def test_inspect_dump_reports_a_truncated_processor_file(tmp_path, capsys):
+    import shutil
+
+    from fishbeam.cli import main
+
+    dump = tmp_path / "visit_dump.00040"
+    shutil.copytree(RUN / "viz_eel3d" / "visit_dump.00040", dump)
+    f = dump / "processor_cluster.00001.samrai"
+    f.write_bytes(f.read_bytes()[:1000])
+    assert main(["inspect-dump", str(dump)]) == 2
+    assert "processor_cluster.00001.samrai" in capsys.readouterr().err
