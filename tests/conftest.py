@@ -1,3 +1,4 @@
+import os
 import re
 import shutil
 import subprocess
@@ -24,7 +25,8 @@ SNAKEMAKE = str(Path(sys.executable).parent / "snakemake")
 
 def smk(cwd, *args, check=True):
     """Run snakemake in ``cwd``; raise with its output if it fails (unless ``check`` is False)."""
-    r = subprocess.run([SNAKEMAKE, *args], cwd=cwd, capture_output=True, text=True)
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(Path(cwd) / "src"), os.environ.get("PYTHONPATH", "")]))
+    r = subprocess.run([SNAKEMAKE, *args], cwd=cwd, capture_output=True, text=True, env=env)
     if check and r.returncode != 0:
         raise AssertionError(
             f"snakemake {' '.join(args)} failed ({r.returncode}):\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}"

@@ -9,7 +9,7 @@ import numpy as np
 from scipy.integrate import solve_bvp
 from scipy.optimize import brentq
 
-from ..forward import BeamModel, Loads
+from ..forward import CLAMPED, BeamModel, Loads
 
 
 # beta_k l of a clamped-free Euler-Bernoulli beam: roots of 1 + cos(x) cosh(x) = 0
@@ -114,7 +114,7 @@ class Cantilever:
 
     def model(self, n: int) -> BeamModel:
         return BeamModel.from_sections(
-            self.length, n, self.area, self.second_moment, self.density, self.youngs_modulus, clamped=True
+            self.length, n, self.area, self.second_moment, self.density, self.youngs_modulus, start=CLAMPED
         )
 
     def ramp(self, t):

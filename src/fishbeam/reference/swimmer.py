@@ -50,7 +50,7 @@ class SwimmerParameters:
         m = self.morphology()
         A, I = m.area.values, m.second_moment.values
         rho, Y = self.density, self.youngs_modulus
-        return BeamModel(s=m.s.values, rho_A=rho * A, rho_I=rho * I, YA=Y * A, YI=Y * I, clamped=False)
+        return BeamModel(s=m.s.values, rho_A=rho * A, rho_I=rho * I, YA=Y * A, YI=Y * I)
 
     def muscle_profile(self, s):
         return 1.0 + np.sin(2 * np.pi * s / self.length - np.pi / 2)  # S36
