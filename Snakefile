@@ -26,6 +26,10 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/reference.smk"
 
 
+onsuccess:
+    print(run_summary())
+
+
 rule all:
     default_target: True
     input:

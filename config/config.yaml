@@ -4,6 +4,11 @@
 # the trial manifest (paths inside it are relative to its own folder)
 trials: config/trials.tsv
 
+# consistency of each trial's files with one another (relative tolerances)
+checks:
+  arc_length_tolerance: 0.05     # the centreline's own length against its s coordinate
+  morphology_extent_tolerance: 0.02  # the morphology's s range against the body's length
+
 # head frame and time derivatives of the kinematics (S13-S15)
 frames:
   head_fraction: 0.1          # head axis from the snout to s = head_fraction * l

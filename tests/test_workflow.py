@@ -133,14 +133,14 @@ def _imported_modules(project, script):
     return {os.path.relpath(f, project / "src/fishbeam") for f in out.split() if f}
 
 
-def _rule_graph(project):
-    """Rule -> rules that take its outputs, from snakemake --rulegraph."""
-    dot = smk(project, "--rulegraph").stdout
-    names = dict(re.findall(r'^\s*(\d+)\[label = "(\w+)"', dot, re.M))
+def _job_graph(project):
+    """(rule of each job, job -> jobs that take its outputs), from snakemake --dag --forceall."""
+    dot = smk(project, "--dag", "--forceall").stdout
+    rule_of = {j: label.split("\\n")[0] for j, label in re.findall(r'^\s*(\d+)\[label = "([^"]+)"', dot, re.M)}
     edges = {}
     for a, b in re.findall(r"^\s*(\d+) -> (\d+)", dot, re.M):
-        edges.setdefault(names[a], set()).add(names[b])
-    return edges
+        edges.setdefault(a, set()).add(b)
+    return rule_of, edges
 
 
 def test_library_edit_reruns_exactly_the_rules_that_import_it(ran):
@@ -157,16 +157,17 @@ def test_library_edit_reruns_exactly_the_rules_that_import_it(ran):
         if "script:" in block
     }
     imports = {r: _imported_modules(project, sc) for r, sc in scripts.items()}
-    graph = _rule_graph(project)
+    rule_of, graph = _job_graph(project)
 
     def downstream(rules):
-        out, todo = set(rules), list(rules)
+        jobs = {j for j, r in rule_of.items() if r in rules}
+        out, todo = set(jobs), list(jobs)
         while todo:
             for nxt in graph.get(todo.pop(), ()):
                 if nxt not in out:
                     out.add(nxt)
                     todo.append(nxt)
-        return out
+        return {rule_of[j] for j in out}
 
     modules = sorted(set().union(*imports.values()))
     assert {"kinematics.py", "controlvolume.py", "fluid.py", "stages.py", "eel3d.py"} <= set(modules)

@@ -99,20 +99,61 @@ def check_variable(
     return da
 
 
+def read_netcdf(path: str | os.PathLike) -> xr.Dataset:
+    """A NetCDF file loaded into memory, or an InputError that says what the file is instead
+    (missing, empty, not NetCDF/HDF5, truncated)."""
+    path = Path(path)
+    if not path.exists():
+        raise InputError(f"{path}: file does not exist")
+    if path.is_dir():
+        raise InputError(f"{path}: is a folder, not a NetCDF file")
+    size = path.stat().st_size
+    if size == 0:
+        raise InputError(f"{path}: the file is empty (0 bytes)")
+    with open(path, "rb") as fh:
+        magic = fh.read(8)
+    if not (magic.startswith(b"\x89HDF") or magic.startswith(b"CDF")):
+        raise InputError(
+            f"{path}: is not a NetCDF file (it starts with {magic!r}; NetCDF-4 files start "
+            "with the HDF5 signature, classic ones with 'CDF')"
+        )
+    try:
+        with xr.open_dataset(path) as ds:
+            return ds.load()
+    except Exception as exc:  # netCDF4/h5py raise many types for corrupt files
+        raise InputError(f"{path}: cannot be read as NetCDF, truncated or corrupt? ({size} bytes; {exc})") from exc
+
+
+def _permissions(path):
+    """Give a new file the permissions the umask allows (temporary files are created 0600)."""
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(path, 0o666 & ~umask)
+
+
+def atomic_path(path):
+    """A temporary path beside ``path`` for writing it atomically (see :func:`replace`)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".part" + path.suffix, dir=path.parent)
+    os.close(fd)
+    return tmp
+
+
+def replace(tmp, path):
+    """Move a finished temporary file into place with the umask's permissions."""
+    _permissions(tmp)
+    os.replace(tmp, path)
+
+
 def open_checked(path: str | os.PathLike, spec: Mapping[str, tuple]) -> xr.Dataset:
     """Open a NetCDF file and check variables against ``spec``.
 
     ``spec`` maps a variable name to ``(dims, units)`` or ``(dims, units, optional)``.
     The file is loaded into memory and closed.
     """
+    ds = read_netcdf(path)
     path = Path(path)
-    if not path.exists():
-        raise InputError(f"{path}: file does not exist")
-    try:
-        with xr.open_dataset(path) as ds:
-            ds = ds.load()
-    except Exception as exc:  # netCDF4/h5py raise many types for corrupt files
-        raise InputError(f"{path}: cannot be read as NetCDF ({exc})") from exc
     for name, entry in spec.items():
         dims, units, *rest = entry
         check_variable(ds, name, dims, units, str(path), optional=bool(rest and rest[0]))
@@ -171,11 +212,10 @@ def save_dataset(ds: xr.Dataset, path: str | os.PathLike, stage: str, params: Ma
         for name, var in ds.data_vars.items()
         if np.issubdtype(var.dtype, np.number)
     }
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".part", dir=path.parent)
-    os.close(fd)
+    tmp = atomic_path(path)
     try:
         ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
-        os.replace(tmp, path)
+        replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.remove(tmp)
@@ -186,10 +226,14 @@ def save_dataset(ds: xr.Dataset, path: str | os.PathLike, stage: str, params: Ma
 def write_json(data: Mapping, path: str | os.PathLike) -> Path:
     """Write a JSON summary atomically (sorted keys, deterministic)."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".part")
-    tmp.write_text(json.dumps(_jsonable(dict(data)), indent=2, sort_keys=True) + "\n")
-    os.replace(tmp, path)
+    tmp = atomic_path(path)
+    try:
+        Path(tmp).write_text(json.dumps(_jsonable(dict(data)), indent=2, sort_keys=True) + "\n")
+        replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise
     return path
 
 

@@ -17,7 +17,7 @@ from scipy.interpolate import make_interp_spline
 
 from .io import InputError, check_variable, open_checked
 
-__all__ = ["open_kinematics", "KinematicsInterpolator", "FrameInterpolator", "time_precision"]
+__all__ = ["open_kinematics", "check_arc_length", "KinematicsInterpolator", "FrameInterpolator", "time_precision"]
 
 
 def open_kinematics(path) -> xr.Dataset:
@@ -45,6 +45,23 @@ def _check_kinematics(kin, path):
     if abs(float(kin.s[0])) > 1e-12:
         raise InputError(f"{src}: coordinate 's' must start at 0 (the snout), starts at {float(kin.s[0])}")
     return kin
+
+
+def check_arc_length(kin: xr.Dataset, tolerance: float, source: str):
+    """The centreline's own length must match its ``s`` coordinate within ``tolerance``
+    (relative, in every frame): a centreline in other units than ``s``, or points that are not
+    spread along the body, are refused."""
+    P = kin.centreline.transpose("time", "s", "component").values
+    length = np.sum(np.linalg.norm(np.diff(P, axis=1), axis=-1), axis=1)
+    nominal = float(kin.s.values[-1] - kin.s.values[0])
+    ratio = length / nominal
+    worst = int(np.argmax(np.abs(ratio - 1)))
+    if abs(ratio[worst] - 1) > tolerance:
+        raise InputError(
+            f"{source}: variable 'centreline' is {length[worst]:.6g} m long at time "
+            f"{float(kin.time.values[worst]):.6g} s but coordinate 's' spans {nominal:.6g} m "
+            f"({ratio[worst]:.4g} x, tolerance {100 * tolerance:g} %): are the units of the two the same?"
+        )
 
 
 def time_precision(times) -> float:

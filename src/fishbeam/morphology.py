@@ -81,11 +81,31 @@ def open_morphology(path) -> xr.Dataset:
     for name in ("width", "height", "density"):
         if np.any(ds[name].values < 0):
             raise InputError(f"{path}: variable '{name}' has negative values")
+    for name in ("width", "height") + (("area",) if "area" in ds else ()):
+        inner = ds[name].values[1:-1]
+        if inner.size and np.any(inner <= 0):
+            i = int(np.flatnonzero(inner <= 0)[0]) + 1
+            raise InputError(
+                f"{path}: variable '{name}' is {float(ds[name].values[i]):.3g} at s = "
+                f"{float(ds.s.values[i]):.6g} m: a section may vanish only at the snout or the tail tip"
+            )
     if np.any(ds["density"].values <= 0):
         raise InputError(f"{path}: variable 'density' must be positive")
     if ds.s.values[0] < 0:
         raise InputError(f"{path}: coordinate 's' starts below 0 (s is arc length from the snout)")
     return with_section_properties(ds)
+
+
+def check_against_body(morph: xr.Dataset, length: float, tolerance: float, source: str, body_source: str):
+    """The morphology must describe the body the kinematics move: its ``s`` must span the body's
+    length ``length`` [m] within ``tolerance`` (relative), else an InputError naming both files."""
+    lo, hi = float(morph.s.values[0]), float(morph.s.values[-1])
+    if abs(lo) > tolerance * length or abs(hi - length) > tolerance * length:
+        raise InputError(
+            f"{source}: coordinate 's' spans {lo:.6g} .. {hi:.6g} m but the body of {body_source} is "
+            f"{length:.6g} m long (tolerance {100 * tolerance:g} %): the files describe different bodies, "
+            "or one of them is in other units"
+        )
 
 
 def on_grid(morph: xr.Dataset, s) -> xr.Dataset:

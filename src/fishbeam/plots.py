@@ -10,15 +10,25 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from .io import atomic_path, replace  # noqa: E402
+
 
 def save(fig, path_png, path_pdf=None):
-    """Save a figure as PNG (and PDF: same stem if not given), then close it."""
+    """Save a figure as PNG (and PDF: same stem if not given), each written to a temporary file
+    and moved into place (a reader never sees a half-written figure), then close it."""
     path_png = Path(path_png)
     path_pdf = Path(path_pdf) if path_pdf else path_png.with_suffix(".pdf")
-    path_png.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path_png, dpi=150, bbox_inches="tight")
-    fig.savefig(path_pdf, bbox_inches="tight", metadata={"CreationDate": None})
-    plt.close(fig)
+    try:
+        for path, kw in ((path_png, {"dpi": 150}), (path_pdf, {"metadata": {"CreationDate": None}})):
+            tmp = atomic_path(path)
+            try:
+                fig.savefig(tmp, format=path.suffix[1:], bbox_inches="tight", **kw)
+                replace(tmp, path)
+            except BaseException:
+                Path(tmp).unlink(missing_ok=True)
+                raise
+    finally:
+        plt.close(fig)
 
 
 def _map(ax, t, s, values, title, unit, period, length, cmap="RdBu_r", symmetric=True, vmax=None):

@@ -12,10 +12,19 @@ from . import inverse as _inverse
 from . import power as _power
 from .fluidforces import CFDUnits, ControlVolume, SurfaceParameters, finest_cell, ibamr_chunk, trial_dumps
 from .io import InputError, attrs
-from .kinematics import open_kinematics  # noqa: F401  (the stages' entry point for kinematics files)
+from .kinematics import check_arc_length, open_kinematics
 from .loads import on_kinematics_grid, overlap
-from .morphology import on_grid
+from .morphology import check_against_body, on_grid, open_morphology
 from .reduced import ResistiveCoefficients, reduced_fluid_forces
+
+
+def open_trial(kinematics_path, morphology_path, arc_length_tolerance=0.05, extent_tolerance=0.02):
+    """A trial's kinematics and morphology, each checked on its own and against each other:
+    the centreline's length matches its ``s``, and the morphology spans the same body."""
+    kin, morph = open_kinematics(kinematics_path), open_morphology(morphology_path)
+    check_arc_length(kin, arc_length_tolerance, str(kinematics_path))
+    check_against_body(morph, float(kin.s.values[-1]), extent_tolerance, str(morphology_path), str(kinematics_path))
+    return kin, morph
 
 
 def fictitious(kin, morph, head_fraction=0.1, plane="global", derivative_scheme="central", smoothing=0.0):

@@ -1,6 +1,7 @@
 # Config and manifest validation, manifest helpers and the library hash shared by all rules.
 
 import ast
+import json
 import hashlib
 import math
 import os
@@ -11,6 +12,21 @@ import pandas as pd
 import yaml
 from snakemake.utils import validate
 
+FLOAT = __import__("re").compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)$")
+
+
+def _yaml_numbers(node):
+    """Numbers that YAML 1.1 reads as strings (``2e-5`` has no dot) become numbers again."""
+    if isinstance(node, dict):
+        return {k: _yaml_numbers(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_yaml_numbers(v) for v in node]
+    if isinstance(node, str) and FLOAT.match(node.strip()):
+        return float(node)
+    return node
+
+
+config.update(_yaml_numbers(dict(config)))
 validate(config, schema="../schemas/config.schema.yaml")
 
 BASE = Path(workflow.basedir)
@@ -100,7 +116,12 @@ def load_manifest(path):
     path = Path(path)
     if not path.exists():
         raise ValueError(f"trial manifest {path}: file does not exist (config key 'trials')")
-    df = pd.read_csv(path, sep="\t", dtype=str, keep_default_na=False, comment="#")
+    if path.stat().st_size == 0:
+        raise ValueError(f"trial manifest {path}: the file is empty (it needs a header row and one row per trial)")
+    try:
+        df = pd.read_csv(path, sep="\t", dtype=str, keep_default_na=False, comment="#")
+    except (pd.errors.ParserError, UnicodeDecodeError, pd.errors.EmptyDataError) as exc:
+        raise ValueError(f"trial manifest {path}: not a tab-separated table ({exc})") from None
     missing = [c for c in ["trial", "kinematics", "morphology", "fluid_source"] + NUMERIC if c not in df.columns]
     if missing:
         raise ValueError(f"trial manifest {path}: missing column(s) {', '.join(missing)}")
@@ -236,3 +257,75 @@ def trial_targets():
             )
         ]
     return out
+
+
+def validation_verdicts(folder="results/validation"):
+    """(target, verdict) for every validation summary that exists: which passed their bars."""
+    out = []
+    folder = Path(folder)
+    if (folder / "cantilever.json").exists():
+        c = json.loads((folder / "cantilever.json").read_text())
+        ok = c["error_fraction_of_length"] <= c["bar_fraction_of_length"]
+        out.append(
+            (
+                "cantilever",
+                ok,
+                f"tip error {100 * c['error_fraction_of_length']:.3f} % of l "
+                f"(bar {100 * c['bar_fraction_of_length']:g} %)",
+            )
+        )
+    if (folder / "reconstruction.json").exists():
+        r = json.loads((folder / "reconstruction.json").read_text())
+        parts = [
+            (q, r[q]["max_error_percent_of_peak"], r[q]["bar_percent"])
+            for q in ("normal_force", "shear_force", "bending_moment")
+        ]
+        out.append(
+            (
+                "reconstruction",
+                all(e <= b for _, e, b in parts),
+                ", ".join(f"{q} {e:.2f} % (bar {b:g} %)" for q, e, b in parts),
+            )
+        )
+    if (folder / "offset.json").exists():
+        o = json.loads((folder / "offset.json").read_text())
+        out.append(
+            (
+                "offset",
+                o["chosen_error_percent"] < 1.0,
+                f"{o['chosen_error_percent']:.3f} % at the configured offset "
+                f"({o['chosen_offset_in_cells']:.2f} cells; bar 1 %)",
+            )
+        )
+    if (folder / "ibamr_eel3d.json").exists():
+        e = json.loads((folder / "ibamr_eel3d.json").read_text())
+        rows = {str(r["offset_cells"]): r["max_corrected_error_over_peak"] for r in e["offsets"]}
+        out.append(
+            (
+                "ibamr_eel3d",
+                all(e["passed"].values()),
+                ", ".join(
+                    f"{k} cells: {rows[k]:.2f} of max |F_IBAMR| (bar {e['bars'][k]:g})" for k in sorted(e["passed"])
+                ),
+            )
+        )
+    return out
+
+
+def run_summary(log_folder="logs"):
+    """Where the results are, which validation targets passed their bars, which warnings the
+    stages raised (printed when a run finishes)."""
+    lines = [
+        "",
+        "fishbeam: results in results/<trial>/ for " + ", ".join(TRIALS) + "; validation in results/validation/",
+    ]
+    for name, ok, text in validation_verdicts():
+        lines.append(f"  {'PASS' if ok else 'FAIL'} {name}: {text}")
+    warned = []
+    for log in sorted(Path(log_folder).rglob("*.log")):
+        for line in log.read_text(errors="replace").splitlines():
+            if " WARNING " in line:
+                warned.append(f"  {log}: {line.split(' WARNING ', 1)[1]}")
+    lines.append("warnings raised: none" if not warned else "warnings raised:")
+    lines += sorted(set(warned))
+    return "\n".join(lines)

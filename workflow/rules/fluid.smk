@@ -21,6 +21,7 @@ rule fluid_forces_chunk:
         mem_mb=4000,
         runtime=120,
     params:
+        checks=config["checks"],
         dumps=trial_file("dumps"),
         chunk=lambda w: int(w.chunk),
         n_chunks=CHUNKS,
@@ -61,6 +62,7 @@ rule fluid_forces:
         mem_mb=2000,
         runtime=20,
     params:
+        checks=config["checks"],
         source=lambda w: TRIALS[w.trial]["fluid_source"],
         fluid=lambda w: {k: TRIALS[w.trial][k] for k in ("fluid_density", "viscosity")},
         reduced=lambda w: (config["reduced_order"] if TRIALS[w.trial]["fluid_source"] in ("rft", "ebt") else {}),

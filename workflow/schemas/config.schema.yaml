@@ -2,9 +2,17 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: fishbeam workflow configuration
 type: object
 additionalProperties: false
-required: [trials, frames, inverse, fluid, reduced_order, validation, bundled]
+required: [trials, checks, frames, inverse, fluid, reduced_order, validation, bundled]
 properties:
   trials: {type: string, description: path of the trial manifest}
+  checks:
+    type: object
+    description: consistency checks between a trial's files
+    additionalProperties: false
+    required: [arc_length_tolerance, morphology_extent_tolerance]
+    properties:
+      arc_length_tolerance: {type: number, exclusiveMinimum: 0, description: "relative tolerance of the centreline's length against its s coordinate"}
+      morphology_extent_tolerance: {type: number, exclusiveMinimum: 0, description: "relative tolerance of the morphology's s range against the body's length"}
   frames:
     type: object
     additionalProperties: false

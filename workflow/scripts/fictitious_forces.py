@@ -3,19 +3,14 @@
 from _common import setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
-from fishbeam.morphology import open_morphology
-from fishbeam.stages import fictitious, open_kinematics
+from fishbeam.stages import fictitious, open_trial
 
 log = setup_logging(snakemake)
-f = snakemake.params.frames
-ds = fictitious(
-    open_kinematics(snakemake.input.kinematics),
-    open_morphology(snakemake.input.morphology),
-    f["head_fraction"],
-    f["plane"],
-    f["derivative_scheme"],
-    f["smoothing"],
+f, c = snakemake.params.frames, snakemake.params.checks
+kin, morph = open_trial(
+    snakemake.input.kinematics, snakemake.input.morphology, c["arc_length_tolerance"], c["morphology_extent_tolerance"]
 )
+ds = fictitious(kin, morph, f["head_fraction"], f["plane"], f["derivative_scheme"], f["smoothing"])
 ds.attrs.update(unit_attributes(snakemake.params))
 log.info("max distance from the deformation plane: %.3g m", float(abs(ds.out_of_plane).max()))
 save_dataset(ds, snakemake.output[0], "fictitious_forces", f)

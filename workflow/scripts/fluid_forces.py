@@ -4,9 +4,9 @@ import xarray as xr
 from _common import setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
-from fishbeam.morphology import open_morphology
+from fishbeam.kinematics import check_arc_length
 from fishbeam.reduced import ResistiveCoefficients
-from fishbeam.stages import fluid_forces, open_kinematics
+from fishbeam.stages import fluid_forces, open_kinematics, open_trial
 
 log = setup_logging(snakemake)
 p, i = snakemake.params, snakemake.input
@@ -17,14 +17,21 @@ def load(path):
         return ds.load()
 
 
+c = p.checks
+kin = morph = None
+if "morphology" in i.keys():
+    kin, morph = open_trial(i.kinematics, i.morphology, c["arc_length_tolerance"], c["morphology_extent_tolerance"])
+elif "kinematics" in i.keys():
+    kin = open_kinematics(i.kinematics)
+    check_arc_length(kin, c["arc_length_tolerance"], i.kinematics)
 r = p.reduced
 ds = fluid_forces(
     p.source,
     chunks=[load(c) for c in i.chunks] if "chunks" in i.keys() else None,
     precomputed=i.get("precomputed"),
-    kin=open_kinematics(i.kinematics) if "kinematics" in i.keys() else None,
+    kin=kin,
     frame=load(i.frame) if "frame" in i.keys() else None,
-    morph=open_morphology(i.morphology) if "morphology" in i.keys() else None,
+    morph=morph,
     fluid_density=p.fluid["fluid_density"],
     viscosity=p.fluid["viscosity"],
     reduced=ResistiveCoefficients(r["resistive_model"], r["wavelength"], r["normal_drag"], r["tangential_drag"])

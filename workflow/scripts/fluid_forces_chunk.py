@@ -5,20 +5,23 @@ from _common import cfd_units, setup_logging
 
 from fishbeam.fluidforces import ControlVolume, SurfaceParameters
 from fishbeam.io import save_dataset
-from fishbeam.morphology import open_morphology
-from fishbeam.stages import fluid_chunk, open_kinematics
+from fishbeam.stages import fluid_chunk, open_trial
 
 log = setup_logging(snakemake)
 p = snakemake.params
+c = p.checks
+kin, morph = open_trial(
+    snakemake.input.kinematics, snakemake.input.morphology, c["arc_length_tolerance"], c["morphology_extent_tolerance"]
+)
 with xr.open_dataset(snakemake.input.frame) as fr:
     frame = fr.load()
 ds = fluid_chunk(
     p.dumps,
     p.chunk,
     p.n_chunks,
-    open_kinematics(snakemake.input.kinematics),
+    kin,
     frame,
-    open_morphology(snakemake.input.morphology),
+    morph,
     cfd_units(p),
     p.fluid["fluid_density"],
     p.fluid["viscosity"],

@@ -4,15 +4,18 @@ import xarray as xr
 from _common import setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
-from fishbeam.morphology import open_morphology
-from fishbeam.stages import open_kinematics, power
+from fishbeam.stages import open_trial, power
 
 log = setup_logging(snakemake)
 p = snakemake.params
+c = p.checks
+kin, morph = open_trial(
+    snakemake.input.kinematics, snakemake.input.morphology, c["arc_length_tolerance"], c["morphology_extent_tolerance"]
+)
 with xr.open_dataset(snakemake.input.fluid) as fl:
     ds = power(
-        open_kinematics(snakemake.input.kinematics),
-        open_morphology(snakemake.input.morphology),
+        kin,
+        morph,
         fl.load(),
         p.derivative_scheme,
         p.smoothing,
