@@ -281,3 +281,57 @@ def test_report(ran):
     smk(project, "--report", "report.html")
     html = (project / "report.html").read_text(errors="ignore")
     assert "cantilever" in html.lower()
+
+
+def test_data_error_reaches_the_console_and_leaves_no_output(project):
+    """A kinematics file that is not NetCDF: the run stops, the console says which file and why
+    (not only the log), and no output of the stage is left behind."""
+    bad = project / "config" / "text_kinematics.nc"
+    bad.write_text("time,s,x\n0,0,0\n")
+    rows = (project / "config/trials.tsv").read_text().splitlines()
+    row = (
+        rows[2]
+        .replace("larva-truth", "broken", 1)
+        .replace("../results/bundled/larva/kinematics.nc", "text_kinematics.nc")
+    )
+    manifest = project / "config" / "broken_trials.tsv"
+    manifest.write_text(rows[0] + "\n" + row + "\n")
+    try:
+        r = smk(
+            project,
+            "--cores",
+            "1",
+            "results/broken/fictitious_forces.nc",
+            "--config",
+            f"trials={manifest}",
+            check=False,
+        )
+    finally:
+        bad.unlink()
+        manifest.unlink()
+    assert r.returncode != 0
+    out = r.stdout + r.stderr
+    assert re.search(
+        r"fishbeam fictitious_forces \[trial=broken\]: ERROR: InputError: .*text_kinematics.nc: is not a "
+        r"NetCDF file",
+        out,
+    ), out[-3000:]
+    assert not (project / "results/broken/fictitious_forces.nc").exists()
+
+
+def test_empty_manifest_is_named(project):
+    empty = project / "config" / "empty.tsv"
+    empty.write_text("")
+    try:
+        r = smk(project, "-n", "--cores", "1", "--config", f"trials={empty}", check=False)
+    finally:
+        empty.unlink()
+    assert r.returncode != 0 and "empty.tsv: the file is empty" in r.stdout + r.stderr
+
+
+def test_yaml_exponent_numbers_are_numbers(project, tmp_path):
+    """YAML 1.1 reads 2e-5 as a string; config/README.md spells numbers so: they are accepted."""
+    extra = tmp_path / "override.yaml"
+    extra.write_text("fluid:\n  offset: 2e-5\n  offset_unit: m\n")
+    r = smk(project, "-n", "--cores", "1", "--configfile", "config/config.yaml", str(extra), check=False)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]

@@ -21,7 +21,7 @@ import numpy as np
 import xarray as xr
 
 from . import controlvolume as cv
-from .io import InputError, attrs, check_variable
+from .io import InputError, attrs, check_variable, read_netcdf
 from .kinematics import KinematicsInterpolator
 from .units import UNITS_ATTRIBUTE, convert
 
@@ -89,13 +89,7 @@ def precomputed(path, kin: xr.Dataset) -> xr.Dataset:
     the body.
     """
     src = str(path)
-    try:
-        with xr.open_dataset(path) as ds:
-            ds = ds.load()
-    except FileNotFoundError:
-        raise InputError(f"{src}: file does not exist") from None
-    except Exception as exc:
-        raise InputError(f"{src}: cannot be read as NetCDF ({exc})") from exc
+    ds = read_netcdf(path)
     if "component_world" in ds.dims and "component" not in ds.dims:
         ds = ds.rename({"component_world": "component"})
     for coord, unit in (("time", "s"), ("s", "m")):
