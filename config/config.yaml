@@ -69,7 +69,12 @@ validation:
     cells_across: 10.0        # finest cells across the Stokeslet body's width
     offsets_in_cells: [0, 0.25, 0.5, 1.0, 1.5, 2.0, 3.0]
     grid_cells_across: [4, 8, 16]
+  comparisons:                # trials compared by the validation targets (manifest names)
+    larva_comparison: {cfd: larva, truth: larva-truth}
+    reduced_comparison: {cfd: larva, rft: larva-rft, ebt: larva-ebt}
   ibamr_eel3d:
+    trial: eel3d              # the manifest's trial of IBAMR's run
+    run: data/ibamr-eel3d     # the run's folder (input file, Eel3d/ tables, viz_eel3d/)
     offsets: [1.5, 2.0, 3.0]  # surface offsets compared with IBAMR's own force, finest cells
     window: [0.04, 0.2]       # dumps compared (the step-0 dump is the fluid at rest)
     bars:                     # largest |F - F_IBAMR| / max |F_IBAMR| accepted per offset

@@ -57,9 +57,13 @@ def project(tmp_path_factory):
     return copy_project(tmp_path_factory.mktemp("project"))
 
 
+CONSOLE = {}  # what the default run printed, for tests that read the console
+
+
 @pytest.fixture(scope="session")
 def ran(project):
-    """The default workflow run once on this machine: (project folder, wall seconds)."""
+    """The default workflow run once on this machine: (project folder, wall seconds, console)."""
     t0 = time.time()
-    smk(project, "--cores", "2")
+    r = smk(project, "--cores", "2")
+    CONSOLE["default_run"] = r.stdout + r.stderr
     return project, time.time() - t0

@@ -205,10 +205,13 @@ def test_chunking_gives_byte_identical_output(sphere, tmp_path):
     sp, times, folder, kin, frame, morph = sphere
     dumps = list_dumps(folder)
     sizes = []
-    for n in (1, 2, 3):
+    for n in (1, 2, 4):  # 4 chunks of 3 dumps: one chunk holds none, as in the workflow
         parts = np.array_split(np.arange(len(dumps)), n)
         chunks = []
         for part in parts:
+            if not part.size:
+                chunks.append(xr.Dataset())
+                continue
             ch = ibamr_chunk(
                 [dumps[i] for i in part],
                 kin,
@@ -229,3 +232,62 @@ def test_chunking_gives_byte_identical_output(sphere, tmp_path):
         save_dataset(gather_ibamr(chunks), out, "fluid_forces", {})
         sizes.append(out.read_bytes())
     assert sizes[0] == sizes[1] == sizes[2]
+
+
+def test_balance_of_a_known_field_around_the_real_eel_motion(tmp_path):
+    """The eel's surface moving and deforming as in IBAMR's run, in the steady field u = U0 + G x
+    with p = 0: the balance does not close, by exactly -int rho (u . grad) u dV = -G P_inside.
+    This checks the flux through the moving surface against the time derivative of the moving
+    volume's momentum across the real dump spacing (0.04), a closed form for both together."""
+    from pathlib import Path
+
+    from fishbeam.eel3d import eel_inputs, table_names
+    from fishbeam.frames import head_frame
+    from fishbeam.reference.dumps import uniform_hierarchy, write_dumps
+
+    run = Path(__file__).parents[1] / "data" / "ibamr-eel3d"
+    n = table_names(run)
+    kin, morph, _ = eel_inputs(
+        run / "input3d_small",
+        run / "eel3d.vertex",
+        n["com"],
+        n["rot"],
+        n["trans"],
+        run / "viz_eel3d" / "visit_dump.00040",
+        run / "console.log",
+    )
+    frame = head_frame(kin, morph)
+    times = np.array([0.0, 0.04, 0.08, 0.12, 0.16, 0.2])
+    xlo, levels = uniform_hierarchy(
+        [5.0, -0.5, -0.25], [7.0, 0.5, 0.25], [32, 16, 8], [([5.3, -0.25, -0.2], [6.7, 0.25, 0.2])], ratio=4
+    )
+    G = np.array([[0.3, -0.5, 0.1], [0.4, 0.2, -0.2], [0.0, 0.3, -0.5]])  # traceless: divergence-free
+    U0, c0 = np.array([0.05, -0.02, 0.01]), np.array([6.0, 0.0, 0.0])
+    write_dumps(
+        tmp_path / "viz",
+        times,
+        (times * 1000).astype(int),
+        xlo,
+        lambda i: levels,
+        lambda i: {"P": (lambda x: np.zeros((len(x), 1)), False), "U": (lambda x: U0 + (x - c0) @ G.T, False)},
+    )
+    ch = ibamr_chunk(
+        list_dumps(tmp_path / "viz"),
+        kin,
+        frame,
+        morph,
+        CFDUnits(nondimensional=True),
+        1.0,
+        1e-12,
+        SurfaceParameters(2.0, "cells"),
+        ControlVolume(True, 2.0),
+        finest=0.015625,
+    )
+    seg = 2 * ch.s.values[0]
+    P_in = ch.enclosed_momentum.values.sum(1) * seg
+    closure = (ch.surface_force.values.sum(1) - ch.momentum_flux.values.sum(1)) * seg - cv.time_rate(P_in, times)[0]
+    exact = -(P_in @ G.T)
+    flux = np.abs(ch.momentum_flux.values.sum(1) * seg).max()
+    err = np.linalg.norm(closure - exact, axis=1) / np.linalg.norm(exact, axis=1)
+    assert err[1:-1].max() < 0.03 and err.max() < 0.06  # second order inside, one-sided at the ends
+    assert flux > 10 * np.abs(closure - exact).max()  # the terms themselves are far larger

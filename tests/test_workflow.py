@@ -3,6 +3,7 @@
 import json
 import os
 import re
+from pathlib import Path
 
 import pytest
 
@@ -32,8 +33,14 @@ def test_dry_run_plans_the_whole_dag(tmp_path):
 
 
 def test_full_default_run_within_time_and_bars(ran):
+    from conftest import CONSOLE
+
     project, elapsed = ran
     assert elapsed < 300, f"default run took {elapsed:.0f} s"
+    console = CONSOLE["default_run"]
+    # the run ends by saying where results are, which targets passed, and that its own defaults warn of nothing
+    assert "fishbeam: results in results/<trial>/" in console and "PASS cantilever" in console
+    assert "warnings raised: none" in console, console[-3000:]
     res = project / "results"
     for trial in ("larva", "larva-truth", "larva-rft", "larva-ebt", "eel3d"):
         for f in ("fluid_forces.nc", "fictitious_forces.nc", "internal_forces.nc", "power.nc", "maps.png", "maps.pdf"):
@@ -335,3 +342,18 @@ def test_yaml_exponent_numbers_are_numbers(project, tmp_path):
     extra.write_text("fluid:\n  offset: 2e-5\n  offset_unit: m\n")
     r = smk(project, "-n", "--cores", "1", "--configfile", "config/config.yaml", str(extra), check=False)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+
+
+def test_every_output_variable_is_documented(ran):
+    """docs/data-formats.md names every variable of every per-trial output of the default run."""
+    import xarray as xr
+
+    project, _ = ran
+    text = (Path(__file__).parents[1] / "docs" / "data-formats.md").read_text()
+    missing = set()
+    for nc in sorted((project / "results").glob("*/*.nc")):
+        if nc.parent.name in ("bundled", "validation"):
+            continue
+        with xr.open_dataset(nc) as ds:
+            missing |= {f"{nc.name}:{v}" for v in ds.data_vars if f"`{v}`" not in text}
+    assert not missing, sorted(missing)

@@ -376,4 +376,32 @@ def ibamr_eel3d_study(
                 "enclosed_volume": float(ff.enclosed_volume.values.mean()),
             }
         )
+    # the enclosed-momentum quadrature converges: one dump at the last offset, coarser and finer rules
+    probe = dump_paths[len(dump_paths) // 2 + 1 if len(dump_paths) > 2 else -1]
+    rows = []
+    for ppc in (0.5 * control_kw["points_per_cell"], control_kw["points_per_cell"], 2 * control_kw["points_per_cell"]):
+        ch = ibamr_chunk(
+            [probe],
+            kin,
+            frame,
+            morph,
+            units,
+            fluid_density,
+            viscosity,
+            SurfaceParameters(offsets[-1], "cells", **surface_kw),
+            ControlVolume(**{**control_kw, "points_per_cell": ppc}),
+            finest,
+        )
+        P = ch.enclosed_momentum.values[0].sum(0) * 2 * float(ch.s.values[0])
+        rows.append({"points_per_cell": ppc, "enclosed_momentum": P.tolist()})
+    ref = np.array(rows[-1]["enclosed_momentum"])
+    for r in rows:
+        r["difference_from_finest_over_its_size"] = float(
+            np.linalg.norm(np.array(r["enclosed_momentum"]) - ref) / np.linalg.norm(ref)
+        )
+    out["quadrature_convergence"] = {
+        "time": float(ch.time.values[0]),
+        "offset_cells": float(offsets[-1]),
+        "rules": rows,
+    }
     return out

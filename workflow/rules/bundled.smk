@@ -23,18 +23,15 @@ rule bundled_larva:
         "../scripts/bundled_larva.py"
 
 
-EEL3D = "data/ibamr-eel3d"
-
-
 rule eel3d_inputs:
     input:
-        input_file=f"{EEL3D}/input3d_small",
-        vertex=f"{EEL3D}/eel3d.vertex",
-        console=f"{EEL3D}/console.log",
-        com=f"{EEL3D}/Eel3d/Eel3d_COM_coordinates_struct_no_0",
-        rot=f"{EEL3D}/Eel3d/Eel3d_Rot_vel_struct_no_0",
-        trans=f"{EEL3D}/Eel3d/Eel3d_Trans_vel_struct_no_0",
-        dump=f"{EEL3D}/viz_eel3d/visit_dump.00000/summary.samrai",
+        input_file=f"{config['validation']['ibamr_eel3d']['run']}/input3d_small",
+        vertex=f"{config['validation']['ibamr_eel3d']['run']}/eel3d.vertex",
+        console=f"{config['validation']['ibamr_eel3d']['run']}/console.log",
+        com=f"{config['validation']['ibamr_eel3d']['run']}/Eel3d/Eel3d_COM_coordinates_struct_no_0",
+        rot=f"{config['validation']['ibamr_eel3d']['run']}/Eel3d/Eel3d_Rot_vel_struct_no_0",
+        trans=f"{config['validation']['ibamr_eel3d']['run']}/Eel3d/Eel3d_Trans_vel_struct_no_0",
+        dump=f"{config['validation']['ibamr_eel3d']['run']}/viz_eel3d/visit_dump.00000/summary.samrai",
     output:
         kinematics="results/bundled/eel3d/kinematics.nc",
         morphology="results/bundled/eel3d/morphology.nc",

@@ -233,11 +233,10 @@ def trial_dumps(w):
 
 def validation_targets():
     out = [f"results/validation/{n}.{e}" for n in ("cantilever", "reconstruction", "offset") for e in ("json", "png")]
-    if {"larva", "larva-truth"} <= set(TRIALS):
-        out += ["results/validation/larva_comparison.json", "results/validation/larva_comparison.png"]
-    if {"larva", "larva-rft", "larva-ebt"} <= set(TRIALS):
-        out += ["results/validation/reduced_comparison.json", "results/validation/reduced_comparison.png"]
-    if "eel3d" in TRIALS:
+    for name, trials in config["validation"]["comparisons"].items():
+        if set(trials.values()) <= set(TRIALS):
+            out += [f"results/validation/{name}.json", f"results/validation/{name}.png"]
+    if config["validation"]["ibamr_eel3d"]["trial"] in TRIALS:
         out += ["results/validation/ibamr_eel3d.json", "results/validation/ibamr_eel3d.png"]
     return out
 
@@ -329,3 +328,7 @@ def run_summary(log_folder="logs"):
     lines.append("warnings raised: none" if not warned else "warnings raised:")
     lines += sorted(set(warned))
     return "\n".join(lines)
+
+
+COMPARE = config["validation"]["comparisons"]
+EEL = config["validation"]["ibamr_eel3d"]

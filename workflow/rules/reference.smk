@@ -63,8 +63,8 @@ rule offset_study:
 
 rule larva_comparison:
     input:
-        cfd=rules.internal_forces.output[0].format(trial="larva"),
-        truth=rules.internal_forces.output[0].format(trial="larva-truth"),
+        cfd=rules.internal_forces.output[0].format(trial=COMPARE["larva_comparison"]["cfd"]),
+        truth=rules.internal_forces.output[0].format(trial=COMPARE["larva_comparison"]["truth"]),
     output:
         json="results/validation/larva_comparison.json",
         png=report(
@@ -83,9 +83,9 @@ rule larva_comparison:
 
 rule reduced_comparison:
     input:
-        cfd=rules.internal_forces.output[0].format(trial="larva"),
-        rft=rules.internal_forces.output[0].format(trial="larva-rft"),
-        ebt=rules.internal_forces.output[0].format(trial="larva-ebt"),
+        cfd=rules.internal_forces.output[0].format(trial=COMPARE["reduced_comparison"]["cfd"]),
+        rft=rules.internal_forces.output[0].format(trial=COMPARE["reduced_comparison"]["rft"]),
+        ebt=rules.internal_forces.output[0].format(trial=COMPARE["reduced_comparison"]["ebt"]),
     output:
         json="results/validation/reduced_comparison.json",
         png=report(
@@ -106,14 +106,14 @@ rule reduced_comparison:
 
 rule ibamr_eel3d:
     input:
-        dumps=dump_files(f"{EEL3D}/viz_eel3d"),
+        dumps=dump_files(f"{EEL['run']}/viz_eel3d"),
         kinematics=rules.eel3d_inputs.output.kinematics,
         morphology=rules.eel3d_inputs.output.morphology,
-        frame=rules.fictitious_forces.output[0].format(trial="eel3d"),
-        fluid=rules.fluid_forces.output[0].format(trial="eel3d"),
-        power=rules.power.output[0].format(trial="eel3d"),
-        drag=f"{EEL3D}/Eel3d/Eel3d_Drag_force_struct_no_0",
-        ibamr_power=f"{EEL3D}/Eel3d/Eel3d_Power_spent_struct_no_0",
+        frame=rules.fictitious_forces.output[0].format(trial=EEL["trial"]),
+        fluid=rules.fluid_forces.output[0].format(trial=EEL["trial"]),
+        power=rules.power.output[0].format(trial=EEL["trial"]),
+        drag=f"{EEL['run']}/Eel3d/Eel3d_Drag_force_struct_no_0",
+        ibamr_power=f"{EEL['run']}/Eel3d/Eel3d_Power_spent_struct_no_0",
     output:
         json="results/validation/ibamr_eel3d.json",
         png=report(
@@ -130,11 +130,11 @@ rule ibamr_eel3d:
         mem_mb=4000,
         runtime=30,
     params:
-        dumps=f"{EEL3D}/viz_eel3d",
+        dumps=f"{EEL['run']}/viz_eel3d",
         cfg=config["validation"]["ibamr_eel3d"],
         surface={k: v for k, v in surface_params().items() if k not in ("offset", "offset_unit")},
-        control=lambda w: control_volume_params(type("W", (), {"trial": "eel3d"})),
-        fluid=lambda w: {k: TRIALS["eel3d"][k] for k in ("fluid_density", "viscosity")},
+        control=lambda w: control_volume_params(type("W", (), {"trial": EEL["trial"]})),
+        fluid=lambda w: {k: TRIALS[EEL["trial"]][k] for k in ("fluid_density", "viscosity")},
         lib=lib_hash("ibamr_eel3d.py"),
     script:
         "../scripts/ibamr_eel3d.py"

@@ -1,122 +1,385 @@
-$schema: "https://json-schema.org/draft/2020-12/schema"
+$schema: https://json-schema.org/draft/2020-12/schema
 description: fishbeam workflow configuration
 type: object
 additionalProperties: false
-required: [trials, checks, frames, inverse, fluid, reduced_order, validation, bundled]
+required:
+- trials
+- checks
+- frames
+- inverse
+- fluid
+- reduced_order
+- validation
+- bundled
 properties:
-  trials: {type: string, description: path of the trial manifest}
+  trials:
+    type: string
+    description: path of the trial manifest
   checks:
     type: object
     description: consistency checks between a trial's files
     additionalProperties: false
-    required: [arc_length_tolerance, morphology_extent_tolerance]
+    required:
+    - arc_length_tolerance
+    - morphology_extent_tolerance
     properties:
-      arc_length_tolerance: {type: number, exclusiveMinimum: 0, description: "relative tolerance of the centreline's length against its s coordinate"}
-      morphology_extent_tolerance: {type: number, exclusiveMinimum: 0, description: "relative tolerance of the morphology's s range against the body's length"}
+      arc_length_tolerance:
+        type: number
+        exclusiveMinimum: 0
+        description: relative tolerance of the centreline's length against its s coordinate
+      morphology_extent_tolerance:
+        type: number
+        exclusiveMinimum: 0
+        description: relative tolerance of the morphology's s range against the body's length
   frames:
     type: object
     additionalProperties: false
-    required: [head_fraction, plane, derivative_scheme, smoothing]
+    required:
+    - head_fraction
+    - plane
+    - derivative_scheme
+    - smoothing
     properties:
-      head_fraction: {type: number, exclusiveMinimum: 0, maximum: 1}
-      plane: {enum: [global, per_frame]}
-      derivative_scheme: {enum: [central, spline, backward]}
-      smoothing: {type: number, minimum: 0}
+      head_fraction:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        description: the head axis runs from the snout to s = head_fraction * l
+      plane:
+        enum:
+        - global
+        - per_frame
+        description: 'deformation-plane normal: one for the trial (global) or per frame'
+      derivative_scheme:
+        enum:
+        - central
+        - spline
+        - backward
+        description: time derivatives of the kinematics
+      smoothing:
+        type: number
+        minimum: 0
+        description: penalty of the smoothing spline (derivative_scheme spline; 0 interpolates)
+    description: head frame and time derivatives of the kinematics (S13-S15)
   inverse:
     type: object
     additionalProperties: false
-    required: [n_control, spline_degree, fixed_ends, solver]
+    required:
+    - n_control
+    - spline_degree
+    - fixed_ends
+    - solver
     properties:
-      n_control: {type: integer, minimum: 4}
-      spline_degree: {type: integer, enum: [1, 3, 5]}
-      fixed_ends: {type: boolean}
-      solver: {enum: [linear, lm]}
+      n_control:
+        type: integer
+        minimum: 4
+        description: 'control points of the N, Q, M splines (method: 12)'
+      spline_degree:
+        type: integer
+        enum:
+        - 1
+        - 3
+        - 5
+        description: 'spline degree (method: 5, quintic)'
+      fixed_ends:
+        type: boolean
+        description: end control values fixed at 0 (free ends)
+      solver:
+        enum:
+        - linear
+        - lm
+        description: batched linear least squares, or the method's Levenberg-Marquardt per time step
+    description: inverse dynamics (section 3)
   fluid:
     type: object
     additionalProperties: false
-    required: [offset, offset_unit, n_segments, rings_per_segment, points_per_ring, pressure_variable, velocity_variable, chunks, control_volume]
+    required:
+    - offset
+    - offset_unit
+    - n_segments
+    - rings_per_segment
+    - points_per_ring
+    - pressure_variable
+    - velocity_variable
+    - chunks
+    - control_volume
     properties:
-      offset: {type: number, minimum: 0}
-      offset_unit: {enum: [cells, m]}
+      offset:
+        type: number
+        minimum: 0
+        description: outward offset of the force surface from the skin, in offset_unit
+      offset_unit:
+        enum:
+        - cells
+        - m
+        description: 'cells: finest cells of the trial''s own grid (largest spacing); m: metres'
       control_volume:
         type: object
         additionalProperties: false
-        required: [enabled, points_per_cell]
+        required:
+        - enabled
+        - points_per_cell
         properties:
-          enabled: {type: boolean}
-          points_per_cell: {type: number, exclusiveMinimum: 0}
-      n_segments: {type: integer, minimum: 2}
-      rings_per_segment: {type: integer, minimum: 1}
-      points_per_ring: {type: integer, minimum: 6}
-      pressure_variable: {type: string}
-      velocity_variable: {type: string}
-      chunks: {type: integer, minimum: 1}
+          enabled:
+            type: boolean
+            description: on for ibamr trials (the manifest column control_volume overrides it)
+          points_per_cell:
+            type: number
+            exclusiveMinimum: 0
+            description: quadrature points of the enclosed volume per finest cell and direction
+        description: 'the moving control volume: force on the body, not on the offset surface'
+      n_segments:
+        type: integer
+        minimum: 2
+        description: body segments the forces are grouped into
+      rings_per_segment:
+        type: integer
+        minimum: 1
+        description: surface mesh stations per segment
+      points_per_ring:
+        type: integer
+        minimum: 6
+        description: surface mesh points around each section
+      pressure_variable:
+        type: string
+        description: name of the pressure in the dumps
+      velocity_variable:
+        type: string
+        description: name of the velocity in the dumps
+      chunks:
+        type: integer
+        minimum: 1
+        description: fluid-force jobs per trial (the dumps split into this many blocks)
+    description: fluid forces from IBAMR dumps (section 1)
   reduced_order:
     type: object
     additionalProperties: false
-    required: [resistive_model, wavelength, normal_drag, tangential_drag]
+    required:
+    - resistive_model
+    - wavelength
+    - normal_drag
+    - tangential_drag
     properties:
-      resistive_model: {enum: [gray_hancock, drag, none]}
-      wavelength: {type: number, exclusiveMinimum: 0}
-      normal_drag: {type: number, minimum: 0}
-      tangential_drag: {type: number, minimum: 0}
+      resistive_model:
+        enum:
+        - gray_hancock
+        - drag
+        - none
+        description: gray_hancock (viscous), drag (inertial) or none
+      wavelength:
+        type: number
+        exclusiveMinimum: 0
+        description: body wavelength in body lengths (Gray-Hancock)
+      normal_drag:
+        type: number
+        minimum: 0
+        description: C_dn of the drag model (on the section height)
+      tangential_drag:
+        type: number
+        minimum: 0
+        description: C_dt of the drag model (on the section perimeter)
+    description: reduced-order fluid forces (fluid_source rft or ebt)
   validation:
     type: object
     additionalProperties: false
-    required: [cantilever, swimmer, offset_study, ibamr_eel3d]
+    required:
+    - cantilever
+    - swimmer
+    - offset_study
+    - comparisons
+    - ibamr_eel3d
     properties:
+      comparisons:
+        type: object
+        description: trials (manifest names) that the comparison targets compare
+        additionalProperties: false
+        required:
+        - larva_comparison
+        - reduced_comparison
+        properties:
+          larva_comparison:
+            type: object
+            description: internal forces from the extracted forces (cfd) against the known ones (truth)
+            additionalProperties: false
+            required:
+            - cfd
+            - truth
+            properties:
+              cfd:
+                type: string
+              truth:
+                type: string
+          reduced_comparison:
+            type: object
+            description: the CFD trial against its resistive-force and elongated-body twins
+            additionalProperties: false
+            required:
+            - cfd
+            - rft
+            - ebt
+            properties:
+              cfd:
+                type: string
+              rft:
+                type: string
+              ebt:
+                type: string
       offset_study:
         type: object
         additionalProperties: false
-        required: [cells_across, offsets_in_cells, grid_cells_across]
+        required:
+        - cells_across
+        - offsets_in_cells
+        - grid_cells_across
         properties:
-          cells_across: {type: number, minimum: 2}
-          offsets_in_cells: {type: array, items: {type: number, minimum: 0}, minItems: 2}
-          grid_cells_across: {type: array, items: {type: number, minimum: 2}, minItems: 2}
+          cells_across:
+            type: number
+            minimum: 2
+            description: finest cells across the body's width
+          offsets_in_cells:
+            type: array
+            items:
+              type: number
+              minimum: 0
+            minItems: 2
+            description: offsets of the study in finest cells
+          grid_cells_across:
+            type: array
+            items:
+              type: number
+              minimum: 2
+            minItems: 2
+            description: grids of the refinement study
+        description: the offset study of Fig. S4A on the Stokeslet body
       ibamr_eel3d:
         type: object
         additionalProperties: false
-        required: [offsets, window, bars]
+        required:
+        - trial
+        - run
+        - offsets
+        - window
+        - bars
         properties:
-          offsets: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1}
-          window: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
-          bars: {type: object, additionalProperties: {type: number, exclusiveMinimum: 0}}
+          trial:
+            type: string
+            description: the manifest's trial of IBAMR's eel3d run
+          run:
+            type: string
+            description: the run's folder (input file, Eel3d/ tables, viz_eel3d/)
+          offsets:
+            type: array
+            items:
+              type: number
+              exclusiveMinimum: 0
+            minItems: 1
+            description: offsets compared, finest cells
+          window:
+            type: array
+            items:
+              type: number
+            minItems: 2
+            maxItems: 2
+            description: times compared
+          bars:
+            type: object
+            additionalProperties:
+              type: number
+              exclusiveMinimum: 0
+            description: largest |F - F_IBAMR| / max |F_IBAMR| accepted per offset
+        description: IBAMR's own eel3d run against its own force
       cantilever:
         type: object
         additionalProperties: false
-        required: [n, refinement, time_step]
+        required:
+        - n
+        - refinement
+        - time_step
         properties:
-          n: {type: integer, minimum: 3}
-          refinement: {type: array, items: {type: integer, minimum: 3}, minItems: 3}
-          time_step: {type: number, exclusiveMinimum: 0}
+          n:
+            type: integer
+            minimum: 3
+            description: nodes of the reported run
+          refinement:
+            type: array
+            items:
+              type: integer
+              minimum: 3
+            minItems: 3
+            description: node counts of the refinement study
+          time_step:
+            type: number
+            exclusiveMinimum: 0
+            description: backward-Euler step [s]
+        description: the cantilever of Fig. S2A
       swimmer:
         type: object
         additionalProperties: false
         properties:
-          length: {type: number, exclusiveMinimum: 0}
-          n_nodes: {type: integer, minimum: 12}
-          max_width: {type: number, exclusiveMinimum: 0}
-          max_height: {type: number, exclusiveMinimum: 0}
-          density: {type: number, exclusiveMinimum: 0}
-          youngs_modulus: {type: number, exclusiveMinimum: 0}
-          frequency: {type: number, exclusiveMinimum: 0}
-          force_x: {type: number}
-          force_y: {type: number}
-          muscle_amplitude: {type: number}
-          spinup_cycles: {type: integer, minimum: 0}
-          spinup_steps_per_cycle: {type: integer, minimum: 4}
-          steps_per_cycle: {type: integer, minimum: 20}
-          derivative_scheme: {enum: [central, spline, backward]}
+          length:
+            type: number
+            exclusiveMinimum: 0
+          n_nodes:
+            type: integer
+            minimum: 12
+          max_width:
+            type: number
+            exclusiveMinimum: 0
+          max_height:
+            type: number
+            exclusiveMinimum: 0
+          density:
+            type: number
+            exclusiveMinimum: 0
+          youngs_modulus:
+            type: number
+            exclusiveMinimum: 0
+          frequency:
+            type: number
+            exclusiveMinimum: 0
+          force_x:
+            type: number
+          force_y:
+            type: number
+          muscle_amplitude:
+            type: number
+          spinup_cycles:
+            type: integer
+            minimum: 0
+          spinup_steps_per_cycle:
+            type: integer
+            minimum: 4
+          steps_per_cycle:
+            type: integer
+            minimum: 20
+          derivative_scheme:
+            enum:
+            - central
+            - spline
+            - backward
+        description: the reference swimmer of section 5.2 (larva-like parameters)
+    description: validation targets (method sections 5 and 6)
   bundled:
     type: object
     additionalProperties: false
-    required: [larva]
+    required:
+    - larva
     properties:
       larva:
         type: object
         additionalProperties: false
         properties:
-          samples_per_cycle: {type: integer, minimum: 20}
-          cycles: {type: number, exclusiveMinimum: 0.5}
-          dumps_per_cycle: {type: integer, minimum: 4}
-          cells_across: {type: number, minimum: 2}
+          samples_per_cycle:
+            type: integer
+            minimum: 20
+          cycles:
+            type: number
+            exclusiveMinimum: 0.5
+          dumps_per_cycle:
+            type: integer
+            minimum: 4
+          cells_across:
+            type: number
+            minimum: 2
+        description: the bundled synthetic larva
+    description: the bundled trials made by the workflow

@@ -1,19 +1,80 @@
-$schema: "https://json-schema.org/draft/2020-12/schema"
+$schema: https://json-schema.org/draft/2020-12/schema
 description: one row of the trial manifest (config/trials.tsv)
 type: object
-required: [trial, kinematics, morphology, fluid_source, dumps, fluid_density, viscosity, cfd_length_unit, cfd_time_unit, cfd_mass_unit]
+required:
+- trial
+- kinematics
+- morphology
+- fluid_source
+- dumps
+- fluid_density
+- viscosity
+- cfd_length_unit
+- cfd_time_unit
+- cfd_mass_unit
 properties:
-  trial: {type: string, pattern: "^[A-Za-z0-9_-]+$"}
-  kinematics: {type: string, minLength: 1}
-  morphology: {type: string, minLength: 1}
-  fluid_source: {enum: [ibamr, precomputed, rft, ebt]}
-  dumps: {type: [string, "null"]}
-  fluid_forces: {type: [string, "null"]}
-  fluid_density: {type: number, exclusiveMinimum: 0}
-  viscosity: {type: number, exclusiveMinimum: 0}
-  cfd_length_unit: {type: number, exclusiveMinimum: 0}
-  cfd_time_unit: {type: number, exclusiveMinimum: 0}
-  cfd_mass_unit: {type: number, exclusiveMinimum: 0}
-  nondimensional: {type: [boolean, "null"]}
-  control_volume: {type: [boolean, "null"]}
-  cfd_body_volume: {type: [number, "null"], exclusiveMinimum: 0}
+  trial:
+    type: string
+    pattern: ^[A-Za-z0-9_-]+$
+    description: 'identifier: letters, digits, -, _'
+  kinematics:
+    type: string
+    minLength: 1
+    description: kinematics.nc (relative to the manifest folder)
+  morphology:
+    type: string
+    minLength: 1
+    description: morphology.nc
+  fluid_source:
+    enum:
+    - ibamr
+    - precomputed
+    - rft
+    - ebt
+    description: ibamr, precomputed, rft or ebt
+  dumps:
+    type:
+    - string
+    - 'null'
+    description: folder of IBAMR VisIt dumps (ibamr)
+  fluid_forces:
+    type:
+    - string
+    - 'null'
+    description: NetCDF file of forces (precomputed)
+  fluid_density:
+    type: number
+    exclusiveMinimum: 0
+    description: kg m-3 (CFD units if nondimensional)
+  viscosity:
+    type: number
+    exclusiveMinimum: 0
+    description: dynamic viscosity, Pa s
+  cfd_length_unit:
+    type: number
+    exclusiveMinimum: 0
+    description: SI size of one CFD length unit [m]
+  cfd_time_unit:
+    type: number
+    exclusiveMinimum: 0
+    description: SI size of one CFD time unit [s]
+  cfd_mass_unit:
+    type: number
+    exclusiveMinimum: 0
+    description: SI size of one CFD mass unit [kg]
+  nondimensional:
+    type:
+    - boolean
+    - 'null'
+    description: the CFD run has no physical units
+  control_volume:
+    type:
+    - boolean
+    - 'null'
+    description: override of fluid.control_volume.enabled for this trial
+  cfd_body_volume:
+    type:
+    - number
+    - 'null'
+    exclusiveMinimum: 0
+    description: the CFD body volume [m3] where it differs from the morphology's
