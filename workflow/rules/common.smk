@@ -1,6 +1,7 @@
 # Config and manifest validation, manifest helpers and the library hash shared by all rules.
 
 import ast
+import functools
 import json
 import hashlib
 import math
@@ -45,6 +46,7 @@ def _module_file(name):
     return pkg / "__init__.py" if pkg.is_dir() else pkg.with_suffix(".py")
 
 
+@functools.lru_cache(maxsize=None)
 def _imports(path, package):
     """fishbeam modules a Python file imports (absolute and relative), as dotted names."""
     tree = ast.parse(Path(path).read_text())
@@ -64,12 +66,12 @@ def _imports(path, package):
             for a in node.names:  # "from fishbeam import plots" names a module
                 if _module_file(f"{mod}.{a.name}").exists():
                     found.add(f"{mod}.{a.name}")
-    return found
+    return frozenset(found)
 
 
 def library_modules(script):
     """Every fishbeam module a workflow script imports, transitively (files under src/fishbeam)."""
-    todo = _imports(BASE / "workflow" / "scripts" / script, "")
+    todo = set(_imports(BASE / "workflow" / "scripts" / script, ""))
     seen = {"fishbeam"}
     while todo:
         mod = todo.pop()
@@ -79,7 +81,7 @@ def library_modules(script):
         f = _module_file(mod)
         if f.exists():
             pkg = mod if f.name == "__init__.py" else mod.rsplit(".", 1)[0]
-            todo |= _imports(f, pkg) - seen
+            todo |= set(_imports(f, pkg)) - seen
     files = {_module_file(m) for m in seen}
     for f in list(files):  # a submodule's package __init__ runs first
         for parent in f.relative_to(LIB).parents:
@@ -193,6 +195,7 @@ def load_manifest(path):
 
 
 TRIALS = load_manifest(config["trials"])
+CHUNKS = config["fluid"]["chunks"]
 
 
 def trial(wildcards):
@@ -229,6 +232,20 @@ def trial_units(w):
 
 def trial_dumps(w):
     return dump_files(TRIALS[w.trial]["dumps"])
+
+
+def fluid_inputs(w):
+    """Inputs of the fluid_forces step: the chunks of an ibamr trial, or the files other sources need."""
+    row = TRIALS[w.trial]
+    if row["fluid_source"] == "ibamr":
+        return {"chunks": expand(rules.fluid_forces_chunk.output[0], trial=w.trial, chunk=range(CHUNKS))}
+    if row["fluid_source"] == "precomputed":
+        return {"precomputed": row["fluid_forces"], "kinematics": row["kinematics"]}
+    return {
+        "kinematics": row["kinematics"],
+        "morphology": row["morphology"],
+        "frame": rules.fictitious_forces.output[0].format(trial=w.trial),
+    }
 
 
 def validation_targets():

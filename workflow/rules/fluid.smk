@@ -2,8 +2,6 @@
 # fluid source (precomputed, rft, ebt). World frame only: the head frame comes from the
 # fictitious-force stage and is applied once, by the inverse stage.
 
-CHUNKS = config["fluid"]["chunks"]
-
 
 rule fluid_forces_chunk:
     input:
@@ -33,20 +31,6 @@ rule fluid_forces_chunk:
         lib=lib_hash("fluid_forces_chunk.py"),
     script:
         "../scripts/fluid_forces_chunk.py"
-
-
-def fluid_inputs(w):
-    """Inputs of the fluid_forces step: the chunks of an ibamr trial, or the files other sources need."""
-    row = TRIALS[w.trial]
-    if row["fluid_source"] == "ibamr":
-        return {"chunks": expand(rules.fluid_forces_chunk.output[0], trial=w.trial, chunk=range(CHUNKS))}
-    if row["fluid_source"] == "precomputed":
-        return {"precomputed": row["fluid_forces"], "kinematics": row["kinematics"]}
-    return {
-        "kinematics": row["kinematics"],
-        "morphology": row["morphology"],
-        "frame": rules.fictitious_forces.output[0].format(trial=w.trial),
-    }
 
 
 rule fluid_forces:

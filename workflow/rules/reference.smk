@@ -130,7 +130,7 @@ rule ibamr_eel3d:
         mem_mb=4000,
         runtime=30,
     params:
-        dumps=f"{EEL['run']}/viz_eel3d",
+        dumps=lambda w, input: os.path.commonpath(input.dumps),
         cfg=config["validation"]["ibamr_eel3d"],
         surface={k: v for k, v in surface_params().items() if k not in ("offset", "offset_unit")},
         control=lambda w: control_volume_params(type("W", (), {"trial": EEL["trial"]})),
