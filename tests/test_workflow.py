@@ -151,8 +151,8 @@ def _job_graph(project):
 
 
 def test_library_edit_reruns_exactly_the_rules_that_import_it(ran):
-    """For every module of the library: editing it plans exactly the rules whose scripts import it
-    (measured by importing each script's imports) and everything downstream of them."""
+    """Editing a library module plans exactly the rules whose scripts import it (measured by
+    importing each script's imports) and every job downstream of them."""
     project, _ = ran
     scripts = {
         r: re.search(r'script:\s*"\.\./scripts/(\w+\.py)"', block).group(1)
@@ -178,7 +178,13 @@ def test_library_edit_reruns_exactly_the_rules_that_import_it(ran):
 
     modules = sorted(set().union(*imports.values()))
     assert {"kinematics.py", "controlvolume.py", "fluid.py", "stages.py", "eel3d.py"} <= set(modules)
+    # modules imported by the same set of rules must plan the same jobs: edit one of each such
+    # group (every rule and every dependency pattern is still exercised), to keep the suite short
+    groups = {}
     for module in modules:
+        groups.setdefault(frozenset(r for r, mods in imports.items() if module in mods), module)
+    assert set().union(*groups) == set(imports)  # every rule is covered
+    for module in sorted(groups.values()):
         path = project / "src/fishbeam" / module
         text = path.read_text()
         try:

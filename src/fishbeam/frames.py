@@ -213,7 +213,7 @@ def head_frame(
             "theta_tt": da(theta_tt, "s-2", "d2theta/dt2"),
             "out_of_plane": da(X[..., 2], "m", "centreline distance from the deformation plane"),
             "fictitious_acceleration": da(a_add[..., :2], "m s-2", "a_add of S14", ts2, frame=head),
-            "head_position": (("time", "world"), origin, attrs("m", "snout position", frame="world")),
+            "head_position": (("time", "component_world"), origin, attrs("m", "snout position", frame="world")),
             "head_orientation": (("time", "world", "axis"), R, attrs("1", "head axes (columns) in world coordinates")),
             "angular_velocity": (
                 ("time", "axis"),
@@ -233,6 +233,7 @@ def head_frame(
             "component": ["x", "y"],
             "axis": ["x", "y", "z"],
             "world": ["x", "y", "z"],
+            "component_world": ["x", "y", "z"],
         },
     )
     ds.attrs.update(
