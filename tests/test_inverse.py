@@ -1,6 +1,7 @@
 """Head frame (S13-S15), inverse dynamics (section 3) and power (S17-S19)."""
 
 import numpy as np
+import pytest
 import xarray as xr
 
 from fishbeam.derivatives import time_derivatives
@@ -171,3 +172,14 @@ def test_per_frame_plane_equals_global_for_planar_motion(swimmer):
     np.testing.assert_allclose(
         a.head_orientation.values[:, :, 2], np.broadcast_to(R[:, 2], (ref.sizes["time"], 3)), atol=1e-9
     )
+
+
+def test_dominant_period_of_a_beat_and_of_a_partial_cycle():
+    from fishbeam.signals import dominant_period
+
+    t = np.linspace(0, 1.0, 201)[:-1]
+    beat = np.sin(2 * np.pi * 5 * t)[:, None] * np.ones((1, 3))
+    assert dominant_period(t, beat) == pytest.approx(0.2)
+    # a fifth of a cycle: no period can be told (IBAMR's eel run covers 0.2 of its beat)
+    short = np.linspace(0, 0.2, 41)
+    assert dominant_period(short, np.sin(2 * np.pi * short)) is None

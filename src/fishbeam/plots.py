@@ -35,10 +35,11 @@ def _map(ax, t, s, values, title, unit, period, length, cmap="RdBu_r", symmetric
     v = np.asarray(values)
     vmax = vmax if vmax is not None else (np.nanmax(np.abs(v)) or 1.0)
     kw = dict(vmin=-vmax, vmax=vmax) if symmetric else {}
-    im = ax.pcolormesh(np.asarray(s) / length, (np.asarray(t) - t[0]) / period, v, shading="auto", cmap=cmap, **kw)
+    tt = np.asarray(t) - t[0]
+    im = ax.pcolormesh(np.asarray(s) / length, tt / period if period else tt, v, shading="auto", cmap=cmap, **kw)
     ax.set_title(title)
     ax.set_xlabel("s / l")
-    ax.set_ylabel("t / T")
+    ax.set_ylabel("t / T" if period else "t - t0 (less than one beat recorded)")
     plt.colorbar(im, ax=ax, label=unit)
     return im
 
@@ -211,9 +212,10 @@ def comparison_figure(a, b, label_a, label_b, period, length, title):
     axs[1, 0].set_ylabel("M [nN m]")
     axs[1, 0].legend()
     axs[1, 0].set_title("one time")
-    axs[1, 1].plot((a.time - a.time[0]) / period, a.values[:, j] * 1e9, "k", label=label_a)
-    axs[1, 1].plot((b.time - b.time[0]) / period, b.values[:, j] * 1e9, "r--", label=label_b)
-    axs[1, 1].set_xlabel("t / T")
+    scale = period or 1.0
+    axs[1, 1].plot((a.time - a.time[0]) / scale, a.values[:, j] * 1e9, "k", label=label_a)
+    axs[1, 1].plot((b.time - b.time[0]) / scale, b.values[:, j] * 1e9, "r--", label=label_b)
+    axs[1, 1].set_xlabel("t / T" if period else "t - t0 [s]")
     axs[1, 1].set_title("s = l/2")
     fig.suptitle(title)
     fig.tight_layout()
