@@ -146,7 +146,8 @@ def test_time_rate_is_second_order_on_uneven_dumps():
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
     assert np.all(orders > 1.8)
     r2, s2 = cv.time_rate(np.array([1.0, 3.0]), np.array([0.0, 0.5]))
-    np.testing.assert_allclose(r2, 4.0) and s2 == ["forward2", "backward2"]
+    np.testing.assert_allclose(r2, 4.0)
+    assert s2 == ["forward2", "backward2"]
     with pytest.raises(ValueError, match="at least 2 dumps"):
         cv.time_rate(np.array([1.0]), np.array([0.0]))
 

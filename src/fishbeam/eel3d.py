@@ -28,6 +28,7 @@ fishbeam's surface, built perpendicular to the centreline, approximates.
 
 from __future__ import annotations
 
+import functools
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -199,6 +200,11 @@ class EelRun:
             vertex.mean(axis=0),
         )
 
+    @functools.cached_property
+    def sections(self):
+        """:func:`lagrangian_sections` on this run's grid (computed once: every time step uses it)."""
+        return lagrangian_sections(self.dx)
+
     def times(self):
         """t = 0 and every time of the rotational-velocity table (one per step)."""
         return np.concatenate([[0.0], self.rot[:, 0]])
@@ -235,7 +241,7 @@ class EelRun:
     def centreline(self, s, t, angle, com):
         """World centreline (ns, 3) at time t: the backbone with its Lagrangian points' centre of
         mass moved to ``com`` and rotated by ``angle`` about it."""
-        sec_s, sec_pts = lagrangian_sections(self.dx)
+        sec_s, sec_pts = self.sections
         counts = np.array([len(p) for p in sec_pts], float)
         bb_sec = self.definition.backbone(sec_s, t)
         centre = (counts[:, None] * bb_sec).sum(0) / counts.sum()  # y offsets cancel in pairs
@@ -246,7 +252,7 @@ class EelRun:
 
     def lagrangian_points(self, t, angle, com):
         """Every Lagrangian point (N, 3) at time t, placed as IBAMR places them."""
-        sec_s, sec_pts = lagrangian_sections(self.dx)
+        sec_s, sec_pts = self.sections
         bb = self.definition.backbone(sec_s, t)
         body = np.concatenate(
             [np.column_stack([np.full(len(p), bb[i, 0]), bb[i, 1] + p[:, 0], p[:, 1]]) for i, p in enumerate(sec_pts)]
@@ -305,7 +311,7 @@ class EelRun:
         STRUCTURE" (its volume element is that over the number of points); default: the number of
         points times the finest cell's volume."""
         s = self.stations()
-        sec_s, sec_pts = lagrangian_sections(self.dx)
+        sec_s, sec_pts = self.sections
         n_points = sum(len(p) for p in sec_pts)
         volume = structure_volume if structure_volume else n_points * float(np.prod(self.dx))
         element = volume / n_points

@@ -187,7 +187,7 @@ def gather_ibamr(chunks) -> xr.Dataset:
             attrs={"long_name": "finite-difference formula of the time derivative at each dump"},
         )
         for name, total_of in (("total_momentum_flux", "momentum_flux"), ("total_momentum_rate", "momentum_rate")):
-            v = extra[total_of].values if name == "total_momentum_rate" else ds[total_of].values
+            v = extra[total_of].values
             extra[name] = xr.DataArray(
                 (v * ds_seg[None, :, None]).sum(axis=1),
                 dims=("time", "component_world"),
