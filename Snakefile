@@ -15,6 +15,7 @@ include: "workflow/rules/common.smk"
 wildcard_constraints:
     trial="|".join(map(__import__("re").escape, TRIALS)),
     chunk=r"\d+",
+    offset=r"\d+(\.\d+)?",
 
 
 include: "workflow/rules/bundled.smk"
@@ -23,6 +24,7 @@ include: "workflow/rules/fluid.smk"
 include: "workflow/rules/inverse.smk"
 include: "workflow/rules/power.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/uncertainty.smk"
 include: "workflow/rules/reference.smk"
 
 

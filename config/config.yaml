@@ -37,6 +37,19 @@ fluid:
     enabled: true             # default for ibamr trials; the manifest's control_volume column overrides
     points_per_cell: 2.0      # quadrature points of the enclosed volume per finest cell and direction
 
+# uncertainty bands on N, Q and M per trial (results/<trial>/uncertainty.nc)
+uncertainty:
+  level: 0.9                  # central interval reported (and tested for calibration)
+  tracking:                   # Monte Carlo over noise on the tracked centreline
+    samples: 100              # noisy copies per trial (0: source off)
+    seed: 20201                # seed of the generator (the output is the same on every run)
+    sd: 5.0e-6                # m, per coordinate (the manifest's tracking_sd overrides it per trial)
+    keypoints: 10             # independent tracked points along the body (0: every node)
+    correlation_time: 2.0e-3  # s, Gaussian autocorrelation in time (0: independent frames; manifest override)
+    components: [x, y]        # world components the tracker measures
+  offsets: [2.0, 4.0]         # other surface offsets (ibamr trials), in fluid.offset_unit
+  n_control: [10, 14]         # other numbers of spline control points
+
 # reduced-order fluid forces (fluid_source rft or ebt in the manifest)
 reduced_order:
   resistive_model: drag       # gray_hancock (viscous, Re << 1) | drag (inertial) | none

@@ -43,7 +43,17 @@ def test_full_default_run_within_time_and_bars(ran):
     assert "warnings raised: none" in console, console[-3000:]
     res = project / "results"
     for trial in ("larva", "larva-truth", "larva-rft", "larva-ebt", "eel3d"):
-        for f in ("fluid_forces.nc", "fictitious_forces.nc", "internal_forces.nc", "power.nc", "maps.png", "maps.pdf"):
+        for f in (
+            "fluid_forces.nc",
+            "fictitious_forces.nc",
+            "internal_forces.nc",
+            "power.nc",
+            "maps.png",
+            "maps.pdf",
+            "uncertainty.nc",
+            "uncertainty.png",
+            "uncertainty.pdf",
+        ):
             assert (res / trial / f).stat().st_size > 0
     cant = json.loads((res / "validation/cantilever.json").read_text())
     assert cant["error_fraction_of_length"] < 0.002 and len(cant["refinement"]) >= 3
@@ -61,7 +71,19 @@ def test_full_default_run_within_time_and_bars(ran):
     by_offset = {r["offset_cells"]: r for r in eel["offsets"]}
     assert by_offset[2.0]["max_corrected_error_over_peak"] <= 0.4
     assert min(by_offset[3.0]["raw_over_ibamr_magnitude"]) > 1.4  # the raw traction is far off: the point
-    with __import__("xarray").open_dataset(res / "eel3d/fluid_forces.nc") as ff:
+    import xarray as xr
+
+    for trial in ("larva", "larva-truth", "larva-rft", "larva-ebt", "eel3d"):
+        with xr.open_dataset(res / trial / "uncertainty.nc") as u:
+            sources = u.attrs["sources"].split(", ")
+            assert sources == (
+                ["tracking", "offset", "basis"] if trial in ("larva", "eel3d") else ["tracking", "basis"]
+            )
+            for q in ("normal_force", "shear_force", "bending_moment"):
+                for src in sources + ["combined"]:
+                    assert {f"{q}_{src}_{v}" for v in ("sd", "lower", "upper")} <= set(u.data_vars), (trial, q, src)
+                assert bool((u[f"{q}_combined_lower"] <= u[q]).all() and (u[q] <= u[f"{q}_combined_upper"]).all())
+    with xr.open_dataset(res / "eel3d/fluid_forces.nc") as ff:
         assert ff.attrs["unit_system"].startswith("nondimensional") and ff.attrs["control_volume"] == 1
         assert {"total_surface_traction", "momentum_flux", "momentum_rate", "body_momentum"} <= set(ff.data_vars)
     for name in (
@@ -90,6 +112,8 @@ def test_parameter_edit_reruns_only_its_dependents(ran):
         assert planned_rules(project) == {
             "internal_forces",
             "trial_maps",
+            "uncertainty",
+            "uncertainty_figure",
             "larva_comparison",
             "reduced_comparison",
             "all",
@@ -99,9 +123,12 @@ def test_parameter_edit_reruns_only_its_dependents(ran):
             "fictitious_forces",
             "fluid_forces_chunk",
             "fluid_forces",
+            "fluid_forces_offset",
             "internal_forces",
             "power",
             "trial_maps",
+            "uncertainty",
+            "uncertainty_figure",
             "larva_comparison",
             "reduced_comparison",
             "ibamr_eel3d",
@@ -113,6 +140,8 @@ def test_parameter_edit_reruns_only_its_dependents(ran):
             "internal_forces",
             "power",
             "trial_maps",
+            "uncertainty",
+            "uncertainty_figure",
             "reduced_comparison",
             "all",
         }
@@ -357,9 +386,50 @@ def test_every_output_variable_is_documented(ran):
     project, _ = ran
     text = (Path(__file__).parents[1] / "docs" / "data-formats.md").read_text()
     missing = set()
-    for nc in sorted((project / "results").glob("*/*.nc")):
+    # uncertainty.nc names its variables <quantity>_<source>_<statistic>; the docs give that pattern
+    pattern = re.compile(r"^(normal_force|shear_force|bending_moment)_(tracking|offset|basis|combined)_(\w+)$")
+
+    def documented(v):
+        m = pattern.match(v)
+        if m and "`Q`" in text:
+            src = "S" if m.group(2) != "combined" else "combined"
+            return f"`Q_{src}_{m.group(3)}`" in text
+        return f"`{v}`" in text
+
+    for nc in sorted((project / "results").glob("*/*.nc")) + sorted((project / "results").glob("*/uncertainty/*.nc")):
         if nc.parent.name in ("bundled", "validation"):
             continue
         with xr.open_dataset(nc) as ds:
-            missing |= {f"{nc.name}:{v}" for v in ds.data_vars if f"`{v}`" not in text}
+            missing |= {f"{nc.name}:{v}" for v in ds.data_vars if not documented(v)}
     assert not missing, sorted(missing)
+
+
+def test_uncertainty_refuses_a_nominal_result_its_inputs_do_not_give(ran):
+    """uncertainty.nc starts from internal_forces.nc: a file that its inputs no longer give is named."""
+    import xarray as xr
+
+    from fishbeam.reduced import ResistiveCoefficients
+    from fishbeam.stages import open_trial, uncertainty
+    from fishbeam.uncertainty import TrackingNoise
+
+    project, _ = ran
+    res = project / "results"
+    kin, morph = open_trial(res / "bundled/larva/kinematics.nc", res / "bundled/larva/morphology.nc")
+    fluid = xr.load_dataset(res / "larva-rft/fluid_forces.nc")
+    nominal = xr.load_dataset(res / "larva-rft/internal_forces.nc")
+    kw = dict(
+        source="rft",
+        frames={"head_fraction": 0.1, "plane": "global", "derivative_scheme": "central", "smoothing": 0.0},
+        inverse={"n_control": 12, "spline_degree": 5, "fixed_ends": True, "solver": "linear"},
+        settings={"level": 0.9, "samples": 3, "seed": 1, "noise": TrackingNoise(5e-6), "n_control": [10]},
+        fluid_params={"fluid_density": 1000.0, "viscosity": 0.0008301},
+        reduced=ResistiveCoefficients("drag", 1.0, 1.0, 0.05),
+    )
+    ok = uncertainty(kin, morph, fluid, nominal, **kw)
+    assert ok.attrs["sources"] == "tracking, basis"
+    again = uncertainty(kin, morph, fluid, nominal, **kw)
+    assert ok.identical(again)  # seeded: the same every run
+    bad = nominal.copy()
+    bad["bending_moment"] = bad.bending_moment * 1.01
+    with pytest.raises(Exception, match="internal_forces.nc: 'bending_moment' differs"):
+        uncertainty(kin, morph, fluid, bad, **kw)

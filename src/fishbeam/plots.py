@@ -298,3 +298,49 @@ def ibamr_force_figure(summary):
     axs[0, 0].legend(fontsize=8)
     fig.tight_layout()
     return fig
+
+
+def uncertainty_figure(unc, period, length, nondimensional=False, positions=(0.25, 0.5, 0.75)):
+    """The bending moment at a few body positions over time with its bands (combined, and each
+    source), and the map of the combined band width relative to the peak |M|."""
+    fig, axs = plt.subplots(1, 2, figsize=(13, 4.8), gridspec_kw={"width_ratios": [1.4, 1]})
+    t = unc.time.values
+    tt = (t - t[0]) / period if period else t - t[0]
+    k, unit = (1.0, "nondimensional") if nondimensional else (1e9, "nN m")
+    sources = [s.strip() for s in unc.attrs.get("sources", "").split(",") if s.strip()]
+    ax = axs[0]
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for j, frac in enumerate(positions):
+        sel = dict(s=frac * length, method="nearest")
+        c = colours[j % len(colours)]
+        m = unc.bending_moment.sel(**sel).values * k
+        lo = unc.bending_moment_combined_lower.sel(**sel).values * k
+        hi = unc.bending_moment_combined_upper.sel(**sel).values * k
+        ax.fill_between(tt, lo, hi, color=c, alpha=0.25, lw=0)
+        if "tracking" in sources:
+            ax.plot(tt, unc.bending_moment_tracking_lower.sel(**sel).values * k, color=c, lw=0.6, ls=":")
+            ax.plot(tt, unc.bending_moment_tracking_upper.sel(**sel).values * k, color=c, lw=0.6, ls=":")
+        ax.plot(tt, m, color=c, lw=1.2, label=f"s / l = {float(unc.s.sel(**sel)) / length:.2f}")
+    level = 100 * float(unc.attrs.get("interval_level", 0.9))
+    ax.set_title(f"bending moment with its {level:g} % bands (shaded: combined; dotted: tracking)")
+    ax.set_xlabel("t / T" if period else "t - t0 (less than one beat recorded)")
+    ax.set_ylabel(f"M [{unit}]")
+    ax.legend(fontsize=8)
+    peak = float(np.abs(unc.bending_moment.values).max()) or 1.0
+    width = (unc.bending_moment_combined_upper - unc.bending_moment_combined_lower).values / peak
+    _map(
+        axs[1],
+        t,
+        unc.s.values,
+        width,
+        f"combined band width / peak |M| ({', '.join(sources)})",
+        "[-]",
+        period,
+        length,
+        cmap="magma",
+        symmetric=False,
+    )
+    if nondimensional:
+        fig.suptitle("nondimensional CFD units")
+    fig.tight_layout()
+    return fig

@@ -35,7 +35,21 @@ LIB = BASE / "src" / "fishbeam"
 with open(BASE / "workflow" / "schemas" / "trials.schema.yaml") as fh:
     TRIAL_SCHEMA = jsonschema.Draft202012Validator(yaml.safe_load(fh))
 NUMERIC = ["fluid_density", "viscosity", "cfd_length_unit", "cfd_time_unit", "cfd_mass_unit"]
-OPTIONAL = {"dumps": "", "fluid_forces": "", "nondimensional": "false", "control_volume": "", "cfd_body_volume": ""}
+OPTIONAL = {
+    "dumps": "",
+    "fluid_forces": "",
+    "nondimensional": "false",
+    "control_volume": "",
+    "cfd_body_volume": "",
+    "tracking_sd": "",
+    "tracking_correlation_time": "",
+}
+# optional numbers: column -> (unit, smallest value allowed, exclusive)
+OPTIONAL_NUMBERS = {
+    "cfd_body_volume": ("m3", 0.0, True),
+    "tracking_sd": ("m", 0.0, False),
+    "tracking_correlation_time": ("s", 0.0, False),
+}
 PATH_COLUMNS = {"kinematics": "always", "morphology": "always", "dumps": "ibamr", "fluid_forces": "precomputed"}
 
 
@@ -161,18 +175,21 @@ def load_manifest(path):
                 )
         if row["nondimensional"] is None:
             row["nondimensional"] = False
-        if row["cfd_body_volume"].strip():
+        for col, (unit, low, exclusive) in OPTIONAL_NUMBERS.items():
+            if not row[col].strip():
+                row[col] = None
+                continue
             try:
-                row["cfd_body_volume"] = float(row["cfd_body_volume"])
+                row[col] = float(row[col])
             except ValueError:
                 raise ValueError(
-                    f"trial manifest {path}: trial '{t}', column 'cfd_body_volume': "
-                    f"'{row['cfd_body_volume']}' is not a number (m3)"
+                    f"trial manifest {path}: trial '{t}', column '{col}': '{row[col]}' is not a number ({unit})"
                 )
-            if not (math.isfinite(row["cfd_body_volume"]) and row["cfd_body_volume"] > 0):
-                raise ValueError(f"trial manifest {path}: trial '{t}', column 'cfd_body_volume' must be positive (m3)")
-        else:
-            row["cfd_body_volume"] = None
+            if not math.isfinite(row[col]) or row[col] < low or (exclusive and row[col] == low):
+                raise ValueError(
+                    f"trial manifest {path}: trial '{t}', column '{col}' must be "
+                    f"{'positive' if exclusive else 'non-negative'} ({unit}), got {row[col]}"
+                )
         for err in TRIAL_SCHEMA.iter_errors({k: (v if v != "" else None) for k, v in row.items()}):
             col = err.path[0] if err.path else "?"
             raise ValueError(f"trial manifest {path}: trial '{t}', column '{col}': {err.message}")
@@ -270,6 +287,9 @@ def trial_targets():
                 "power.nc",
                 "maps.png",
                 "maps.pdf",
+                "uncertainty.nc",
+                "uncertainty.png",
+                "uncertainty.pdf",
             )
         ]
     return out
@@ -349,3 +369,29 @@ def run_summary(log_folder="logs"):
 
 COMPARE = config["validation"]["comparisons"]
 EEL = config["validation"]["ibamr_eel3d"]
+
+
+def offset_label(value):
+    return f"{float(value):g}"
+
+
+def uncertainty_offsets(w):
+    """Fluid forces at the other offsets of uncertainty.offsets (ibamr trials; none for others)."""
+    if TRIALS[w.trial]["fluid_source"] != "ibamr":
+        return []
+    nominal = float(config["fluid"]["offset"])
+    return [
+        f"results/{w.trial}/uncertainty/fluid_forces_offset{offset_label(o)}.nc"
+        for o in config["uncertainty"]["offsets"]
+        if float(o) != nominal
+    ]
+
+
+def tracking_noise_params(w):
+    """The tracking noise of a trial: config uncertainty.tracking, with the manifest's overrides."""
+    row = TRIALS[w.trial]
+    tr = dict(config["uncertainty"]["tracking"])
+    for col, key in (("tracking_sd", "sd"), ("tracking_correlation_time", "correlation_time")):
+        if row.get(col) is not None:
+            tr[key] = row[col]
+    return tr

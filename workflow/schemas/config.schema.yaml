@@ -8,6 +8,7 @@ required:
 - frames
 - inverse
 - fluid
+- uncertainty
 - reduced_order
 - validation
 - bundled
@@ -151,6 +152,72 @@ properties:
         minimum: 1
         description: fluid-force jobs per trial (the dumps split into this many blocks)
     description: fluid forces from IBAMR dumps (section 1)
+  uncertainty:
+    type: object
+    additionalProperties: false
+    description: uncertainty bands on N, Q and M per trial (results/<trial>/uncertainty.nc)
+    required:
+    - level
+    - tracking
+    - offsets
+    - n_control
+    properties:
+      level:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        description: level of the central intervals reported (0.9 is a 90 % interval)
+      tracking:
+        type: object
+        additionalProperties: false
+        description: Monte Carlo over noise on the tracked centreline
+        required:
+        - samples
+        - seed
+        - sd
+        - keypoints
+        - correlation_time
+        - components
+        properties:
+          samples:
+            type: integer
+            minimum: 0
+            description: noisy copies of the kinematics per trial (0 turns the source off; otherwise at least 2)
+          seed:
+            type: integer
+            minimum: 0
+            description: seed of the random generator (same output on every run)
+          sd:
+            type: number
+            minimum: 0
+            description: standard deviation of the noise on every perturbed coordinate [m]; the manifest's tracking_sd overrides it
+          keypoints:
+            type: integer
+            minimum: 0
+            description: independent tracked points along the body, the midline a cubic spline through them (0 means every node)
+          correlation_time:
+            type: number
+            minimum: 0
+            description: Gaussian autocorrelation time of the noise [s] (0 means independent frames); the manifest's tracking_correlation_time overrides it
+          components:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items:
+              enum: [x, y, z]
+            description: world components the tracker measures
+      offsets:
+        type: array
+        items:
+          type: number
+          exclusiveMinimum: 0
+        description: other surface offsets for ibamr trials, in fluid.offset_unit (the configured offset is the nominal)
+      n_control:
+        type: array
+        items:
+          type: integer
+          minimum: 4
+        description: other numbers of spline control points (the configured one is the nominal)
   reduced_order:
     type: object
     additionalProperties: false

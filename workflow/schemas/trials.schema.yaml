@@ -78,3 +78,15 @@ properties:
     - 'null'
     exclusiveMinimum: 0
     description: the CFD body volume [m3] where it differs from the morphology's
+  tracking_sd:
+    type:
+    - number
+    - 'null'
+    minimum: 0
+    description: tracking-noise standard deviation of this trial's centreline [m] (overrides uncertainty.tracking.sd)
+  tracking_correlation_time:
+    type:
+    - number
+    - 'null'
+    minimum: 0
+    description: correlation time of this trial's tracking noise [s] (overrides uncertainty.tracking.correlation_time)

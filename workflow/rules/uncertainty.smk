@@ -1,0 +1,84 @@
+# Uncertainty of N, Q and M per trial: tracking noise (Monte Carlo), surface offset (ibamr trials)
+# and spline basis, each through the trial's own stages.
+
+
+rule fluid_forces_offset:
+    input:
+        dumps=trial_dumps,
+        kinematics=trial_file("kinematics"),
+        morphology=trial_file("morphology"),
+        frame=rules.fictitious_forces.output[0],
+    output:
+        "results/{trial}/uncertainty/fluid_forces_offset{offset}.nc",
+    log:
+        "logs/{trial}/fluid_forces_offset{offset}.log",
+    conda:
+        "../envs/fishbeam.yaml"
+    resources:
+        mem_mb=4000,
+        runtime=120,
+    params:
+        checks=config["checks"],
+        dumps=trial_file("dumps"),
+        surface=lambda w: {**surface_params(), "offset": float(w.offset)},
+        control=control_volume_params,
+        variables={"pressure": config["fluid"]["pressure_variable"], "velocity": config["fluid"]["velocity_variable"]},
+        fluid=lambda w: {k: TRIALS[w.trial][k] for k in ("fluid_density", "viscosity")},
+        units=trial_units,
+        lib=lib_hash("fluid_forces_offset.py"),
+    script:
+        "../scripts/fluid_forces_offset.py"
+
+
+rule uncertainty:
+    input:
+        kinematics=trial_file("kinematics"),
+        morphology=trial_file("morphology"),
+        fluid=rules.fluid_forces.output[0],
+        internal=rules.internal_forces.output[0],
+        offsets=uncertainty_offsets,
+    output:
+        "results/{trial}/uncertainty.nc",
+    log:
+        "logs/{trial}/uncertainty.log",
+    conda:
+        "../envs/fishbeam.yaml"
+    resources:
+        mem_mb=4000,
+        runtime=60,
+    params:
+        checks=config["checks"],
+        frames=config["frames"],
+        inverse=config["inverse"],
+        level=config["uncertainty"]["level"],
+        n_control=config["uncertainty"]["n_control"],
+        tracking=tracking_noise_params,
+        source=lambda w: TRIALS[w.trial]["fluid_source"],
+        fluid=lambda w: {k: TRIALS[w.trial][k] for k in ("fluid_density", "viscosity")},
+        reduced=lambda w: (config["reduced_order"] if TRIALS[w.trial]["fluid_source"] in ("rft", "ebt") else {}),
+        units=trial_units,
+        lib=lib_hash("uncertainty.py"),
+    script:
+        "../scripts/uncertainty.py"
+
+
+rule uncertainty_figure:
+    input:
+        uncertainty=rules.uncertainty.output[0],
+    output:
+        png=report(
+            "results/{trial}/uncertainty.png",
+            caption="../report/uncertainty.rst",
+            category="Trials",
+            subcategory="{trial}",
+        ),
+        pdf="results/{trial}/uncertainty.pdf",
+    log:
+        "logs/{trial}/uncertainty_figure.log",
+    conda:
+        "../envs/fishbeam.yaml"
+    params:
+        units=trial_units,
+        lib=lib_hash("uncertainty_figure.py"),
+    script:
+        "../scripts/uncertainty_figure.py"

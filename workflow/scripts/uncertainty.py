@@ -1,0 +1,48 @@
+"""Uncertainty of a trial's N, Q and M: tracking noise, surface offset and spline basis."""
+
+import re
+
+import xarray as xr
+from _common import setup_logging, unit_attributes
+
+from fishbeam.io import save_dataset
+from fishbeam.reduced import ResistiveCoefficients
+from fishbeam.stages import open_trial, uncertainty
+from fishbeam.uncertainty import TrackingNoise
+
+log = setup_logging(snakemake)
+p, i = snakemake.params, snakemake.input
+c = p.checks
+kin, morph = open_trial(i.kinematics, i.morphology, c["arc_length_tolerance"], c["morphology_extent_tolerance"])
+
+
+def load(path):
+    with xr.open_dataset(path) as ds:
+        return ds.load()
+
+
+tr = p.tracking
+noise = TrackingNoise(tr["sd"], tr["keypoints"], tr["correlation_time"], tuple(tr["components"]))
+r = p.reduced
+offsets = {re.search(r"offset([\d.]+)\.nc$", f).group(1): load(f) for f in i.offsets}
+ds = uncertainty(
+    kin,
+    morph,
+    load(i.fluid),
+    load(i.internal),
+    source=p.source,
+    frames=p.frames,
+    inverse=p.inverse,
+    settings={"level": p.level, "samples": tr["samples"], "seed": tr["seed"], "noise": noise, "n_control": p.n_control},
+    fluid_params=p.fluid,
+    reduced=ResistiveCoefficients(r["resistive_model"], r["wavelength"], r["normal_drag"], r["tangential_drag"])
+    if r
+    else None,
+    offset_fluids=offsets,
+    progress=log.info,
+)
+ds.attrs.update(unit_attributes(p))
+peak = float(abs(ds.bending_moment).max())
+width = float((ds.bending_moment_combined_upper - ds.bending_moment_combined_lower).mean())
+log.info("sources: %s; mean combined band of M: %.3g of its peak", ds.attrs["sources"], width / max(peak, 1e-300))
+save_dataset(ds, snakemake.output[0], "uncertainty", {"level": p.level, **tr, "n_control": p.n_control})
