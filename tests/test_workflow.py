@@ -323,6 +323,7 @@ def test_report(ran):
     smk(project, "--report", "report.html")
     html = (project / "report.html").read_text(errors="ignore")
     assert "cantilever" in html.lower()
+    assert "uncertainty.png" in html  # the per-trial uncertainty figures are in the report
 
 
 def test_data_error_reaches_the_console_and_leaves_no_output(project):
