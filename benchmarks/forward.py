@@ -1,20 +1,32 @@
-"""Forward-simulator benchmark (issue: foundation and forward beam simulator).
+"""Forward-simulator benchmark: fishbeam against the method's own algorithm and against the peers.
 
-1. The same 20 time steps of a driven free-free beam at n = 50, 100, 200 with the method's
-   Jacobian (every variable perturbed, dense solve) and the fast one (column-grouped finite
-   differences, banded LU reused while Newton converges well): CPU time per step, the ratio and
-   how each grows with n.
-2. The cantilever protocol (10 s, ramp and hold): fishbeam's CPU time to reach a tip error of
-   0.05 % of the length or better, beside the peers' figures quoted from the project's design notes (printed
-   as such: the peers are not run by this script).
+1. The method's algorithm in the same run: 20 backward-Euler steps of the driven free-free beam
+   (the reference swimmer, S34-S36) at n = 50, 100, 200 with the method's Jacobian (every
+   variable perturbed, dense solve), the full system's banded Jacobian (``fast``) and the reduced
+   system (``reduced``, the default: Newton on positions and normal forces); wall seconds per
+   step and the ratios.
+2. The cantilever protocol (method section 5.1: ramp 5 s, hold 5 s), all tools in one process,
+   interleaved, minimum of ``REPEATS`` runs, wall seconds of the solve: fishbeam (reduced and
+   fast, backward Euler, dt 0.05 s) over node counts; Exudyn's ANCF cable in three set-ups
+   (A: its default generalised-alpha, spectral radius 0.9, dt 0.01 s; B: spectral radius 0 at
+   fishbeam's step count, dt 0.05 s; C: B with reduced integration) over element counts;
+   PyElastica (50 elements, dt 5e-7 s) on 0.01 s of the protocol, its cost extrapolated to the
+   10 s and labelled so (its tip is not at equilibrium then: no accuracy is claimed for it).
+   Tip error in % of the length against the static elastica; the cost at matched accuracy
+   (log-log interpolation between the two grids that bracket 0.01 % and 0.001 % of the length);
+   fishbeam's cost per step from 81 to 321 nodes.
 
-Last line: ``speedup <fast over method's Jacobian at n = 100>``.
+Last line: ``speedup <Exudyn B's cost over fishbeam's at 0.001 % of the length>`` (above 1:
+fishbeam is faster); without Exudyn installed (``pip install -e .[peers]``), the benchmark says
+so, measures fishbeam alone and ends with its ratio against the method's algorithm at n = 100.
 Run: .venv/bin/python benchmarks/forward.py
 """
 
 from __future__ import annotations
 
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -22,64 +34,141 @@ from fishbeam.forward import simulate
 from fishbeam.reference.beams import Cantilever
 from fishbeam.reference.swimmer import SwimmerParameters
 
+sys.path.insert(0, str(Path(__file__).parent))
+import peers  # noqa: E402
 
-def driven(n):
-    """The reference swimmer's beam and loads (S34-S36) at n nodes."""
-    p = SwimmerParameters(n_nodes=n)
-    return p.model(), p.loads()
+REPEATS = 5
+TARGETS = (1e-4, 1e-5)  # tip error as a fraction of the length: 0.01 % and 0.001 %
+FISHBEAM_NODES = (21, 41, 81, 121, 161, 241, 321)
+EXUDYN_ELEMENTS = (4, 8, 16, 32, 64)
+EXUDYN_SETUPS = {
+    "Exudyn A (default: rho_inf 0.9, dt 0.01 s)": dict(dt=0.01, spectral_radius=0.9),
+    "Exudyn B (rho_inf 0, dt 0.05 s)": dict(dt=0.05, spectral_radius=0.0),
+    "Exudyn C (B + reduced integration)": dict(dt=0.05, spectral_radius=0.0, reduced_integration=2),
+}
 
 
 def per_step(n, jacobian, steps=20):
-    model, loads = driven(n)
-    dt = 1.0 / 50 / 200
-    t0 = time.process_time()
-    ds = simulate(model, loads, steps * dt, dt, jacobian=jacobian, save_every=steps)
-    return (time.process_time() - t0) / steps, ds
+    p = SwimmerParameters(n_nodes=n)
+    dt = 1.0 / p.frequency / 200
+    t0 = time.perf_counter()
+    ds = simulate(p.model(), p.loads(), steps * dt, dt, jacobian=jacobian, save_every=steps)
+    return (time.perf_counter() - t0) / steps, ds
 
 
-def fishbeam_cantilever(target=5e-4):
-    c = Cantilever()
-    el = c.elastica()["tip"]
-    for n in (11, 16, 21, 26, 31, 41):
-        t0 = time.process_time()
-        ds = simulate(c.model(n), c.loads(n), c.duration, 0.05, save_every=10**6)
-        cpu = time.process_time() - t0
-        err = np.hypot(*(ds.centreline.values[-1, -1] - el)) / c.length
-        if err <= target:
-            return {"tool": "fishbeam (FV beam, backward Euler, dt 0.05 s)", "grid": n, "error": err, "cpu": cpu}
+def method_comparison():
+    print("1. driven free-free beam, 20 backward-Euler steps, wall seconds per step (method: the paper's Jacobian)")
+    print(f"{'n':>5} {'method':>10} {'fast':>10} {'reduced':>10} {'method/reduced':>15} {'max |diff| / max |M|':>22}")
+    ratios = {}
+    for n in (50, 100, 200):
+        tm, dm = per_step(n, "method")
+        tf, _ = per_step(n, "fast")
+        tr, dr = per_step(n, "reduced")
+        diff = float(np.abs(dm.bending_moment - dr.bending_moment).max() / np.abs(dm.bending_moment).max())
+        ratios[n] = tm / tr
+        print(f"{n:5d} {tm:10.4f} {tf:10.5f} {tr:10.5f} {tm / tr:15.1f} {diff:22.2e}")
+    return ratios
+
+
+def tip_error(c, tip, elastica_tip):
+    return float(np.hypot(*(np.asarray(tip) - elastica_tip)) / c.length)
+
+
+def matched_cost(rows, target):
+    """Log-log interpolated cost at error ``target`` from (error, cost) rows ordered by grid;
+    None when no two consecutive grids bracket it."""
+    for (e0, c0), (e1, c1) in zip(rows, rows[1:]):
+        if e0 >= target >= e1 and e0 > e1 > 0:
+            f = (np.log(e0) - np.log(target)) / (np.log(e0) - np.log(e1))
+            return float(np.exp(np.log(c0) + f * (np.log(c1) - np.log(c0))))
     return None
 
 
-def main():
-    print("1. driven free-free beam, 20 backward-Euler steps, CPU seconds per step")
-    print(f"{'n':>5} {'method':>10} {'fast':>10} {'ratio':>8} {'max |diff| / max |M|':>22}")
-    rows = {}
-    for n in (50, 100, 200):
-        tm, dm = per_step(n, "method")
-        tf, df = per_step(n, "fast")
-        diff = float(
-            np.abs(dm.bending_moment.values - df.bending_moment.values).max() / np.abs(dm.bending_moment.values).max()
-        )
-        rows[n] = (tm, tf)
-        print(f"{n:5d} {tm:10.4f} {tf:10.5f} {tm / tf:8.1f} {diff:22.2e}")
-    ns = np.array(sorted(rows))
-    for k, name in ((0, "method"), (1, "fast")):
-        slope = np.polyfit(np.log(ns), np.log([rows[n][k] for n in ns]), 1)[0]
-        print(f"   cost per step grows as n^{slope:.2f} from n = 50 to 200 ({name} Jacobian)")
-    # at these sizes the fast path is dominated by per-call overhead; larger n show its growth
-    big = {n: per_step(n, "fast")[0] for n in (200, 400, 800, 1600)}
-    print("   fast Jacobian alone: " + ", ".join(f"n = {n}: {t:.5f} s" for n, t in big.items()))
-    slope = np.polyfit(np.log(list(big)), np.log(list(big.values())), 1)[0]
-    print(f"   cost per step grows as n^{slope:.2f} from n = 200 to 1600 (fast Jacobian)")
+def cantilever_comparison(have):
+    c = Cantilever()
+    el = c.elastica()["tip"]
+    runs = {}  # (tool, grid) -> list of (error, wall)
 
-    print("\n2. cantilever protocol (ramp 5 s, hold 5 s): CPU seconds to a tip error <= 0.05 % of l")
-    r = fishbeam_cantilever()
-    print(f"   {r['tool']:55s} grid {r['grid']:3d}  error {100 * r['error']:.4f} %  cpu {r['cpu']:.3f} s  (measured)")
-    # Peers are not run here: an Exudyn ANCF set-up written for this benchmark did not finish
-    # (see the project notes); the figures below are quoted from the project's design notes, NOT measured now.
-    print("   Exudyn 1.13.6 ANCF cable, 16 elements: error 0.009 %, 0.23 s     (peers.md, not measured in this run)")
-    print("   PyElastica 1.0, 50 elements, shifted clamp: error 0.012 %, ~660 s (peers.md, not measured in this run)")
-    print(f"speedup {rows[100][0] / rows[100][1]:.1f}")
+    def fishbeam(n, jacobian):
+        t0 = time.perf_counter()
+        ds = simulate(c.model(n), c.loads(n), c.duration, 0.05, save_every=10**6, jacobian=jacobian)
+        return tip_error(c, ds.centreline.values[-1, -1], el), time.perf_counter() - t0, ds.attrs
+
+    steps = int(round(c.duration / 0.05))
+    per_step_cost = {}
+    for _ in range(REPEATS):  # interleaved: every tool and grid once per round
+        for n in FISHBEAM_NODES:
+            for jac in ("reduced", "fast"):
+                if jac == "fast" and n > 161:
+                    continue  # the full system's Jacobian refreshes blow up there (measured: 5.9 s at 321)
+                e, w, _ = fishbeam(n, jac)
+                runs.setdefault((f"fishbeam {jac} (backward Euler, dt 0.05 s)", n), []).append((e, w))
+        if have["exudyn"]:
+            for name, kw in EXUDYN_SETUPS.items():
+                for ne in EXUDYN_ELEMENTS:
+                    tip, w = peers.exudyn_cantilever(c, ne, **kw)
+                    runs.setdefault((name, ne), []).append((tip_error(c, tip, el), w))
+    for n in FISHBEAM_NODES:
+        per_step_cost[n] = min(w for _, w in runs[("fishbeam reduced (backward Euler, dt 0.05 s)", n)]) / steps
+
+    print(f"\n2. cantilever protocol (ramp 5 s, hold 5 s), min of {REPEATS} interleaved runs, wall seconds")
+    print(f"   {'tool, set-up':48s} {'grid':>5} {'tip error % l':>14} {'wall s':>9}")
+    table = {}
+    for (tool, grid), vals in runs.items():
+        err = vals[0][0]
+        wall = min(w for _, w in vals)
+        table.setdefault(tool, []).append((grid, err, wall))
+        print(f"   {tool:48s} {grid:5d} {100 * err:14.6f} {wall:9.3f}")
+    if have["pyelastica"]:
+        t_part = 0.01
+        _, w = peers.pyelastica_cantilever(c, t_end=t_part)
+        print(
+            f"   {'PyElastica (50 elements, dt 5e-7 s)':48s} {50:5d} {'not run to end':>14} "
+            f"{w * c.duration / t_part:9.1f}  EXTRAPOLATED from {t_part} s of the protocol ({w:.2f} s measured)"
+        )
+    else:
+        print("   PyElastica is not installed (pip install -e .[peers]): not measured")
+
+    print("\n   cost at matched accuracy (log-log interpolation), wall seconds")
+    matched = {}
+    for tool, rows in table.items():
+        rows.sort()
+        pts = [(e, w) for _, e, w in rows]
+        matched[tool] = {t: matched_cost(pts, t) for t in TARGETS}
+        cells = "  ".join(f"{100 * t:g} % l: " + (f"{v:.3f}" if v else "  n/a") for t, v in matched[tool].items())
+        print(f"   {tool:48s} {cells}")
+    growth = per_step_cost[321] / per_step_cost[81]
+    print(
+        f"\n   fishbeam (reduced) cost per step: {1e3 * per_step_cost[81]:.2f} ms at 81 nodes, "
+        f"{1e3 * per_step_cost[321]:.2f} ms at 321: x{growth:.2f} for x{320 / 80:.0f} segments "
+        f"(exponent {np.log(growth) / np.log(320 / 80):.2f})"
+    )
+    return matched
+
+
+def main():
+    have = peers.available()
+    ratios = method_comparison()
+    matched = cantilever_comparison(have)
+    fb = matched["fishbeam reduced (backward Euler, dt 0.05 s)"]
+    print(f"\nfishbeam reduced against the method's Jacobian at n = 100: {ratios[100]:.1f}x faster per step")
+    if not have["exudyn"]:
+        print("Exudyn is not installed (pip install -e .[peers]): fishbeam measured alone")
+        print(f"speedup {ratios[100]:.1f}")
+        return
+    for target in TARGETS:
+        best = min(
+            ((v[target], k) for k, v in matched.items() if k.startswith("Exudyn") and v[target]), default=(None, None)
+        )
+        b = matched["Exudyn B (rho_inf 0, dt 0.05 s)"][target]
+        if fb[target] and b:
+            print(f"at {100 * target:g} % l: Exudyn B / fishbeam = {b / fb[target]:.2f}", end="")
+        if fb[target] and best[0]:
+            print(f"; Exudyn's best ({best[1]}) / fishbeam = {best[0] / fb[target]:.2f}")
+        else:
+            print()
+    b = matched["Exudyn B (rho_inf 0, dt 0.05 s)"][TARGETS[1]]
+    print(f"speedup {b / fb[TARGETS[1]]:.2f}")
 
 
 if __name__ == "__main__":

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from fishbeam import beam
-from fishbeam.forward import BeamModel, ConvergenceError, Loads, State, Stepper, simulate
+from fishbeam.forward import BeamModel, ConvergenceError, Loads, ReducedStepper, State, Stepper, simulate
 from fishbeam.reference.swimmer import SwimmerParameters
 from fishbeam.reference.beams import Cantilever, clamped_free_frequency, clamped_free_mode, elastica_cantilever
 
@@ -108,6 +108,50 @@ def test_fast_and_method_solutions_agree():
     np.testing.assert_allclose(
         b.bending_moment.values, a.bending_moment.values, atol=1e-8 * np.abs(a.bending_moment.values).max()
     )
+
+
+def test_reduced_jacobian_is_the_derivative_of_its_residual():
+    """The reduced system's banded Jacobian (15 column groups) against central differences of
+    every column: no coupling outside the band it assumes, same entries."""
+    for model, loads in (_driven_free_free(13), (Cantilever().model(12), Cantilever().loads(12))):
+        st = ReducedStepper(model, 1e-3)
+        old = State.at_rest(model.n)
+        x = st.pack(old) + 1e-3 * np.random.default_rng(1).standard_normal(st.size)
+        ld = loads(1e-3)
+        J = st.jacobian_fast(x, old, ld).toarray()
+        dense = np.empty_like(J)
+        for k in range(st.size):
+            e = np.zeros(st.size)
+            e[k] = 1e-6
+            dense[:, k] = (st.residual(x + e, old, ld) - st.residual(x - e, old, ld)) / 2e-6
+        assert np.abs(dense[J == 0]).max() == 0.0
+        np.testing.assert_allclose(J, dense, rtol=0, atol=1e-6 * np.abs(dense).max())
+
+
+@pytest.mark.parametrize("case", ["driven", "cantilever"])
+def test_reduced_and_method_solutions_agree(case):
+    """Newton on positions and normal forces solves the same equations as the method's full
+    10-unknown system: the same fields to the Newton tolerance, free and clamped ends."""
+    if case == "driven":
+        model, loads = _driven_free_free(15)
+        t_end, dt = 2e-3, 1e-4
+    else:
+        c = Cantilever()
+        model, loads = c.model(9), c.loads(9)
+        t_end, dt = 1.0, 0.05
+    a = simulate(model, loads, t_end, dt, jacobian="method")
+    b = simulate(model, loads, t_end, dt, jacobian="reduced")
+    scale = np.abs(a.centreline.values[..., 1]).max()
+    np.testing.assert_allclose(b.centreline.values, a.centreline.values, atol=1e-9 * scale + 1e-15)
+    for q in ("bending_moment", "normal_force", "shear_force"):
+        np.testing.assert_allclose(b[q].values, a[q].values, atol=1e-7 * np.abs(a[q].values).max())
+
+
+def test_reduced_newton_failure_names_step_and_residual():
+    model, loads = _driven_free_free(10)
+    st = ReducedStepper(model, 1e-4, max_iter=1, tol=1e-30)
+    with pytest.raises(ConvergenceError, match=r"step 3 .*residual"):
+        st.step(State.at_rest(model.n), loads(3e-4), 3e-4, 3)
 
 
 def test_free_free_beam_without_load_stays_at_rest():

@@ -16,19 +16,26 @@ system is scaled as in S25-S32 and solved by Newton-Raphson (S33) each time step
 
 Modules: :mod:`.model` (the discrete beam, its boundary conditions as objects, loads and state),
 :mod:`.residual` (unknown layout, S25 scaling and the residuals, all from :mod:`fishbeam.beam`),
-:mod:`.newton` (the two Jacobians and the Newton step policy), :mod:`.driver` (time stepping,
-energies and the output dataset).
+:mod:`.newton` (the full system's Jacobians and Newton step policy), :mod:`.reduced` (the same
+step reduced to positions and normal forces), :mod:`.driver` (time stepping, energies and the
+output dataset).
 
-Two Jacobians: ``"method"`` perturbs every variable in turn (one-sided finite differences,
-``n_var`` residual evaluations) and solves densely, as the method did; ``"fast"`` perturbs
-groups of columns that share no residual row (30 evaluations whatever ``n``), stores the banded
-result, factorises it (banded LU, LAPACK gbtrf) once and reuses the factorisation while Newton
-converges well. Both build exactly the same finite differences.
+Three solvers of the same equations (``simulate(..., jacobian=...)``):
+
+``"reduced"`` (default) velocity, acceleration, angle, bending moment and shear force are
+    eliminated explicitly, Newton runs on positions and normal forces (3 unknowns per node), with a
+    banded finite-difference Jacobian over 15 column groups, reused while Newton contracts well;
+``"fast"`` the full 10-unknown system, banded Jacobian over 30 column groups (LAPACK gbtrf);
+``"method"`` the full system with every variable perturbed in turn and a dense solve, as the
+    method did.
+
+``benchmarks/forward.py`` measures them against each other and against Exudyn and PyElastica.
 """
 
 from .driver import energies, final_state, node_fields, simulate
 from .model import CLAMPED, FREE, BeamModel, Clamped, EndCondition, Free, LoadFunction, Loads, State
 from .newton import BandedJacobian, ConvergenceError, Stepper
+from .reduced import ReducedStepper
 from .residual import Layout
 
 __all__ = [
@@ -44,6 +51,7 @@ __all__ = [
     "Layout",
     "BandedJacobian",
     "Stepper",
+    "ReducedStepper",
     "ConvergenceError",
     "simulate",
     "node_fields",

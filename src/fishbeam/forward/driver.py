@@ -12,6 +12,7 @@ from .. import beam
 from ..io import attrs
 from .model import BeamModel, LoadFunction, State
 from .newton import Stepper
+from .reduced import ReducedStepper
 
 
 def node_fields(model: BeamModel, st: State) -> dict:
@@ -58,7 +59,7 @@ def simulate(
     dt: float,
     initial: State | None = None,
     save_every: int = 1,
-    jacobian: str = "fast",
+    jacobian: str = "reduced",
     t_start: float = 0.0,
     tol: float = 1e-10,
     progress: Callable[[str], None] | None = None,
@@ -75,7 +76,10 @@ def simulate(
         Initial state (default: at rest, undeformed).
     save_every : int
         Store every this many steps (the first and last are always stored).
-    jacobian : {"fast", "method"}
+    jacobian : {"reduced", "fast", "method"}
+        ``"reduced"``: Newton on the node positions only (:mod:`.reduced`, the default);
+        ``"fast"``: the full 10-unknown system with the banded grouped Jacobian; ``"method"``:
+        the full system with the method's dense Jacobian. All three solve the same equations.
     progress : callable, optional
         Called with a one-line progress message about every 5 % of the run.
 
@@ -84,7 +88,10 @@ def simulate(
     xarray.Dataset
         Node fields over (time, s), the energy budget over time, and the run statistics.
     """
-    stepper = Stepper(model, dt, jacobian=jacobian, tol=tol)
+    if jacobian == "reduced":
+        stepper = ReducedStepper(model, dt, tol=tol)
+    else:
+        stepper = Stepper(model, dt, jacobian=jacobian, tol=tol)
     state = initial if initial is not None else State.at_rest(model.n)
     n_steps = int(round((t_end - t_start) / dt))
     if n_steps < 1:
