@@ -19,6 +19,7 @@ wildcard_constraints:
 
 
 include: "workflow/rules/bundled.smk"
+include: "workflow/rules/imports.smk"
 include: "workflow/rules/frames.smk"
 include: "workflow/rules/fluid.smk"
 include: "workflow/rules/inverse.smk"

@@ -9,6 +9,14 @@ checks:
   arc_length_tolerance: 0.05     # the centreline's own length against its s coordinate
   morphology_extent_tolerance: 0.02  # the morphology's s range against the body's length
 
+# kinematics from tracker files (manifest column kinematics_format; per recording: kinematics_import)
+import_kinematics:
+  n_nodes: 41                 # centreline nodes written
+  min_likelihood: 0.6         # tracked points below it become gaps
+  max_gap: 5                  # longest gap filled, frames (longer ones are refused, frames named)
+  length_tolerance: 0.1       # largest accepted |frame midline length / body length - 1|
+  smoothing: 0.0              # Gaussian smoothing of the keypoints in time, s (0: none)
+
 # head frame and time derivatives of the kinematics (S13-S15)
 frames:
   head_fraction: 0.1          # head axis from the snout to s = head_fraction * l

@@ -219,7 +219,8 @@ def test_library_edit_reruns_exactly_the_rules_that_import_it(ran):
         try:
             path.write_text(text + "\n# an edit\n")
             direct = {r for r, mods in imports.items() if module in mods}
-            assert planned_rules(project) == downstream(direct) | {"all"}, module
+            jobs = downstream(direct)  # empty for a module only rules outside the default run import
+            assert planned_rules(project) == (jobs | {"all"} if jobs else set()), module
         finally:
             path.write_text(text)
     assert planned_rules(project) == set()

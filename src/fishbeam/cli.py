@@ -6,6 +6,10 @@ with centring, depth and min/max, so that a user can see at once whether fishbea
 files as IBAMR wrote them; every processor-cluster file it lists is opened, so a truncated one
 is reported.
 
+``fishbeam import-kinematics FILE --format dlc|sleap|csv|npy [--settings YAML] [options] -o OUT``:
+``kinematics.nc`` from a tracker's midline keypoints (DeepLabCut, SLEAP, plain CSV or NumPy), see
+:mod:`fishbeam.trackers`; every option is also a key of the settings file.
+
 ``fishbeam eel3d-inputs RUN_DIR OUT_DIR``: ``kinematics.nc`` and ``morphology.nc`` of a run of
 IBAMR's ConstraintIB eel3d example (its input file, ``eel3d.vertex``, ``console.log``, the
 ``Eel3d/`` tables and a ``viz_*`` dump folder in RUN_DIR), see :mod:`fishbeam.eel3d`.
@@ -20,6 +24,7 @@ import sys
 from .ibamr import VisItDump, list_dumps
 from .eel3d import eel_inputs, table_names
 from .io import InputError, save_dataset
+from .trackers import FORMATS, import_kinematics, settings_from_mapping
 
 
 def _fmt(v):
@@ -94,6 +99,49 @@ def eel3d_inputs(args) -> int:
     return 0
 
 
+def import_kinematics_cmd(args) -> int:
+    from pathlib import Path
+
+    import yaml
+
+    try:
+        values = {}
+        if args.settings:
+            with open(args.settings) as fh:
+                values = yaml.safe_load(fh) or {}
+            if not isinstance(values, dict):
+                raise InputError(f"{args.settings}: not a mapping of import settings")
+        for key in (
+            "fps",
+            "scale",
+            "keypoints",
+            "individual",
+            "n_nodes",
+            "length",
+            "min_likelihood",
+            "max_gap",
+            "smoothing",
+            "frames",
+        ):
+            v = getattr(args, key)
+            if v is not None:
+                values[key] = v
+        if args.y_up:
+            values["y_down"] = False
+        settings = settings_from_mapping(values, args.settings or "command line")
+        kin = import_kinematics(args.file, args.format, settings)
+    except (InputError, OSError) as exc:
+        sys.stderr.write(f"fishbeam import-kinematics: {exc}\n")
+        return 2
+    save_dataset(kin, Path(args.output), "import_kinematics", {"format": args.format, **settings.__dict__})
+    sys.stdout.write(
+        f"wrote {args.output}: {kin.sizes['time']} frames, {kin.sizes['s']} nodes, body length "
+        f"{kin.attrs['body_length']:.6g} m (raw lengths {kin.attrs['raw_length_relative_range']}), "
+        f"{kin.attrs['points_filled']} points filled\n"
+    )
+    return 0
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="fishbeam", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -106,6 +154,23 @@ def main(argv=None) -> int:
     e.add_argument("out_dir", help="where to write kinematics.nc and morphology.nc")
     e.add_argument("--input", default="input3d_small", help="the run's input file name (default input3d_small)")
     e.set_defaults(func=eel3d_inputs)
+    k = sub.add_parser("import-kinematics", help="kinematics.nc from DeepLabCut, SLEAP, CSV or NumPy midline tracks")
+    k.add_argument("file", help="the tracker's file")
+    k.add_argument("--format", required=True, choices=FORMATS, help="dlc (.h5/.csv), sleap (analysis .h5), csv, npy")
+    k.add_argument("-o", "--output", required=True, help="kinematics.nc to write")
+    k.add_argument("--settings", help="YAML file of import settings (the options below override it)")
+    k.add_argument("--fps", type=float, help="frames per second")
+    k.add_argument("--scale", type=float, help="metres per pixel (file unit)")
+    k.add_argument("--y-up", action="store_true", help="the file's y axis points up (default: down, as in images)")
+    k.add_argument("--keypoints", help="head-to-tail keypoint names, comma-separated (default: the file's order)")
+    k.add_argument("--individual", help="the animal to take (default: the only one)")
+    k.add_argument("--n-nodes", dest="n_nodes", type=int, help="centreline nodes (default 41)")
+    k.add_argument("--length", type=float, help="body length [m] (default: the median frame's)")
+    k.add_argument("--min-likelihood", dest="min_likelihood", type=float, help="points below become gaps")
+    k.add_argument("--max-gap", dest="max_gap", type=int, help="longest gap filled, frames (default 5)")
+    k.add_argument("--smoothing", type=float, help="Gaussian smoothing in time, s (default 0)")
+    k.add_argument("--frames", help="first,last frame kept (inclusive)")
+    k.set_defaults(func=import_kinematics_cmd)
     args = parser.parse_args(argv)
     return args.func(args)
 

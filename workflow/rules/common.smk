@@ -43,6 +43,8 @@ OPTIONAL = {
     "cfd_body_volume": "",
     "tracking_sd": "",
     "tracking_correlation_time": "",
+    "kinematics_format": "",
+    "kinematics_import": "",
 }
 # optional numbers: column -> (unit, smallest value allowed, exclusive)
 OPTIONAL_NUMBERS = {
@@ -51,6 +53,7 @@ OPTIONAL_NUMBERS = {
     "tracking_correlation_time": ("s", 0.0, False),
 }
 PATH_COLUMNS = {"kinematics": "always", "morphology": "always", "dumps": "ibamr", "fluid_forces": "precomputed"}
+TRACKER_FORMATS = ("dlc", "sleap", "csv", "npy")
 
 
 def _module_file(name):
@@ -205,6 +208,32 @@ def load_manifest(path):
             if not os.path.exists(full) and not _produced_here(full):
                 raise ValueError(f"trial manifest {path}: trial '{t}', column '{col}': {full} does not exist")
             row[col] = rel
+        fmt = row["kinematics_format"].strip().lower()
+        row["kinematics_format"] = fmt or None
+        if fmt:
+            if fmt not in TRACKER_FORMATS:
+                raise ValueError(
+                    f"trial manifest {path}: trial '{t}', column 'kinematics_format': '{fmt}' is not one of "
+                    f"{', '.join(TRACKER_FORMATS)} (empty: kinematics is a kinematics.nc)"
+                )
+            settings = row["kinematics_import"].strip()
+            if settings:
+                full = os.path.normpath(os.path.join(path.parent, settings))
+                if not os.path.exists(full):
+                    raise ValueError(
+                        f"trial manifest {path}: trial '{t}', column 'kinematics_import': {full} does not exist"
+                    )
+                row["kinematics_import"] = os.path.relpath(full, os.getcwd())
+            else:
+                row["kinematics_import"] = None
+            row["kinematics_source"] = row["kinematics"]  # the tracker's file; the import rule writes kinematics.nc
+            row["kinematics"] = f"results/imported/{row['trial']}/kinematics.nc"
+        elif row["kinematics_import"].strip():
+            raise ValueError(
+                f"trial manifest {path}: trial '{t}', column 'kinematics_import' is set but 'kinematics_format' is empty"
+            )
+        else:
+            row["kinematics_import"] = None
         rows[row["trial"]] = row
     if not rows:
         raise ValueError(f"trial manifest {path}: no trials")
@@ -395,3 +424,28 @@ def tracking_noise_params(w):
         if row.get(col) is not None:
             tr[key] = row[col]
     return tr
+
+
+def imported_trials():
+    return [t for t, row in TRIALS.items() if row["kinematics_format"]]
+
+
+def import_settings(w):
+    """Import settings of a tracker trial: config import_kinematics, then the trial's own YAML file."""
+    row = TRIALS[w.trial]
+    out = dict(config["import_kinematics"])
+    if row["kinematics_import"]:
+        with open(row["kinematics_import"]) as fh:
+            own = _yaml_numbers(yaml.safe_load(fh) or {})
+        if not isinstance(own, dict):
+            raise ValueError(f"{row['kinematics_import']}: not a mapping of import settings")
+        out.update(own)
+    return out
+
+
+def import_inputs(w):
+    row = TRIALS[w.trial]
+    return {
+        "tracks": row["kinematics_source"],
+        **({"settings": row["kinematics_import"]} if row["kinematics_import"] else {}),
+    }

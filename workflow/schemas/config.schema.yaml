@@ -5,6 +5,7 @@ additionalProperties: false
 required:
 - trials
 - checks
+- import_kinematics
 - frames
 - inverse
 - fluid
@@ -32,6 +33,38 @@ properties:
         type: number
         exclusiveMinimum: 0
         description: relative tolerance of the morphology's s range against the body's length
+  import_kinematics:
+    type: object
+    additionalProperties: false
+    description: defaults of the import of tracker files (a trial's kinematics_import file overrides them)
+    required:
+    - n_nodes
+    - min_likelihood
+    - max_gap
+    - length_tolerance
+    - smoothing
+    properties:
+      n_nodes:
+        type: integer
+        minimum: 5
+        description: centreline nodes written to kinematics.nc
+      min_likelihood:
+        type: number
+        minimum: 0
+        maximum: 1
+        description: tracked points with a lower likelihood are treated as gaps
+      max_gap:
+        type: integer
+        minimum: 0
+        description: longest gap filled in time, in frames; longer gaps are refused with the frames named
+      length_tolerance:
+        type: number
+        exclusiveMinimum: 0
+        description: largest accepted relative difference of a frame's midline length from the body length
+      smoothing:
+        type: number
+        minimum: 0
+        description: standard deviation of a Gaussian smoothing of the keypoints in time [s] (0 means none)
   frames:
     type: object
     additionalProperties: false

@@ -90,3 +90,13 @@ properties:
     - 'null'
     minimum: 0
     description: correlation time of this trial's tracking noise [s] (overrides uncertainty.tracking.correlation_time)
+  kinematics_format:
+    type:
+    - string
+    - 'null'
+    description: 'empty: kinematics is a kinematics.nc; dlc, sleap, csv or npy: a tracker file the import_kinematics rule converts'
+  kinematics_import:
+    type:
+    - string
+    - 'null'
+    description: YAML file of the recording's import settings (fps, scale, y_down, keypoints, individual, length, frames, ...)

@@ -1,0 +1,296 @@
+"""Kinematics from tracker files: DeepLabCut (CSV, HDF5) and SLEAP analysis files written here
+as their documentation describes, plain CSV and NumPy arrays, round-tripping a known motion."""
+
+import h5py
+import numpy as np
+import pandas as pd
+import pytest
+
+from fishbeam.io import InputError
+from fishbeam.kinematics import check_arc_length
+from fishbeam.trackers import ImportSettings, Tracks, clean, import_kinematics, resample
+
+L = 4e-3  # body length [m]
+FPS = 500.0
+SCALE = 1e-5  # m per pixel
+KEYS = [f"k{j}" for j in range(10)]
+SCORER = "DLC_resnet50_larvaDec13shuffle1_100000"
+
+
+def midline(s, t):
+    """A travelling bending wave, exactly arc-length parametrised: (len(t), len(s), 2) [m]."""
+    ss = np.linspace(0.0, L, 801)
+    theta = 0.6 * (0.2 + ss / L)[None, :] * np.sin(2 * np.pi * (8.0 * t[:, None] - ss[None, :] / (0.9 * L)))
+    d = np.stack([np.cos(theta), np.sin(theta)], -1)
+    xy = np.concatenate(
+        [np.zeros((t.size, 1, 2)), np.cumsum(0.5 * (d[:, 1:] + d[:, :-1]) * (ss[1] - ss[0]), axis=1)], 1
+    )
+    xy += np.array([1e-3, 2e-3]) + 5e-3 * t[:, None, None] * np.array([1.0, 0.3])  # swims across the image
+    return np.stack([np.stack([np.interp(s, ss, xy[f, :, c]) for c in range(2)], -1) for f in range(t.size)])
+
+
+@pytest.fixture(scope="module")
+def motion():
+    t = np.arange(60) / FPS
+    keys = midline(np.linspace(0.0, L, len(KEYS)), t)
+    pixels = keys / SCALE
+    pixels[..., 1] = 600.0 - pixels[..., 1]  # image y points down
+    likelihood = np.full(pixels.shape[:2], 0.98)
+    return t, keys, pixels, likelihood
+
+
+def settings(**kw):
+    base = dict(fps=FPS, scale=SCALE, y_down=True, keypoints=tuple(KEYS), n_nodes=41, min_likelihood=0.6, max_gap=4)
+    base.update(kw)
+    return ImportSettings(**base)
+
+
+def flip(keys_m):
+    """Where the importer puts image points: y flipped (the 600 px offset stays as -600 px)."""
+    out = keys_m.copy()
+    out[..., 1] -= 600.0 * SCALE
+    return out
+
+
+def write_dlc_csv(path, pixels, likelihood, individual=None):
+    """DeepLabCut's CSV: header rows scorer, (individuals,) bodyparts, coords; one row per frame."""
+    levels = [(SCORER, *((individual,) if individual else ()), k, c) for k in KEYS for c in ("x", "y", "likelihood")]
+    names = ["scorer", *(["individuals"] if individual else []), "bodyparts", "coords"]
+    data = np.concatenate([pixels, likelihood[..., None]], -1).reshape(len(pixels), -1)
+    df = pd.DataFrame(data, columns=pd.MultiIndex.from_tuples(levels, names=names))
+    df.to_csv(path)
+    return df
+
+
+def write_sleap_analysis(path, pixels, likelihood, track="larva"):
+    """SLEAP's analysis HDF5: tracks (n_tracks, 2, n_nodes, n_frames), point_scores
+    (n_tracks, n_nodes, n_frames), node_names, track_names, track_occupancy (frames, tracks)."""
+    with h5py.File(path, "w") as f:
+        f["tracks"] = pixels.transpose(2, 1, 0)[None]
+        f["point_scores"] = likelihood.T[None]
+        f["node_names"] = np.array([k.encode() for k in KEYS])
+        f["track_names"] = np.array([track.encode()])
+        f["track_occupancy"] = np.ones((len(pixels), 1), np.uint8)
+        f["instance_scores"] = np.ones((1, len(pixels)))
+
+
+def reference(keys_m, t, **kw):
+    """The same cleaning and resampling applied directly to the known keypoints (metres, y up)."""
+    tr = Tracks(t, flip(keys_m), None, list(KEYS), "known")
+    return resample(clean(tr, settings(scale=1.0, y_down=False, **kw)), settings(**kw))
+
+
+def test_dlc_csv_and_hdf5_round_trip_a_known_midline(motion, tmp_path):
+    pytest.importorskip("movement")
+    t, keys, pixels, lik = motion
+    write_dlc_csv(tmp_path / "a.csv", pixels, lik)
+    write_dlc_csv(tmp_path / "b.csv", pixels, lik).to_hdf(tmp_path / "b.h5", key="df_with_missing", mode="w")
+    centre, s, raw, length = reference(keys, t)
+    for name in ("a.csv", "b.h5"):
+        kin = import_kinematics(tmp_path / name, "dlc", settings())
+        assert "DeepLabCut" in kin.attrs["source"] and kin.attrs["planar"] == 1
+        np.testing.assert_allclose(kin.centreline.values, centre, rtol=0, atol=1e-9 * L)
+        assert np.all(kin.centreline.values[..., 2] == 0.0)
+        check_arc_length(kin, 0.02, name)
+    # against the truth: the resampling error of a cubic spline through 10 keypoints
+    truth = midline(s, t)
+    err = np.abs(centre[..., :2] - flip(truth)).max() / L
+    assert err < 2e-3, err
+    assert abs(length / L - 1) < 1e-3
+
+
+def test_sleap_analysis_file_round_trips_and_picks_the_individual(motion, tmp_path):
+    pytest.importorskip("movement")
+    t, keys, pixels, lik = motion
+    write_sleap_analysis(tmp_path / "s.h5", pixels, lik)
+    centre, *_ = reference(keys, t)
+    kin = import_kinematics(tmp_path / "s.h5", "sleap", settings(individual="larva"))
+    assert kin.attrs["individual"] == "larva" and "SLEAP" in kin.attrs["source"]
+    np.testing.assert_allclose(kin.centreline.values, centre, rtol=0, atol=1e-6 * L)  # SLEAP stores float32
+    with pytest.raises(InputError, match="individual 'fish' is not in the file"):
+        import_kinematics(tmp_path / "s.h5", "sleap", settings(individual="fish"))
+
+
+def test_gaps_and_low_likelihood_are_filled_and_counted(motion, tmp_path):
+    pytest.importorskip("movement")
+    t, keys, pixels, lik = motion
+    px, lk = pixels.copy(), lik.copy()
+    px[20:23, 4] = np.nan  # a 3-frame gap (DeepLabCut writes empty cells)
+    lk[30:32, 7] = 0.1  # two frames below the threshold
+    write_dlc_csv(tmp_path / "g.csv", px, lk)
+    kin = import_kinematics(tmp_path / "g.csv", "dlc", settings())
+    clean_kin = reference(keys, t)[0]
+    assert kin.attrs["points_filled"] == 5 and kin.attrs["points_below_likelihood"] == 2
+    assert kin.attrs["longest_gap_filled_frames"] == 3
+    diff = np.abs(kin.centreline.values - clean_kin).max() / L
+    assert 0 < diff < 1e-3, diff  # filled in time (cubic), close to the tracked motion
+    px[40:46, 2] = np.nan  # 6 frames > max_gap 4
+    write_dlc_csv(tmp_path / "long.csv", px, lk)
+    with pytest.raises(InputError, match=r"keypoint 'k2' .* frames 40-45 \(6 frames, more than max_gap = 4\)"):
+        import_kinematics(tmp_path / "long.csv", "dlc", settings())
+    px2 = pixels.copy()
+    px2[:2, 0] = np.nan
+    write_dlc_csv(tmp_path / "edge.csv", px2, lik)
+    with pytest.raises(InputError, match=r"'k0' .* frames 0-1, at the record's edge"):
+        import_kinematics(tmp_path / "edge.csv", "dlc", settings())
+    kin = import_kinematics(tmp_path / "edge.csv", "dlc", settings(frames=(2, 59)))
+    assert kin.sizes["time"] == 58 and kin.attrs["first_frame"] == 2
+
+
+def test_length_variation_is_reported_and_large_changes_refused(motion, tmp_path):
+    t, keys, _, lik = motion
+    rng = np.random.default_rng(4)
+    jitter = keys + rng.normal(0.0, 5e-6, keys.shape)  # tracking noise: the raw length varies
+    np.save(tmp_path / "k.npy", jitter)
+    kin = import_kinematics(tmp_path / "k.npy", "npy", settings(scale=1.0, y_down=False, keypoints=None))
+    rel = kin.raw_length.values / kin.attrs["body_length"] - 1
+    assert 1e-4 < np.std(rel) < 1e-2 and kin.attrs["raw_length_relative_sd"] == pytest.approx(np.std(rel))
+    assert abs(kin.attrs["body_length"] / np.median(kin.raw_length.values) - 1) < 1e-12
+    np.testing.assert_allclose(np.diff(kin.s.values), L / 40 * kin.attrs["body_length"] / L)
+    stretched = keys.copy()
+    stretched[17] = keys[17, :1] + 1.2 * (keys[17] - keys[17, :1])  # frame 17 20 % too long
+    np.save(tmp_path / "long.npy", stretched)
+    with pytest.raises(InputError, match=r"more than 10 % in 1 frame\(s\), first frame 17"):
+        import_kinematics(tmp_path / "long.npy", "npy", settings(scale=1.0, y_down=False, keypoints=None))
+
+
+def test_plain_csv_three_d_and_bad_files(motion, tmp_path):
+    t, keys, pixels, lik = motion
+    cols = {"time": t}
+    for j, k in enumerate(KEYS):
+        cols[f"{k}_x"], cols[f"{k}_y"], cols[f"{k}_z"] = keys[:, j, 0], keys[:, j, 1], 1e-3 + 0 * t
+    pd.DataFrame(cols).to_csv(tmp_path / "p.csv", index=False)
+    kin = import_kinematics(tmp_path / "p.csv", "csv", settings(scale=1.0, y_down=False, fps=None))
+    assert kin.attrs["planar"] == 0 and np.allclose(kin.centreline.values[..., 2], 1e-3)
+    # an order that folds back
+    with pytest.raises(InputError, match="folds back"):
+        import_kinematics(tmp_path / "p.csv", "csv", settings(scale=1.0, fps=None, keypoints=("k0", "k5", "k2", "k9")))
+    with pytest.raises(InputError, match=r"keypoint\(s\) fin not in the file"):
+        import_kinematics(tmp_path / "p.csv", "csv", settings(fps=None, keypoints=("k0", "fin")))
+    bad = dict(cols)
+    bad["time"] = t.copy()
+    bad["time"][10] = bad["time"][9]
+    pd.DataFrame(bad).to_csv(tmp_path / "t.csv", index=False)
+    with pytest.raises(InputError, match="times must increase from frame to frame; frame 10"):
+        import_kinematics(tmp_path / "t.csv", "csv", settings(scale=1.0, fps=None))
+    (tmp_path / "junk.csv").write_text("just some text\nwith no columns we know\n")
+    with pytest.raises(InputError, match="junk.csv: needs a 'time'"):
+        import_kinematics(tmp_path / "junk.csv", "csv", settings(fps=None))
+    with pytest.raises(InputError, match="unknown tracker format"):
+        import_kinematics(tmp_path / "p.csv", "anipose", settings())
+
+
+def test_a_file_that_is_not_what_it_claims(tmp_path):
+    pytest.importorskip("movement")
+    (tmp_path / "x.h5").write_bytes(b"not hdf5 at all")
+    with pytest.raises(InputError, match="x.h5: not a readable DeepLabCut file"):
+        import_kinematics(tmp_path / "x.h5", "dlc", settings())
+    with pytest.raises(InputError, match="x.h5: not a readable SLEAP file"):
+        import_kinematics(tmp_path / "x.h5", "sleap", settings())
+
+
+def test_multi_animal_dlc_csv_names_its_individual(motion, tmp_path):
+    pytest.importorskip("movement")
+    t, keys, pixels, lik = motion
+    write_dlc_csv(tmp_path / "ma.csv", pixels, lik, individual="larva1")
+    kin = import_kinematics(tmp_path / "ma.csv", "dlc", settings(individual="larva1"))
+    assert kin.attrs["individual"] == "larva1"
+    np.testing.assert_allclose(kin.centreline.values, reference(keys, t)[0], rtol=0, atol=1e-9 * L)
+
+
+def test_command_line_import(motion, tmp_path):
+    from fishbeam.cli import main
+
+    t, keys, pixels, lik = motion
+    np.save(tmp_path / "k.npy", pixels)
+    (tmp_path / "imp.yaml").write_text(f"fps: {FPS}\nscale: {SCALE}\nn_nodes: 21\n")
+    out = tmp_path / "kin.nc"
+    assert (
+        main(
+            [
+                "import-kinematics",
+                str(tmp_path / "k.npy"),
+                "--format",
+                "npy",
+                "--settings",
+                str(tmp_path / "imp.yaml"),
+                "-o",
+                str(out),
+            ]
+        )
+        == 0
+    )
+    from fishbeam.kinematics import open_kinematics
+
+    kin = open_kinematics(out)
+    assert kin.sizes["s"] == 21 and kin.sizes["time"] == len(t)
+    (tmp_path / "bad.yaml").write_text("fps: 100\nscael: 1e-5\n")
+    assert (
+        main(
+            [
+                "import-kinematics",
+                str(tmp_path / "k.npy"),
+                "--format",
+                "npy",
+                "--settings",
+                str(tmp_path / "bad.yaml"),
+                "-o",
+                str(tmp_path / "x.nc"),
+            ]
+        )
+        == 2
+    )
+    assert not (tmp_path / "x.nc").exists()
+
+
+@pytest.mark.slow
+def test_a_deeplabcut_trial_runs_through_every_stage(ran, tmp_path):
+    """A manifest row whose kinematics are a DeepLabCut CSV (with gaps and low-likelihood points)
+    and fluid_source rft: imported by the workflow's own rule, then every stage of the trial."""
+    pytest.importorskip("movement")
+    import xarray as xr
+    from conftest import smk
+
+    project, _ = ran
+    global L
+    length, L = L, 3.8e-3  # the bundled larva's body, so its morphology fits
+    try:
+        t = np.arange(300) / 2000.0
+        keys = midline(np.linspace(0.0, L, len(KEYS)), t)
+    finally:
+        L = length
+    pixels = keys / SCALE
+    pixels[..., 1] = 600.0 - pixels[..., 1]
+    lik = np.full(pixels.shape[:2], 0.97)
+    lik[100:103, 5] = 0.2
+    pixels[200:202, 3] = np.nan
+    write_dlc_csv(tmp_path / "larvaDLC.csv", pixels, lik)
+    (tmp_path / "larvaDLC.yaml").write_text(
+        f"fps: 2000\nscale: {SCALE}\nlength: 3.8e-3\ny_down: true\nkeypoints: [{', '.join(KEYS)}]\n"
+    )
+    morph = project / "results/bundled/larva/morphology.nc"
+    header = (project / "config/trials.tsv").read_text().splitlines()[0].split("\t")
+    row = dict.fromkeys(header, "")
+    row.update(
+        trial="larva-dlc",
+        kinematics=str(tmp_path / "larvaDLC.csv"),
+        morphology=str(morph),
+        fluid_source="rft",
+        fluid_density="1000",
+        viscosity="0.0008301",
+        cfd_length_unit="1",
+        cfd_time_unit="1",
+        cfd_mass_unit="1",
+        nondimensional="false",
+        kinematics_format="dlc",
+        kinematics_import=str(tmp_path / "larvaDLC.yaml"),
+    )
+    manifest = tmp_path / "trials.tsv"
+    manifest.write_text("\t".join(row) + "\n" + "\t".join(row.values()) + "\n")
+    outputs = [f"results/larva-dlc/{f}" for f in ("internal_forces.nc", "power.nc", "maps.png", "uncertainty.nc")]
+    smk(project, *outputs, "--cores", "2", "--config", f"trials={manifest}")
+    with xr.open_dataset(project / "results/imported/larva-dlc/kinematics.nc") as kin:
+        assert "DeepLabCut" in kin.attrs["source"]
+        assert kin.attrs["points_filled"] == 5 and kin.attrs["points_below_likelihood"] == 3
+    with xr.open_dataset(project / outputs[0]) as inv:
+        assert np.isfinite(inv.bending_moment.values).all() and float(abs(inv.bending_moment).max()) > 0
