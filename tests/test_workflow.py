@@ -411,8 +411,8 @@ def test_uncertainty_refuses_a_nominal_result_its_inputs_do_not_give(ran):
     import xarray as xr
 
     from fishbeam.reduced import ResistiveCoefficients
-    from fishbeam.stages import open_trial, uncertainty
-    from fishbeam.uncertainty import TrackingNoise
+    from fishbeam.stages import open_trial
+    from fishbeam.uncertainty import TrackingNoise, trial_uncertainty
 
     project, _ = ran
     res = project / "results"
@@ -427,11 +427,11 @@ def test_uncertainty_refuses_a_nominal_result_its_inputs_do_not_give(ran):
         fluid_params={"fluid_density": 1000.0, "viscosity": 0.0008301},
         reduced=ResistiveCoefficients("drag", 1.0, 1.0, 0.05),
     )
-    ok = uncertainty(kin, morph, fluid, nominal, **kw)
+    ok = trial_uncertainty(kin, morph, fluid, nominal, **kw)
     assert ok.attrs["sources"] == "tracking, basis"
-    again = uncertainty(kin, morph, fluid, nominal, **kw)
+    again = trial_uncertainty(kin, morph, fluid, nominal, **kw)
     assert ok.identical(again)  # seeded: the same every run
     bad = nominal.copy()
     bad["bending_moment"] = bad.bending_moment * 1.01
     with pytest.raises(Exception, match="internal_forces.nc: 'bending_moment' differs"):
-        uncertainty(kin, morph, fluid, bad, **kw)
+        trial_uncertainty(kin, morph, fluid, bad, **kw)

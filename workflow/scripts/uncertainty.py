@@ -7,8 +7,8 @@ from _common import setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
 from fishbeam.reduced import ResistiveCoefficients
-from fishbeam.stages import open_trial, uncertainty
-from fishbeam.uncertainty import TrackingNoise
+from fishbeam.stages import open_trial
+from fishbeam.uncertainty import TrackingNoise, trial_uncertainty
 
 log = setup_logging(snakemake)
 p, i = snakemake.params, snakemake.input
@@ -25,7 +25,7 @@ tr = p.tracking
 noise = TrackingNoise(tr["sd"], tr["keypoints"], tr["correlation_time"], tuple(tr["components"]))
 r = p.reduced
 offsets = {re.search(r"offset([\d.]+)\.nc$", f).group(1): load(f) for f in i.offsets}
-ds = uncertainty(
+ds = trial_uncertainty(
     kin,
     morph,
     load(i.fluid),
