@@ -200,46 +200,27 @@ def test_multi_animal_dlc_csv_names_its_individual(motion, tmp_path):
 
 def test_command_line_import(motion, tmp_path):
     from fishbeam.cli import main
+    from fishbeam.kinematics import open_kinematics
 
     t, keys, pixels, lik = motion
     np.save(tmp_path / "k.npy", pixels)
-    (tmp_path / "imp.yaml").write_text(f"fps: {FPS}\nscale: {SCALE}\nn_nodes: 21\n")
-    out = tmp_path / "kin.nc"
-    assert (
-        main(
-            [
-                "import-kinematics",
-                str(tmp_path / "k.npy"),
-                "--format",
-                "npy",
-                "--settings",
-                str(tmp_path / "imp.yaml"),
-                "-o",
-                str(out),
-            ]
-        )
-        == 0
-    )
-    from fishbeam.kinematics import open_kinematics
 
-    kin = open_kinematics(out)
+    def run(settings_text, out):
+        (tmp_path / "imp.yaml").write_text(settings_text)
+        args = [
+            "import-kinematics",
+            str(tmp_path / "k.npy"),
+            "--format",
+            "npy",
+            "--settings",
+            str(tmp_path / "imp.yaml"),
+        ]
+        return main(args + ["-o", str(out)])
+
+    assert run(f"fps: {FPS}\nscale: {SCALE}\nn_nodes: 21\n", tmp_path / "kin.nc") == 0
+    kin = open_kinematics(tmp_path / "kin.nc")
     assert kin.sizes["s"] == 21 and kin.sizes["time"] == len(t)
-    (tmp_path / "bad.yaml").write_text("fps: 100\nscael: 1e-5\n")
-    assert (
-        main(
-            [
-                "import-kinematics",
-                str(tmp_path / "k.npy"),
-                "--format",
-                "npy",
-                "--settings",
-                str(tmp_path / "bad.yaml"),
-                "-o",
-                str(tmp_path / "x.nc"),
-            ]
-        )
-        == 2
-    )
+    assert run("fps: 100\nscael: 1e-5\n", tmp_path / "x.nc") == 2  # a misspelt key is refused
     assert not (tmp_path / "x.nc").exists()
 
 

@@ -54,3 +54,39 @@ def cfd_units(params):
 def unit_attributes(params):
     """Global attributes that label a trial's outputs with its unit system."""
     return {"unit_system": cfd_units(params).label}
+
+
+def fluid_chunk_terms(snakemake, chunk, n_chunks, surface):
+    """Per-dump fluid-force terms of a rule's trial (its dumps split into ``n_chunks``) at the
+    surface ``surface`` (a dict of :class:`fishbeam.fluidforces.SurfaceParameters`)."""
+    import xarray as xr
+
+    from fishbeam.fluidforces import ControlVolume, SurfaceParameters
+    from fishbeam.stages import fluid_chunk, open_trial
+
+    p = snakemake.params
+    c = p.checks
+    kin, morph = open_trial(
+        snakemake.input.kinematics,
+        snakemake.input.morphology,
+        c["arc_length_tolerance"],
+        c["morphology_extent_tolerance"],
+    )
+    with xr.open_dataset(snakemake.input.frame) as fr:
+        frame = fr.load()
+    return fluid_chunk(
+        p.dumps,
+        chunk,
+        n_chunks,
+        kin,
+        frame,
+        morph,
+        cfd_units(p),
+        p.fluid["fluid_density"],
+        p.fluid["viscosity"],
+        SurfaceParameters(**surface),
+        ControlVolume(**p.control),
+        p.variables["pressure"],
+        p.variables["velocity"],
+        progress=logging.getLogger("fishbeam").info,
+    )

@@ -15,6 +15,38 @@ class ConvergenceError(RuntimeError):
     """Newton-Raphson did not converge; the message says at which step and residual."""
 
 
+def accept_update(residual, xs, dx, res, tol, backtrack):
+    """``(x, F, res, step)`` of the first acceptable Newton update along ``dx``, or None.
+
+    Acceptable: finite and the residual grows less than tenfold (or meets ``tol``). With
+    ``backtrack`` (a fresh Jacobian) the step is halved until acceptable. ``residual(x)`` gives
+    the scaled residual vector; ``res`` is the max norm of the current one."""
+    lam = 1.0
+    while True:
+        x_try = xs + lam * dx
+        F_try = residual(x_try)
+        res_try = np.max(np.abs(F_try))
+        if np.isfinite(res_try) and (res_try < 10.0 * res or res_try <= tol):
+            return x_try, F_try, res_try, lam * np.max(np.abs(dx))
+        lam *= 0.5
+        if not backtrack or lam < 1e-4:
+            return None
+
+
+def not_converged(step_index, t, iterations, res):
+    return ConvergenceError(
+        f"Newton-Raphson did not converge at step {step_index} (t = {t:.6g} s) after "
+        f"{iterations} iterations: max scaled residual {res:.3e}"
+    )
+
+
+def stalled(step_index, t, iterations, res):
+    return ConvergenceError(
+        f"Newton-Raphson stalled at step {step_index} (t = {t:.6g} s) after {iterations} "
+        f"iterations: max scaled residual {res:.3e}"
+    )
+
+
 class BandedJacobian:
     """A banded matrix in LAPACK ``gbtrf`` storage, factorised by LU with partial pivoting."""
 
@@ -127,20 +159,8 @@ class Stepper:
         return self._lu.solve(-F), fresh
 
     def _accept(self, xs, dx, old, loads, res, backtrack):
-        """``(x, F, res, step)`` of the first acceptable update along ``dx``, or None.
-
-        Acceptable: finite and the residual grows less than tenfold (or meets the tolerance).
-        With ``backtrack`` (a fresh Jacobian) the step is halved until acceptable."""
-        lam = 1.0
-        while True:
-            x_try = xs + lam * dx
-            F_try = self.residual(x_try, old, loads)
-            res_try = np.max(np.abs(F_try))
-            if np.isfinite(res_try) and (res_try < 10.0 * res or res_try <= self.tol):
-                return x_try, F_try, res_try, lam * np.max(np.abs(dx))
-            lam *= 0.5
-            if not backtrack or lam < 1e-4:
-                return None
+        """See :func:`accept_update`."""
+        return accept_update(lambda x: self.residual(x, old, loads), xs, dx, res, self.tol, backtrack)
 
     def _predict(self, old: State) -> np.ndarray:
         """Starting point: velocity, acceleration and forces kept; the shape moved on."""
@@ -161,20 +181,14 @@ class Stepper:
         it, prev_step = 0, None
         while not converged:
             if it == self.max_iter:
-                raise ConvergenceError(
-                    f"Newton-Raphson did not converge at step {step_index} (t = {t:.6g} s) after "
-                    f"{self.max_iter} iterations: max scaled residual {res:.3e}"
-                )
+                raise not_converged(step_index, t, self.max_iter, res)
             it += 1
             dx, fresh = self._newton_direction(xs, old, loads, F)
             update = self._accept(xs, dx, old, loads, res, backtrack=fresh)
             self.stats["iterations"] += 1
             if update is None:
                 if fresh:
-                    raise ConvergenceError(
-                        f"Newton-Raphson stalled at step {step_index} (t = {t:.6g} s) after {it} "
-                        f"iterations: max scaled residual {res:.3e}"
-                    )
+                    raise stalled(step_index, t, it, res)
                 self._lu, prev_step = None, None  # stale factorisation: refresh, retry from the same point
                 continue
             xs, F, res, step_norm = update

@@ -27,7 +27,7 @@ import numpy as np
 
 from .. import beam
 from .model import BeamModel, Loads, State
-from .newton import BandedJacobian, ConvergenceError
+from .newton import BandedJacobian, accept_update, not_converged, stalled
 from .residual import wrap
 
 
@@ -234,42 +234,26 @@ class ReducedStepper:
         it, prev = 0, None
         while not converged:
             if it == self.max_iter:
-                raise ConvergenceError(
-                    f"Newton-Raphson did not converge at step {step_index} (t = {t:.6g} s) after "
-                    f"{self.max_iter} iterations: max scaled residual {res:.3e}"
-                )
+                raise not_converged(step_index, t, self.max_iter, res)
             it += 1
             fresh = self._lu is None
             if fresh:
                 self._lu = self.jacobian_fast(xs, old, loads, F)
             dx = self._lu.solve(-F)
             self.stats["iterations"] += 1
-            lam, accepted = 1.0, False
-            while True:
-                x_try = xs + lam * dx
-                F_try = self.residual(x_try, old, loads)
-                res_try = np.max(np.abs(F_try))
-                if np.isfinite(res_try) and (res_try < 10.0 * res or res_try <= self.tol):
-                    accepted = True
-                    break
-                lam *= 0.5
-                if not fresh or lam < 1e-4:
-                    break
-            if not accepted:
+            update = accept_update(lambda x: self.residual(x, old, loads), xs, dx, res, self.tol, backtrack=fresh)
+            if update is None:
                 if fresh:
-                    raise ConvergenceError(
-                        f"Newton-Raphson stalled at step {step_index} (t = {t:.6g} s) after {it} "
-                        f"iterations: max scaled residual {res:.3e}"
-                    )
+                    raise stalled(step_index, t, it, res)
                 self._lu, prev = None, None
                 continue
-            step_norm = lam * np.max(np.abs(dx))
-            xs, F, res = x_try, F_try, res_try
+            previous = xs
+            xs, F, res, step_norm = update
             # the distance to the solution of a contracting iteration is at most
             # rate / (1 - rate) times the last update (Hairer and Wanner's stopping rule)
             rate = step_norm / prev if prev else None
             factor = rate / (1.0 - rate) if rate is not None and rate < 0.9 else 1.0
-            converged = res <= self.tol or self._update_converged(factor * lam * dx, thresholds)
+            converged = res <= self.tol or self._update_converged(factor * (xs - previous), thresholds)
             if not converged and prev is not None and step_norm > self.refresh_ratio * prev:
                 self._lu = None  # slow contraction: a fresh Jacobian for the next iteration
             prev = step_norm
