@@ -15,8 +15,9 @@ eliminated, a Newton step that rotates a segment stretches it to second order an
 jumps by the axial stiffness (measured: no convergence on the cantilever); as an unknown (a
 mixed formulation, as in the full system) it converges in a few iterations. The Jacobian has
 node-bandwidth 2 (the force balance at node j reaches the positions of j - 2 ... j + 2 through
-the shear force), is built by finite differences over 12 column groups (columns that reach no common residual)
-and factorised by banded LU.
+the shear force), is built by finite differences over groups of columns that reach no common
+residual (a greedy colouring of the exact pattern: 13 groups, whatever the node count) and
+factorised by banded LU.
 The fields are computed by the functions of :mod:`fishbeam.beam`, as in :mod:`.residual`, so the
 reduced and the full system have the same solution (tested to the Newton tolerance).
 """
@@ -32,7 +33,7 @@ from .residual import wrap
 
 
 class ReducedStepper:
-    """Newton-Raphson on the node positions of one backward-Euler step (same interface as
+    """Newton-Raphson on the node positions and normal forces of one backward-Euler step (same interface as
     :class:`fishbeam.forward.Stepper`).
 
     Unknowns ``xi, eta`` per node (a clamped node 0 excluded) scaled by ``ds`` and ``N`` per
@@ -40,7 +41,7 @@ class ReducedStepper:
     ``max(rho A) ds / dt^2`` and the axial relation by the S25 force scale. Step policy: the
     factorisation is kept across iterations and steps; an update that diverges is refused and
     the factorisation refreshed (with a fresh one, the step is halved); a contraction slower
-    than ``refresh_ratio`` refreshes it for the next iteration (a Jacobian costs one residual per column group, 12).
+    than ``refresh_ratio`` refreshes it for the next iteration (a Jacobian costs one residual per column group, 13).
     """
 
     def __init__(self, model: BeamModel, dt: float, fd_step=1e-7, tol=1e-10, max_iter=30, refresh_ratio=0.5):
