@@ -47,6 +47,31 @@ def test_offset_surface_is_at_the_offset_from_a_sphere():
     assert surf.mesh.is_watertight
 
 
+@pytest.mark.parametrize("offset, axis", [(0.03, None), (0.047, (0.2, 1.0, 0.0))])
+def test_offset_surface_stays_at_the_offset_around_a_tail_edge_and_a_snout(offset, axis):
+    """IBAMR's eel: a snout whose section vanishes and a tail that tapers to a vertical edge, where
+    sections are thin ellipses. Every vertex and every face centre of the offset surface lies at the
+    offset from the skin (distances to a dense sampling of a fine skin mesh); with vertex normals of
+    the skin mesh and rings uniform in the ellipse angle, chords across the thin sections' rims came
+    to 0.68 of the offset."""
+    from scipy.spatial import cKDTree
+
+    from fishbeam.eel3d import half_height, half_width
+
+    s = np.linspace(0, 1, 65)
+    w, h = 2 * half_width(s), 2 * half_height(s)
+    cl = np.stack([s, 0.08 * s * np.sin(2 * np.pi * s), 0 * s], 1)
+    axis = None if axis is None else np.array(axis)
+    skin = body_surface(cl, s, w, h, Z, 40, 24, 384, 0.0, section_axis=axis).mesh
+    tree = cKDTree(np.concatenate([skin.sample(300000), skin.vertices]))
+    mesh = body_surface(cl, s, w, h, Z, 40, 6, 48, offset, section_axis=axis).mesh
+    at_vertices, _ = tree.query(mesh.vertices)
+    at_faces, _ = tree.query(mesh.triangles_center)
+    assert mesh.is_watertight
+    assert at_vertices.min() > 0.98 * offset and at_vertices.max() < 1.005 * offset
+    assert at_faces.min() > 0.94 * offset
+
+
 def test_enclosed_momentum_of_a_linear_field():
     """int rho (U0 + G x) dV = rho (U0 V + G int x dV), with V and int x from trimesh."""
     surf, cl, s, _ = _larva_surface(1e-4)
@@ -239,7 +264,9 @@ def test_balance_of_a_known_field_around_the_real_eel_motion(tmp_path):
     """The eel's surface moving and deforming as in IBAMR's run, in the steady field u = U0 + G x
     with p = 0: the balance does not close, by exactly -int rho (u . grad) u dV = -G P_inside.
     This checks the flux through the moving surface against the time derivative of the moving
-    volume's momentum across the real dump spacing (0.04), a closed form for both together."""
+    volume's momentum across the real dump spacing (0.04), a closed form for both together. As in
+    IBAMR's run, the step-0 dump is the fluid at rest while the eel already moves: it is flagged,
+    and the gather leaves it out of the forces and of every time derivative."""
     from pathlib import Path
 
     from fishbeam.eel3d import eel_inputs, table_names
@@ -264,13 +291,15 @@ def test_balance_of_a_known_field_around_the_real_eel_motion(tmp_path):
     )
     G = np.array([[0.3, -0.5, 0.1], [0.4, 0.2, -0.2], [0.0, 0.3, -0.5]])  # traceless: divergence-free
     U0, c0 = np.array([0.05, -0.02, 0.01]), np.array([6.0, 0.0, 0.0])
+    zero = (lambda x: np.zeros((len(x), 1)), False)
     write_dumps(
         tmp_path / "viz",
         times,
         (times * 1000).astype(int),
         xlo,
         lambda i: levels,
-        lambda i: {"P": (lambda x: np.zeros((len(x), 1)), False), "U": (lambda x: U0 + (x - c0) @ G.T, False)},
+        # step 0 at rest while the eel already moves (IBAMR's impulsive start), then the field
+        lambda i: {"P": zero, "U": (lambda x: (U0 + (x - c0) @ G.T) * (i > 0), False)},
     )
     ch = ibamr_chunk(
         list_dumps(tmp_path / "viz"),
@@ -284,9 +313,18 @@ def test_balance_of_a_known_field_around_the_real_eel_motion(tmp_path):
         ControlVolume(True, 2.0),
         finest=0.015625,
     )
+    assert list(ch.impulsive_start.values) == [1, 0, 0, 0, 0, 0]
+    ff = gather_ibamr([ch])  # the dump at rest is neither a force time nor a stencil neighbour
+    np.testing.assert_array_equal(ff.time.values, ch.time.values[1:])
+    assert list(ff.rate_scheme.values) == ["forward3", "central3", "central3", "central3", "backward3"]
+    assert ff.attrs["dumps_excluded"].startswith("t = 0:")
+    ch, times = ch.isel(time=slice(1, None)), times[1:]
     seg = 2 * ch.s.values[0]
     P_in = ch.enclosed_momentum.values.sum(1) * seg
     closure = (ch.surface_force.values.sum(1) - ch.momentum_flux.values.sum(1)) * seg - cv.time_rate(P_in, times)[0]
+    P_b = ch.body_momentum.values.sum(1) * seg
+    rate = cv.time_rate(P_in - P_b, times)[0]
+    np.testing.assert_allclose(ff.momentum_rate.values.sum(1) * seg, rate, rtol=1e-9, atol=1e-12 * np.abs(rate).max())
     exact = -(P_in @ G.T)
     flux = np.abs(ch.momentum_flux.values.sum(1) * seg).max()
     err = np.linalg.norm(closure - exact, axis=1) / np.linalg.norm(exact, axis=1)

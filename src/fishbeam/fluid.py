@@ -143,9 +143,21 @@ def gather_ibamr(chunks) -> xr.Dataset:
     length is ``surface_force - momentum_flux - d/dt (enclosed_momentum - body_momentum)``, the
     moment likewise (see :mod:`fishbeam.controlvolume`); every term stays in the dataset as its
     own variable, with ``total_force`` the force on the body and ``total_surface_traction`` the
-    method's raw offset-surface traction.
+    method's raw offset-surface traction. A dump whose fluid is at rest while the body moves (the
+    dump before an impulsive start, as IBAMR's step 0 of a run whose body starts moving at once) is
+    left out, and the attribute ``dumps_excluded`` says so: the force there is an impulse, and the
+    enclosed momentum jumps just after it, so no time derivative may span it.
     """
     ds = concat_chunks(chunks)
+    control = bool(ds.attrs.get("control_volume", 0))
+    excluded = []
+    if control and "impulsive_start" in ds:
+        # the dump before an impulsive start (fluid at rest, body moving): the force there is an
+        # impulse and the enclosed momentum jumps just after it, so it is neither a force time nor
+        # a neighbour of the time derivative
+        start = ds.impulsive_start.values.astype(bool)
+        excluded = [f"{v:.9g}" for v in ds.time.values[start]]
+        ds = ds.isel(time=~start).drop_vars("impulsive_start")
     t, s = ds.time.values, ds.s.values
     ds_seg = np.full(s.size, 2 * s[0])  # segments are uniform from s = 0: twice the first centre
     raw = ds.surface_force.values
@@ -156,7 +168,6 @@ def gather_ibamr(chunks) -> xr.Dataset:
         dims=("time", "component_world"),
         attrs=attrs("N", "net traction on the offset surface (the method's raw force)", frame="world"),
     )
-    control = bool(ds.attrs.get("control_volume", 0))
     if control:
         rate, schemes = cv.time_rate(ds.enclosed_momentum.values - ds.body_momentum.values, t)
         arate, _ = cv.time_rate(ds.enclosed_angular_momentum.values - ds.body_angular_momentum.values, t)
@@ -209,6 +220,11 @@ def gather_ibamr(chunks) -> xr.Dataset:
         **ds.attrs,
     )
     out.attrs["surface_offset_in_finest_cells"] = float(ds.attrs["surface_offset_in_finest_cells"])
+    if excluded:
+        out.attrs["dumps_excluded"] = (
+            f"t = {', '.join(excluded)}: the fluid is at rest while the body moves (an impulsive start); "
+            "the force there is an impulse, and no time derivative spans it"
+        )
     out.attrs["force_definition"] = (
         "surface_force - momentum_flux - momentum_rate (moving control volume)"
         if control

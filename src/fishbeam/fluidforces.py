@@ -227,6 +227,10 @@ def dump_terms(
         volume_morph = float(np.trapezoid(morph.area.values, ki.s))
         scale = control.body_volume / volume_morph if control.body_volume else 1.0
         P_b, L_b, T_b = cv.body_momentum(x_c, vel, ki.s, scale * rho_A, scale * rho_I, normal, surf.segment_edges)
+        # the fluid at rest while the body moves: the dump before an impulsive start (IBAMR's
+        # step 0); the momentum jumps just after it, so no time derivative may span it
+        at_rest = not (np.any(u_f) or np.any(u_q))
+        moving = float(np.linalg.norm(vel, axis=1).max()) > 1e-6 * ki.speed_scale
         out.update(
             momentum_flux=flux / ds[:, None],
             flux_moment=flux_m / ds,
@@ -240,6 +244,7 @@ def dump_terms(
             min_jacobian_ratio=quad["min_jacobian_ratio"],
             body_volume_morphology=volume_morph,
             body_volume_used=control.body_volume or volume_morph,
+            impulsive_start=int(at_rest and moving),
         )
     return out
 
@@ -396,6 +401,7 @@ def _chunk_dataset(rows, surface, offset, finest, control, units, counts) -> xr.
         scalars.update(
             enclosed_volume=("m3", "volume of the enclosed-momentum quadrature"),
             min_jacobian_ratio=("1", "smallest over largest Jacobian of that quadrature (< 0: folded)"),
+            impulsive_start=("1", "1: the fluid is at rest while the body moves (the dump before an impulsive start)"),
         )
     for name, (unit, long_name) in scalars.items():
         data[name] = (("time",), np.array([r[name] for r in rows]), attrs(unit, long_name))

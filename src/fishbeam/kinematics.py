@@ -9,6 +9,8 @@ range only. The head frame itself is derived once, by the fictitious-force stage
 
 from __future__ import annotations
 
+import functools
+
 import math
 
 import numpy as np
@@ -125,6 +127,11 @@ class KinematicsInterpolator:
     def velocity(self, t):
         """(ns, 3) world centreline velocity at time ``t`` [m s-1]."""
         return self._dspl(t)
+
+    @functools.cached_property
+    def speed_scale(self) -> float:
+        """Largest centreline speed over the sampled times [m s-1]."""
+        return float(np.linalg.norm(self._dspl(self.t), axis=-1).max())
 
 
 class FrameInterpolator:

@@ -66,6 +66,96 @@ def _unit(v):
     return np.divide(v, n, out=np.zeros_like(v), where=n > 0)
 
 
+OVERSAMPLING = 8  # samples of each section's offset curve per output vertex, before resampling
+
+
+def _support(w, h, psi):
+    """Support function of the ellipse of semi-axes ``w``, ``h`` in the in-plane direction ``psi``."""
+    return np.sqrt((w * np.cos(psi)) ** 2 + (h * np.sin(psi)) ** 2)
+
+
+def _offset_rings(c, dc, L, D, w, h, sr, offset, m):
+    """Vertex rings of the surface at ``offset`` outside the skin, with the skin points and normals
+    they come from.
+
+    Each station's section is the ellipse ``c + a L + b D``, ``(a/w)^2 + (b/h)^2 = 1``. Its points
+    are sampled twice over, uniformly in the ellipse angle and uniformly in the direction ``psi``
+    of the section's own normal (``n2 = cos psi L + sin psi D``, whose skin point is
+    ``(w^2 cos psi, h^2 sin psi) / p``, ``p`` the support function): the first resolves long flat
+    sides, the second the rounded rims of thin sections, down to a section that is a line or a point.
+    Each skin point moves by ``offset`` along the body's surface normal, from the gradient of the
+    implicit surface ``g(x; s(x)) = 0`` of the family of section planes:
+
+        n  ~  n2 - tau N,   tau = (n2 . c' - cos psi r . L' - sin psi r . D' + dp/ds) / (c' . N - r . N'),
+
+    ``N = L x D`` the section planes' normal, ``r`` the skin point about ``c``, primes d/ds and
+    ``dp/ds`` the rate at which the section's support in the direction ``psi`` grows along the body
+    (the taper). The offset curve of each section, ordered by its angle about ``c``, is then
+    resampled to ``m`` vertices equally spaced in arc length, starting on the ``+L`` side. Unlike
+    vertex normals of the skin mesh, this stays at the offset where a section is thin (a tail that
+    tapers to an edge) or vanishes (a snout).
+
+    Returns
+    -------
+    skin, normals, inplane, rings : (n_stations, m, 3) skin points [m], unit surface normals,
+    unit in-plane normals and offset vertices [m]
+    """
+    n_st = sr.size
+    K = OVERSAMPLING * m
+    ang = np.linspace(0, 2 * np.pi, K, endpoint=False)
+    W, H = w[:, None], h[:, None]
+    # samples uniform in the ellipse angle ...
+    psi_e = np.where((W > 0) | (H > 0), np.arctan2(W * np.sin(ang), H * np.cos(ang)), ang)
+    a_e, b_e = W * np.cos(ang), H * np.sin(ang)
+    # ... and uniform in the normal's direction
+    psi_n = np.broadcast_to(ang, (n_st, K))
+    p_n = _support(W, H, psi_n)
+    safe = np.where(p_n > 0, p_n, 1.0)
+    a_n = np.where(p_n > 0, W**2 * np.cos(psi_n) / safe, 0.0)
+    b_n = np.where(p_n > 0, H**2 * np.sin(psi_n) / safe, 0.0)
+    psi = np.concatenate([psi_e, psi_n], axis=1)
+    a = np.concatenate([a_e, a_n], axis=1)
+    b = np.concatenate([b_e, b_n], axis=1)
+    # rate of the support along the body at fixed psi (one-sided at the end stations)
+    lo = np.maximum(np.arange(n_st) - 1, 0)
+    hi = np.minimum(np.arange(n_st) + 1, n_st - 1)
+    dp = _support(w[hi, None], h[hi, None], psi) - _support(w[lo, None], h[lo, None], psi)
+    dp = dp / (sr[hi] - sr[lo])[:, None]
+    N = np.cross(L, D)
+    N = np.where((np.sum(N * dc, axis=1) < 0)[:, None], -N, N)
+    dL, dD, dN = (np.gradient(v, sr, axis=0) for v in (L, D, N))
+    cos, sin = np.cos(psi)[..., None], np.sin(psi)[..., None]
+    n2 = cos * L[:, None] + sin * D[:, None]
+    r = a[..., None] * L[:, None] + b[..., None] * D[:, None]
+    numer = (
+        np.sum(n2 * dc[:, None], -1)
+        - np.cos(psi) * np.sum(r * dL[:, None], -1)
+        - np.sin(psi) * np.sum(r * dD[:, None], -1)
+        + dp
+    )
+    denom = np.sum(dc * N, -1)[:, None] - np.sum(r * dN[:, None], -1)
+    normals = _unit(n2 - (numer / denom)[..., None] * N[:, None])
+    skin = c[:, None] + r
+    ring = skin + offset * normals
+    rel = ring - c[:, None]
+    theta = np.arctan2(np.sum(rel * D[:, None], -1), np.sum(rel * L[:, None], -1))
+    theta = np.where(theta < -1e-9, theta + 2 * np.pi, theta)  # the +L point (round-off either side) first
+    order = np.argsort(theta, axis=1, kind="stable")
+    take = lambda v: np.take_along_axis(v, order[..., None], axis=1)  # noqa: E731
+    ring, skin, normals, n2 = take(ring), take(skin), take(normals), take(n2)
+    closed = np.concatenate([ring, ring[:, :1]], axis=1)
+    steps = np.linalg.norm(np.diff(closed, axis=1), axis=-1)
+    arc = np.concatenate([np.zeros((n_st, 1)), np.cumsum(steps, axis=1)], axis=1)
+    out = [np.empty((n_st, m, 3)) for _ in range(4)]
+    for i in range(n_st):
+        target = np.arange(m) / m * arc[i, -1]
+        for o, v in zip(out, (skin, normals, n2, ring)):
+            vc = np.concatenate([v[i], v[i, :1]])
+            o[i] = np.stack([np.interp(target, arc[i], vc[:, k]) for k in range(3)], axis=-1)
+    skin_o, normal_o, inplane_o, ring_o = out
+    return skin_o, _unit(normal_o), _unit(inplane_o), ring_o
+
+
 def _cap(rim, rim_normal, centre, t_end, radial, offset, n_cap):
     """Cap rings rolled around an end rim: (n_cap, m, 3) vertices and (n_cap, 3) centres."""
     n_perp = rim_normal - (rim_normal @ t_end)[:, None] * t_end
@@ -126,7 +216,6 @@ def body_surface(
     h = np.interp(sr, s, height) / 2
     m = points_per_ring
     phi = np.linspace(0, 2 * np.pi, m, endpoint=False)
-    radial = np.cos(phi)[None, :, None] * lat[:, None, :] + np.sin(phi)[None, :, None] * d[:, None, :]
     skin = (
         c[:, None, :]
         + w[:, None, None] * np.cos(phi)[None, :, None] * lat[:, None, :]
@@ -145,15 +234,9 @@ def body_surface(
         return np.concatenate(rows)
 
     if offset:
-        side = trimesh.Trimesh(skin.reshape(-1, 3), tube_faces(n_body), process=False)
-        vn = np.array(side.vertex_normals).reshape(n_body, m, 3)
-        outward = np.sum(vn * radial, axis=-1, keepdims=True)
-        vn = np.where(np.sum(outward) < 0, -vn, vn)  # the tube's orientation follows its winding
-        degenerate = np.linalg.norm(vn, axis=-1, keepdims=True) < 0.5
-        vn = np.where(degenerate, radial, vn)
-        body = skin + offset * vn
-        cap0, cen0 = _cap(skin[0], vn[0], c[0], -t[0], radial[0], offset, cap_rings)
-        cap1, cen1 = _cap(skin[-1], vn[-1], c[-1], t[-1], radial[-1], offset, cap_rings)
+        skin_o, normal_o, inplane_o, body = _offset_rings(c, dspl(sr), lat, d, w, h, sr, offset, m)
+        cap0, cen0 = _cap(skin_o[0], normal_o[0], c[0], -t[0], inplane_o[0], offset, cap_rings)
+        cap1, cen1 = _cap(skin_o[-1], normal_o[-1], c[-1], t[-1], inplane_o[-1], offset, cap_rings)
         rings = np.concatenate([cap0[::-1], body, cap1])
         centres = np.concatenate([cen0[::-1], c, cen1])
         ring_s = np.concatenate([np.zeros(cap_rings), sr, np.full(cap_rings, length)])
