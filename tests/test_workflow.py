@@ -70,6 +70,8 @@ def test_full_default_run_within_time_and_bars(ran):
     eel = json.loads((res / "validation/ibamr_eel3d.json").read_text())
     by_offset = {r["offset_cells"]: r for r in eel["offsets"]}
     assert by_offset[2.0]["max_corrected_error_over_peak"] <= 0.4
+    assert by_offset[3.0]["max_corrected_error_over_peak"] <= 0.35  # the trial's configured offset
+    assert eel["passed"] == {"2.0": True, "3.0": True}
     assert min(by_offset[3.0]["raw_over_ibamr_magnitude"]) > 1.4  # the raw traction is far off: the point
     import xarray as xr
 
@@ -86,6 +88,9 @@ def test_full_default_run_within_time_and_bars(ran):
     with xr.open_dataset(res / "eel3d/fluid_forces.nc") as ff:
         assert ff.attrs["unit_system"].startswith("nondimensional") and ff.attrs["control_volume"] == 1
         assert {"total_surface_traction", "momentum_flux", "momentum_rate", "body_momentum"} <= set(ff.data_vars)
+        # IBAMR's step-0 dump is the fluid at rest while the eel already moves: no force time, no stencil
+        assert ff.time.values[0] > 0 and ff.attrs["dumps_excluded"].startswith("t = 0:")
+        assert str(ff.rate_scheme.values[0]) == "forward3"
     for name in (
         "cantilever",
         "reference_swimmer",

@@ -1,10 +1,14 @@
 """The body surface: a closed triangulated mesh from the centreline and elliptical sections,
 offset outward from the skin (spec section 1, section 6.1).
 
-Rings of ``points_per_ring`` vertices are placed at stations along the body; each ring is the
-section ellipse (full width ``w`` in the deformation plane, height ``h`` along the plane normal)
-in the plane perpendicular to the centreline tangent. The skin is moved outward by ``offset``
-along the normals of the body's side (the open tube of rings, area-weighted vertex normals).
+Rings of ``points_per_ring`` vertices are placed at stations along the body. Without an offset
+each ring is the section ellipse (full width ``w`` in the deformation plane, height ``h`` along
+the plane normal) in the plane perpendicular to the centreline tangent (or sliced along a given
+axis), uniform in the ellipse angle. With an offset each ring is the section's offset curve: the
+skin points, sampled both uniformly in the ellipse angle and uniformly in the direction of the
+section's normal, moved by ``offset`` along the body's surface normal and resampled at equal arc
+length (:func:`_offset_rings`), so that the surface stays at the offset where sections are thin
+(a tail that tapers to an edge) or vanish (a snout).
 
 The ends are closed by rolling that offset around the end sections' rims: cap rings at
 ``rim + offset (cos b n_rim + sin b t_end)``, the angle ``b`` running from the rim normal's own
