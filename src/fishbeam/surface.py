@@ -70,7 +70,7 @@ def _unit(v):
     return np.divide(v, n, out=np.zeros_like(v), where=n > 0)
 
 
-OVERSAMPLING = 8  # samples of each section's offset curve per output vertex, before resampling
+OVERSAMPLING = 2  # samples of each section's offset curve per output vertex, before resampling
 
 
 def _support(w, h, psi):
@@ -145,18 +145,24 @@ def _offset_rings(c, dc, L, D, w, h, sr, offset, m):
     theta = np.arctan2(np.sum(rel * D[:, None], -1), np.sum(rel * L[:, None], -1))
     theta = np.where(theta < -1e-9, theta + 2 * np.pi, theta)  # the +L point (round-off either side) first
     order = np.argsort(theta, axis=1, kind="stable")
-    take = lambda v: np.take_along_axis(v, order[..., None], axis=1)  # noqa: E731
-    ring, skin, normals, n2 = take(ring), take(skin), take(normals), take(n2)
-    closed = np.concatenate([ring, ring[:, :1]], axis=1)
-    steps = np.linalg.norm(np.diff(closed, axis=1), axis=-1)
+    values = np.take_along_axis(np.concatenate([skin, normals, n2, ring], axis=-1), order[..., None], axis=1)
+    values = np.concatenate([values, values[:, :1]], axis=1)  # closed curve
+    steps = np.linalg.norm(np.diff(values[..., 9:], axis=1), axis=-1)
     arc = np.concatenate([np.zeros((n_st, 1)), np.cumsum(steps, axis=1)], axis=1)
-    out = [np.empty((n_st, m, 3)) for _ in range(4)]
-    for i in range(n_st):
-        target = np.arange(m) / m * arc[i, -1]
-        for o, v in zip(out, (skin, normals, n2, ring)):
-            vc = np.concatenate([v[i], v[i, :1]])
-            o[i] = np.stack([np.interp(target, arc[i], vc[:, k]) for k in range(3)], axis=-1)
-    skin_o, normal_o, inplane_o, ring_o = out
+    # m targets equally spaced in arc length on every station at once: one sorted search over the
+    # stations' arc lengths laid end to end
+    target = np.arange(m)[None] / m * arc[:, -1:]
+    shift = (np.arange(n_st) * (2 * arc[:, -1].max() + 1.0))[:, None]
+    flat = (arc + shift).ravel()
+    k = np.searchsorted(flat, (target + shift).ravel(), side="right").reshape(n_st, m) - 1
+    k = np.clip(k - (np.arange(n_st) * arc.shape[1])[:, None], 0, arc.shape[1] - 2)
+    a0 = np.take_along_axis(arc, k, axis=1)
+    a1 = np.take_along_axis(arc, k + 1, axis=1)
+    frac = np.divide(target - a0, a1 - a0, out=np.zeros_like(target), where=a1 > a0)[..., None]
+    v0 = np.take_along_axis(values, k[..., None], axis=1)
+    v1 = np.take_along_axis(values, k[..., None] + 1, axis=1)
+    out = v0 + frac * (v1 - v0)
+    skin_o, normal_o, inplane_o, ring_o = out[..., 0:3], out[..., 3:6], out[..., 6:9], out[..., 9:12]
     return skin_o, _unit(normal_o), _unit(inplane_o), ring_o
 
 
