@@ -9,7 +9,7 @@ from fishbeam import controlvolume as cv
 from fishbeam.fluid import gather_ibamr
 from fishbeam.fluidforces import CFDUnits, ControlVolume, SurfaceParameters, ibamr_chunk
 from fishbeam.ibamr import list_dumps
-from fishbeam.io import save_dataset
+from fishbeam.io import InputError, save_dataset
 from fishbeam.morphology import larva_morphology, make_morphology
 from fishbeam.reference.accelerating_sphere import AcceleratingSphere
 from fishbeam.surface import body_surface
@@ -318,6 +318,8 @@ def test_balance_of_a_known_field_around_the_real_eel_motion(tmp_path):
     np.testing.assert_array_equal(ff.time.values, ch.time.values[1:])
     assert list(ff.rate_scheme.values) == ["forward3", "central3", "central3", "central3", "backward3"]
     assert ff.attrs["dumps_excluded"].startswith("t = 0:")
+    with pytest.raises(InputError, match="impulsive start"):  # one dump left: nothing to differentiate
+        gather_ibamr([ch.isel(time=[0, 1])])
     ch, times = ch.isel(time=slice(1, None)), times[1:]
     seg = 2 * ch.s.values[0]
     P_in = ch.enclosed_momentum.values.sum(1) * seg

@@ -158,6 +158,12 @@ def gather_ibamr(chunks) -> xr.Dataset:
         start = ds.impulsive_start.values.astype(bool)
         excluded = [f"{v:.9g}" for v in ds.time.values[start]]
         ds = ds.isel(time=~start).drop_vars("impulsive_start")
+        if excluded and ds.sizes["time"] < 2:
+            raise InputError(
+                f"the dump(s) at t = {', '.join(excluded)} hold the fluid at rest while the body moves (an "
+                "impulsive start) and are left out; the control volume needs at least 2 other dumps to "
+                f"differentiate across, got {ds.sizes['time']}"
+            )
     t, s = ds.time.values, ds.s.values
     ds_seg = np.full(s.size, 2 * s[0])  # segments are uniform from s = 0: twice the first centre
     raw = ds.surface_force.values

@@ -10,7 +10,6 @@ range only. The head frame itself is derived once, by the fictitious-force stage
 from __future__ import annotations
 
 import functools
-
 import math
 
 import numpy as np
