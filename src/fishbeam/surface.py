@@ -225,12 +225,6 @@ def body_surface(
     w = np.interp(sr, s, width) / 2
     h = np.interp(sr, s, height) / 2
     m = points_per_ring
-    phi = np.linspace(0, 2 * np.pi, m, endpoint=False)
-    skin = (
-        c[:, None, :]
-        + w[:, None, None] * np.cos(phi)[None, :, None] * lat[:, None, :]
-        + h[:, None, None] * np.sin(phi)[None, :, None] * d[:, None, :]
-    )
     j = np.arange(m)
     jn = (j + 1) % m
     seg_body = np.minimum(np.arange(n_body - 1) // rings_per_segment, n_segments - 1)
@@ -251,8 +245,14 @@ def body_surface(
         centres = np.concatenate([cen0[::-1], c, cen1])
         ring_s = np.concatenate([np.zeros(cap_rings), sr, np.full(cap_rings, length)])
         ring_segment = np.concatenate([np.zeros(cap_rings, int), seg_body, np.full(cap_rings, n_segments - 1)])
-    else:
-        rings, centres, ring_s, ring_segment = skin, c, sr, seg_body
+    else:  # the skin itself: rings uniform in the ellipse angle
+        phi = np.linspace(0, 2 * np.pi, m, endpoint=False)
+        rings = (
+            c[:, None, :]
+            + w[:, None, None] * np.cos(phi)[None, :, None] * lat[:, None, :]
+            + h[:, None, None] * np.sin(phi)[None, :, None] * d[:, None, :]
+        )
+        centres, ring_s, ring_segment = c, sr, seg_body
     n_rings = rings.shape[0]
     ends = np.stack([centres[0], centres[-1]])
     verts = np.concatenate([rings.reshape(-1, 3), ends])
