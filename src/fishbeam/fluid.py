@@ -151,10 +151,7 @@ def gather_ibamr(chunks) -> xr.Dataset:
     ds = concat_chunks(chunks)
     control = bool(ds.attrs.get("control_volume", 0))
     excluded = []
-    if control and "impulsive_start" in ds:
-        # the dump before an impulsive start (fluid at rest, body moving): the force there is an
-        # impulse and the enclosed momentum jumps just after it, so it is neither a force time nor
-        # a neighbour of the time derivative
+    if control and "impulsive_start" in ds:  # see the docstring
         start = ds.impulsive_start.values.astype(bool)
         excluded = [f"{v:.9g}" for v in ds.time.values[start]]
         ds = ds.isel(time=~start).drop_vars("impulsive_start")
