@@ -40,10 +40,15 @@ fluid:
   points_per_ring: 48         # surface mesh points around each section
   pressure_variable: P
   velocity_variable: U
-  chunks: 2                   # fluid-force jobs per trial (dumps split into this many blocks)
+  dumps_per_chunk: 15         # dumps per fluid-force job (a trial's dumps split into blocks of this many)
+  job:                        # what one fluid-force job asks its scheduler for (measured: README, Benchmarks)
+    mem_mb: 1000              # peak 0.5 GB measured on l/250 dumps of 600 and 1600 patches
+    seconds_per_dump: 20      # 4-6 s measured there; runtime = dumps in the job x this (at least 10 min)
   control_volume:             # forces on the body, not on the offset surface (moving control volume)
     enabled: true             # default for ibamr trials; the manifest's control_volume column overrides
-    points_per_cell: 2.0      # quadrature points of the enclosed volume per finest cell and direction
+    points_per_cell: 1.5      # quadrature points per finest cell and direction, in the band next to the surface
+    core_points_per_cell: 0.5 # the same in the body's interior inside that band (smooth, moves with the body)
+    band_cells: 2.0           # how far the band reaches inside the skin, in finest cells (the IB kernel's reach)
 
 # uncertainty bands on N, Q and M per trial (results/<trial>/uncertainty.nc)
 uncertainty:

@@ -1,14 +1,26 @@
 """Sampling a patch-based AMR hierarchy at arbitrary points.
 
-For each point the finest level is used whose data cover the point's interpolation cell (the
-2^d grid values around it: nodes for node-centred data, cell centres for cell-centred data).
-On that level the values around the point are gathered from every patch that holds them, so
-interpolation and differences are correct across patch boundaries; only the patches some
-point's stencil touches are read. Values are multilinear (trilinear in 3-D) interpolations;
-gradients are second-order finite differences at the surrounding grid points (central, or
-second-order one-sided where the level's data end), interpolated in the same way.
+For each point the finest level is used whose patches cover the point's cell and hold the 2^d
+grid values around it (nodes for node-centred data, cell centres for cell-centred data), so
+interpolation and differences are correct across patch boundaries. Values are multilinear
+(trilinear in 3-D) interpolations; gradients are second-order finite differences at the
+surrounding grid points (central, or second-order one-sided where the level's data end),
+interpolated in the same way.
 
 A point that no level covers is an error naming the point.
+
+How it scales (production dumps hold thousands of patches, the enclosed-volume quadrature
+millions of points): on each level the stencils' grid points are looked up in *bricks*, cubes of
+``BRICK``^d grid points, allocated only where some stencil reaches and some patch holds data.
+The patches a brick needs are found from the patch boxes alone (a summed-area table of the
+needed bricks, one box query per patch), so neither memory nor time ever grows with points x
+patches; each needed patch is read once per dump (the sampler caches it) and copied into the
+bricks it overlaps; points are processed in blocks of ``BLOCK``. Gradients are differenced at the
+stencils' own grid points only, never over a whole level.
+
+:class:`WholeFieldSampler` is the method's own algorithm (read every patch, form the gradient
+fields on whole levels, then interpolate): the baseline of the benchmarks and an independent
+check of :class:`Sampler` in the tests.
 """
 
 from __future__ import annotations
@@ -20,42 +32,255 @@ import numpy as np
 from .ibamr import VisItDump
 from .io import InputError
 
+BRICK = 16  # grid points along each axis of a brick (>= the 6-point window of a gradient stencil)
+BLOCK = 1 << 17  # points processed at once
+DENSE_TABLE = 1 << 24  # bricks a level may span for a dense lookup table (else sorted searches)
+
+
+class _Level:
+    """The patch boxes of one level as arrays (inclusive indices of that level)."""
+
+    def __init__(self, patches, extra):
+        self.patches = patches
+        self.lo = np.array([p.lower for p in patches], int)  # cell boxes
+        self.hi = np.array([p.upper for p in patches], int)
+        self.data_hi = self.hi + extra  # node-centred data reach one point further
+
+
+class _Bricks:
+    """One level's data at the grid points some stencil has reached, in bricks.
+
+    Bricks are added as sample calls need them (:meth:`ensure`) and kept for the sampler's life,
+    so sampling the same region again (the enclosed volume block after block) copies nothing
+    twice. ``values(idx)`` gives the data at grid indices ``idx`` (n, d) (NaN where the level holds
+    none), ``covered(cells)`` whether a cell lies in one of the level's patches.
+    """
+
+    def __init__(self, sampler, level: _Level):
+        self.sampler, self.level = sampler, level
+        self.dim, self.depth = level.lo.shape[1], sampler.var.depth
+        B = BRICK
+        self.origin = level.lo.min(axis=0) // B
+        self.extent = level.data_hi.max(axis=0) // B - self.origin + 1  # bricks the level's boxes span
+        self.ids = np.empty(0, np.int64)  # sorted linear ids of the allocated bricks ...
+        self.slots = np.empty(0, np.int64)  # ... and their slots (slot 0: the all-NaN brick)
+        self.checked = np.empty(0, np.int64)  # sorted ids already looked at (allocated or empty)
+        # where the level spans few enough bricks, a dense table of slots and of checked bricks
+        # replaces the sorted searches (64 MB at the most)
+        dense = int(np.prod(self.extent.astype(float))) <= DENSE_TABLE
+        self.table = np.zeros(int(np.prod(self.extent)), np.int32) if dense else None
+        self.seen = np.zeros(int(np.prod(self.extent)), bool) if dense else None
+        self.data = np.full((1,) + (B,) * self.dim + (self.depth,), np.nan)
+        self.cells = np.zeros((1,) + (B,) * self.dim, bool)
+        self.n = 0
+
+    def _lin(self, b):
+        lin = np.zeros(b.shape[:-1], np.int64)
+        for a in range(self.dim):
+            lin = lin * self.extent[a] + b[..., a]
+        return lin
+
+    def ensure(self, windows):
+        """Allocate and fill the bricks the stencil windows ``[(lo, hi), ...]`` reach (a window spans
+        at most two bricks per axis, so the bricks of its 2^d extreme corners are all of them)."""
+        B, dim, level = BRICK, self.dim, self.level
+        found = []
+        for lo, hi in windows:
+            b_lo = lo // B - self.origin
+            b_hi = hi // B - self.origin
+            keep = np.all((b_hi >= 0) & (b_lo < self.extent), axis=1)  # windows that touch the level at all
+            b_lo = np.clip(b_lo[keep], 0, self.extent - 1)
+            b_hi = np.clip(b_hi[keep], 0, self.extent - 1)
+            lin = self._lin(b_lo)
+            cross = np.any(b_hi != b_lo, axis=1)
+            if self.seen is not None:  # only windows that reach a brick not looked at yet
+                fresh = ~self.seen[lin] | (cross & ~self.seen[self._lin(b_hi)])
+                b_lo, b_hi, lin, cross = b_lo[fresh], b_hi[fresh], lin[fresh], cross[fresh]
+            found.append(np.unique(lin))
+            cross = np.flatnonzero(cross)
+            for pick in itertools.product((0, 1), repeat=dim):
+                if any(pick) and cross.size:
+                    found.append(np.unique(self._lin(np.where(np.array(pick, bool), b_hi[cross], b_lo[cross]))))
+        if not found:
+            return
+        new = np.setdiff1d(np.unique(np.concatenate(found)), self.checked, assume_unique=True)
+        if new.size == 0:
+            return
+        if self.seen is not None:
+            self.seen[new] = True
+        else:
+            self.checked = np.union1d(self.checked, new)
+        coords = np.stack(np.unravel_index(new, tuple(self.extent)), axis=1)
+        glo, ghi = coords.min(axis=0), coords.max(axis=0)
+        shape = ghi - glo + 1
+        need = np.zeros(tuple(shape), bool)
+        need[tuple((coords - glo).T)] = True
+        # patches that overlap a needed brick: one box count per patch on the summed-area table
+        plo = np.maximum(level.lo // B - self.origin - glo, 0)
+        phi = np.minimum(level.data_hi // B - self.origin - glo, shape - 1)
+        overlaps = np.all(plo <= phi, axis=1)
+        sat = np.pad(need.astype(np.int64), [(1, 0)] * dim)
+        for a in range(dim):
+            sat = np.cumsum(sat, axis=a)
+        count = np.zeros(len(level.patches), np.int64)
+        for pick in itertools.product((0, 1), repeat=dim):
+            idx = np.where(np.array(pick, bool), phi + 1, plo)  # corners of the box in sat coordinates
+            count += (-1) ** (dim - sum(pick)) * sat[tuple(np.clip(idx, 0, np.array(sat.shape) - 1).T)]
+        used = np.flatnonzero(overlaps & (count > 0))
+        cover = np.zeros_like(need)
+        for i in used:
+            cover[tuple(slice(a, b + 1) for a, b in zip(plo[i], phi[i]))] = True
+        alloc = need & cover
+        n_new = int(alloc.sum())
+        if n_new == 0:
+            return
+        slot = np.zeros(tuple(shape), np.int64)
+        slot[alloc] = self.n + 1 + np.arange(n_new)
+        data = np.full((n_new,) + (B,) * dim + (self.depth,), np.nan)
+        cells = np.zeros((n_new,) + (B,) * dim, bool)
+        for i in used:
+            arr = self.sampler._read(level.patches[i])
+            lo, dhi, chi = level.lo[i], level.data_hi[i], level.hi[i]
+            for rel in np.argwhere(alloc[tuple(slice(a, b + 1) for a, b in zip(plo[i], phi[i]))]):
+                bidx = rel + plo[i]
+                k = slot[tuple(bidx)] - self.n - 1
+                b0 = (bidx + glo + self.origin) * B
+                s0, s1 = np.maximum(b0, lo), np.minimum(b0 + B - 1, dhi)
+                if np.any(s1 < s0):
+                    continue
+                data[(k,) + tuple(slice(a - o, b - o + 1) for a, b, o in zip(s0, s1, b0))] = arr[
+                    tuple(slice(a - p, b - p + 1) for a, b, p in zip(s0, s1, lo))
+                ]
+                c1 = np.minimum(b0 + B - 1, chi)
+                if np.all(c1 >= s0):
+                    cells[(k,) + tuple(slice(a - o, b - o + 1) for a, b, o in zip(s0, c1, b0))] = True
+        ids = self._lin(np.argwhere(alloc) + glo)  # row-major, as slot numbers were given
+        self.data = np.concatenate([self.data, data])
+        self.cells = np.concatenate([self.cells, cells])
+        all_ids = np.concatenate([self.ids, ids])
+        all_slots = np.concatenate([self.slots, self.n + 1 + np.arange(n_new)])
+        order = np.argsort(all_ids, kind="stable")
+        self.ids, self.slots = all_ids[order], all_slots[order]
+        if self.table is not None:
+            self.table[ids] = self.n + 1 + np.arange(n_new)
+        self.n += n_new
+
+    def _flat(self, idx):
+        """Row of ``idx`` (..., d) in ``rows`` (the all-NaN brick's rows where no brick holds it)."""
+        B = BRICK
+        b = idx // B
+        loc = idx - b * B
+        b = b - self.origin
+        inside = np.all((b >= 0) & (b < self.extent), axis=-1)
+        if self.table is not None:
+            flat = np.where(inside, self.table[np.where(inside, self._lin(b), 0)], 0).astype(np.int64)
+        else:
+            lin = np.where(inside, self._lin(b), -1)
+            pos = np.minimum(np.searchsorted(self.ids, lin), max(self.ids.size - 1, 0))
+            flat = np.where(inside & (self.ids[pos] == lin), self.slots[pos], 0) if self.ids.size else 0 * lin
+        for a in range(self.dim):
+            flat = flat * B + loc[..., a]
+        return flat
+
+    @property
+    def rows(self):
+        return self.data.reshape(-1, self.depth)
+
+    def values(self, idx):
+        if self.n == 0:
+            return np.full(idx.shape[:-1] + (self.depth,), np.nan)
+        return np.take(self.rows, self._flat(idx), axis=0)
+
+    def stencil(self, lower, corners):
+        """Values (n, 2^d, depth) at the corners ``lower + corners`` of every point's interpolation cell.
+
+        Where a point's whole stencil lies in one brick (most points), its corners are fixed strides
+        from its lower corner; the others are looked up one by one."""
+        if self.n == 0:
+            return np.full(lower.shape[:1] + corners.shape[:1] + (self.depth,), np.nan), np.zeros(len(lower), int)
+        B = BRICK
+        strides = B ** np.arange(self.dim - 1, -1, -1)
+        base = self._flat(lower)
+        flat = base[:, None] + (corners @ strides)[None]
+        loc = lower - (lower // B) * B
+        split = np.any(loc + corners.max(axis=0) >= B, axis=1)
+        if split.any():
+            flat[split] = self._flat(lower[split][:, None, :] + corners[None])
+        return np.take(self.rows, flat, axis=0), base
+
+    def covered_at(self, flat):
+        """Whether the cells at rows ``flat`` (from :meth:`_flat`) lie in one of the level's patches."""
+        return self.cells.reshape(-1)[flat]
+
+    def covered(self, cells):
+        if self.n == 0:
+            return np.zeros(cells.shape[:-1], bool)
+        return self.cells.reshape(-1)[self._flat(cells)]
+
+    def gradient(self, idx, dx):
+        """Differences (..., depth, dim) at grid points ``idx`` (..., d) that hold data, from their
+        neighbours (:func:`_one_sided_gradient`); a neighbour in the same brick is one stride away."""
+        B = BRICK
+        shape = idx.shape[:-1]
+        flat, first, back = np.unique(self._flat(idx).ravel(), return_index=True, return_inverse=True)
+        idx = idx.reshape(-1, self.dim)[first]  # each grid point once (neighbouring stencils share them)
+        rows = self.rows
+        v = rows[flat]
+        loc = idx - (idx // B) * B
+        out = np.empty(idx.shape[:-1] + (self.depth, self.dim))
+        for a in range(self.dim):
+            stride = B ** (self.dim - 1 - a)
+            near = {}
+            for step in (1, -1, 2, -2):
+                f = flat + step * stride
+                away = (loc[..., a] + step < 0) | (loc[..., a] + step >= B)
+                if away.any():
+                    shifted = idx[away].copy()
+                    shifted[:, a] += step
+                    f[away] = self._flat(shifted)
+                near[step] = rows[f]
+            out[..., a] = _one_sided_gradient(v, near[1], near[-1], near[2], near[-2], dx[a])
+        return out[back].reshape(shape + out.shape[1:])
+
+
+def _one_sided_gradient(v, vp, vm, vp2, vm2, h):
+    """Second-order differences from a point's values and its neighbours along one axis.
+
+    Central where both neighbours exist, second-order one-sided where the level's data end, first
+    order where only one neighbour exists; NaN where none does (the rule of
+    :meth:`WholeFieldSampler.grid_gradient`)."""
+    g = (vp - vm) / (2 * h)
+    for alt in ((-3 * v + 4 * vp - vp2) / (2 * h), (3 * v - 4 * vm + vm2) / (2 * h), (vp - v) / h, (v - vm) / h):
+        g = np.where(np.isfinite(g), g, alt)
+    return g
+
 
 class Sampler:
-    """Samples one variable of a :class:`VisItDump` (coordinates in the dump's units)."""
+    """Samples one variable of a :class:`VisItDump` (coordinates in the dump's units).
 
-    def __init__(self, dump: VisItDump, variable: str, read_all: bool = False):
-        """``read_all`` is the whole-field algorithm, the baseline of benchmarks/fluid_forces.py:
-        load every patch and form gradient fields on all loaded data, then interpolate (same
-        results; the default reads only the patches the points need and differentiates only
-        around them)."""
-        self.read_all = read_all
+    Each patch is read at most once per sampler (cached), so sampling the same dump at several
+    point sets (faces, then the enclosed volume) reads nothing twice.
+    """
+
+    def __init__(self, dump: VisItDump, variable: str):
         self.dump = dump
         self.var = dump.variable(variable)
         self.offset = 0.5 if self.var.cell_centred else 0.0
         self.extra = 0 if self.var.cell_centred else 1
         self._cache = {}
+        self._levels = {}
+        self._bricks = {}
 
     def _read(self, patch):
         if patch.index not in self._cache:
             self._cache[patch.index] = self.dump.read(patch, self.var.name)
         return self._cache[patch.index]
 
-    def _level_array(self, level, patches):
-        """Dense array (with a NaN border of 3) over the union of the patches' data boxes.
-
-        The border keeps every stencil index (corner -2 ... corner + 3) inside the array, so no
-        negative index can wrap around."""
-        lows = np.array([p.lower for p in patches])
-        highs = np.array([np.array(p.upper) + self.extra for p in patches])
-        lo, hi = lows.min(axis=0) - 3, highs.max(axis=0) + 3
-        arr = np.full(tuple(hi - lo + 1) + (self.var.depth,), np.nan)
-        for p in patches:
-            data = self._read(p)
-            start = np.array(p.lower) - lo
-            sl = tuple(slice(a, a + n) for a, n in zip(start, data.shape[:-1]))
-            arr[sl] = data
-        return arr, lo
+    def _level(self, L):
+        if L not in self._levels:
+            patches = self.dump.patches_at(L)
+            self._levels[L] = _Level(patches, self.extra) if patches else None
+        return self._levels[L]
 
     def sample(self, points, gradient=False):
         """Values (P, depth) and, with ``gradient``, gradients (P, depth, dim) at ``points`` (P, dim).
@@ -72,64 +297,46 @@ class Sampler:
         grads = np.full((P, depth, dim), np.nan) if gradient else None
         level_of = np.full(P, -1)
         todo = np.arange(P)
-        if self.read_all:  # whole-field loading: every patch of every level, up front
-            for p in self.dump.patches:
-                self._read(p)
         corners = np.array(list(itertools.product((0, 1), repeat=dim)))  # (2^d, d)
+        reach = 2 if gradient else 0  # a gradient at a corner uses up to 2 neighbours each way
         for L in range(self.dump.n_levels - 1, -1, -1):
+            level = self._level(L)
             if todo.size == 0:
                 break
-            patches = self.dump.patches_at(L)
-            if not patches:
+            if level is None:
                 continue
             dx = self.dump.dx[L]
-            x = pts[todo]
-            xi = (x - self.dump.xlo) / dx - self.offset
-            i0 = np.floor(xi).astype(int)
-            frac = xi - i0
-            # candidate: inside some patch's cell box on this level
-            plo = np.array([p.lower for p in patches])
-            phi = np.array([p.upper for p in patches]) + 1
-            cell = np.floor((x - self.dump.xlo) / dx).astype(int)
-            inside = np.all((cell[:, None, :] >= plo[None]) & (cell[:, None, :] < phi[None]), axis=2)
-            cand = inside.any(axis=1)
-            if not cand.any() and not self.read_all:
+            blocks = [todo[a : a + BLOCK] for a in range(0, todo.size, BLOCK)]
+            lower = [np.floor((pts[b] - self.dump.xlo) / dx - self.offset).astype(np.int64) for b in blocks]
+            if L not in self._bricks:
+                self._bricks[L] = _Bricks(self, level)
+            bricks = self._bricks[L]
+            bricks.ensure([(i0 - reach, i0 + 1 + reach) for i0 in lower])
+            if bricks.n == 0:
                 continue
-            reach = 1 if gradient else 0
-            wlo, whi = i0[cand] - reach, i0[cand] + 1 + reach
-            dlo = plo
-            dhi = np.array([p.upper for p in patches]) + self.extra
-            hit = np.all((wlo[:, None, :] <= dhi[None]) & (whi[:, None, :] >= dlo[None]), axis=2).any(axis=0)
-            needed = patches if self.read_all else [p for p, h in zip(patches, hit) if h]
-            arr, alo = self._level_array(L, needed)
-            ci = np.flatnonzero(cand)
-            loc = i0[ci] - alo  # index of the lower interpolation corner in arr
-            shape = np.array(arr.shape[:-1])
-            ok = np.all((loc >= 2) & (loc + 3 < shape), axis=1)
-            corner_idx = loc[:, None, :] + corners[None]  # (n, 2^d, d)
-            cv = np.full(corner_idx.shape[:2] + (depth,), np.nan)
-            cv[ok] = arr[tuple(corner_idx[ok][..., d] for d in range(dim))]
-            ok &= np.all(np.isfinite(cv), axis=(1, 2))
-            if not ok.any():
-                continue
-            w = np.prod(
-                np.where(corners[None] == 1, frac[ci][:, None, :], 1 - frac[ci][:, None, :]), axis=2
-            )  # (n, 2^d)
-            sel = ci[ok]
-            values[todo[sel]] = np.einsum("nc,ncv->nv", w[ok], cv[ok])
-            if gradient:
-                # differences only over the box the stencils span (+2 for one-sided differences);
-                # every corner lies >= 2 inside it, so its values equal those of the whole array
-                ci_ok = corner_idx[ok]
-                blo = ci_ok.min(axis=(0, 1)) - 2
-                bhi = ci_ok.max(axis=(0, 1)) + 3
-                if self.read_all:  # the whole-field algorithm: gradient fields on all loaded data
-                    blo, bhi = np.zeros(dim, int), np.array(arr.shape[:-1])
-                garr = self.grid_gradient(arr[tuple(slice(a, b) for a, b in zip(blo, bhi))], dx)
-                cg = garr[tuple(ci_ok[..., d] - blo[d] for d in range(dim))]  # (n, 2^d, depth, dim)
-                grads[todo[sel]] = np.einsum("nc,ncvd->nvd", w[ok], cg)
-            level_of[todo[sel]] = L
-            todo = np.delete(todo, sel)
+            done = np.zeros(P, bool)
+            for b, i0 in zip(blocks, lower):
+                x = pts[b]
+                frac = (x - self.dump.xlo) / dx - self.offset - i0
+                cell = None if self.extra else np.floor((x - self.dump.xlo) / dx).astype(np.int64)
+                cv, base = bricks.stencil(i0, corners)  # (n, 2^d, depth)
+                # node data: the point's cell is its lower corner's index, whose row is known
+                ok = bricks.covered_at(base) if self.extra else bricks.covered(cell)
+                w = np.ones((frac.shape[0], corners.shape[0]))
+                for a in range(dim):
+                    w *= np.where(corners[:, a] == 1, frac[:, a : a + 1], 1 - frac[:, a : a + 1])
+                v = np.einsum("nc,ncv->nv", w, cv)  # NaN wherever a corner has no data
+                ok &= np.all(np.isfinite(v), axis=1)
+                if not ok.any():
+                    continue
+                values[b[ok]] = v[ok]
+                w = w[ok]
+                if gradient:
+                    nodes = i0[ok][:, None, :] + corners[None]  # (n, 2^d, d)
+                    grads[b[ok]] = np.einsum("nc,ncvd->nvd", w, bricks.gradient(nodes, dx))
+                level_of[b[ok]] = L
+                done[b[ok]] = True
+            todo = todo[~done[todo]]
         if todo.size:
             p = pts[todo[0]]
             raise InputError(
@@ -139,13 +346,74 @@ class Sampler:
             )
         return values, grads, level_of
 
+
+class WholeFieldSampler(Sampler):
+    """The method's own algorithm: read every patch of the dump, assemble each level into one array,
+    form the gradient fields on all of it, then interpolate.
+
+    Same answers as :class:`Sampler` (tested) at a cost that grows with the dump, not with the
+    points: the baseline of ``benchmarks/fluid_forces.py`` and ``benchmarks/fluid_scale.py``.
+    """
+
+    def _level_array(self, patches):
+        lows = np.array([p.lower for p in patches])
+        highs = np.array([np.array(p.upper) + self.extra for p in patches])
+        lo, hi = lows.min(axis=0) - 3, highs.max(axis=0) + 3
+        arr = np.full(tuple(hi - lo + 1) + (self.var.depth,), np.nan)
+        cells = np.zeros(tuple(hi - lo + 1), bool)
+        for p in patches:
+            data = self._read(p)
+            start = np.array(p.lower) - lo
+            arr[tuple(slice(a, a + n) for a, n in zip(start, data.shape[:-1]))] = data
+            stop = np.array(p.upper) - lo + 1
+            cells[tuple(slice(a, b) for a, b in zip(start, stop))] = True
+        return arr, cells, lo
+
+    def sample(self, points, gradient=False):
+        for p in self.dump.patches:  # whole-field loading: every patch of every level, up front
+            self._read(p)
+        pts = np.atleast_2d(np.asarray(points, float))
+        dim = self.dump.dim
+        P, depth = pts.shape[0], self.var.depth
+        values = np.full((P, depth), np.nan)
+        grads = np.full((P, depth, dim), np.nan) if gradient else None
+        level_of = np.full(P, -1)
+        todo = np.arange(P)
+        corners = np.array(list(itertools.product((0, 1), repeat=dim)))
+        for L in range(self.dump.n_levels - 1, -1, -1):
+            patches = self.dump.patches_at(L)
+            if not patches or todo.size == 0:
+                continue
+            dx = self.dump.dx[L]
+            arr, cells, alo = self._level_array(patches)
+            garr = self.grid_gradient(arr, dx) if gradient else None
+            x = pts[todo]
+            xi = (x - self.dump.xlo) / dx - self.offset
+            i0 = np.floor(xi).astype(int)
+            frac = xi - i0
+            loc = i0 - alo
+            cell = np.floor((x - self.dump.xlo) / dx).astype(int) - alo
+            shape = np.array(arr.shape[:-1])
+            ok = np.all((loc >= 0) & (loc + 1 < shape), axis=1) & np.all((cell >= 0) & (cell < shape), axis=1)
+            ok[ok] = cells[tuple(cell[ok].T)]
+            idx = loc[:, None, :] + corners[None]
+            cv = np.full(idx.shape[:2] + (depth,), np.nan)
+            cv[ok] = arr[tuple(idx[ok][..., d] for d in range(dim))]
+            ok &= np.all(np.isfinite(cv), axis=(1, 2))
+            w = np.prod(np.where(corners[None] == 1, frac[ok][:, None, :], 1 - frac[ok][:, None, :]), axis=2)
+            values[todo[ok]] = np.einsum("nc,ncv->nv", w, cv[ok])
+            if gradient:
+                cg = garr[tuple(idx[ok][..., d] for d in range(dim))]
+                grads[todo[ok]] = np.einsum("nc,ncvd->nvd", w, cg)
+            level_of[todo[ok]] = L
+            todo = todo[~ok]
+        if todo.size:
+            raise InputError(f"{self.dump.path}: {todo.size} sample point(s) lie outside every patch of the hierarchy")
+        return values, grads, level_of
+
     @staticmethod
     def grid_gradient(arr, dx):
-        """Second-order differences of a NaN-bordered level array (..., depth) -> (..., depth, dim).
-
-        Central where both neighbours exist, second-order one-sided where the level's data end,
-        first order where only one neighbour exists; NaN where none does.
-        """
+        """Second-order differences of a NaN-bordered level array (..., depth) -> (..., depth, dim)."""
         dim = arr.ndim - 1
         out = np.full(arr.shape + (dim,), np.nan)
         for a in range(dim):
@@ -161,14 +429,5 @@ class Sampler:
                 res[tuple(dst)] = arr[tuple(src)]
                 return res
 
-            vp, vm, vp2, vm2 = sh(1), sh(-1), sh(2), sh(-2)
-            g = (vp - vm) / (2 * dx[a])
-            for alt in (
-                (-3 * arr + 4 * vp - vp2) / (2 * dx[a]),
-                (3 * arr - 4 * vm + vm2) / (2 * dx[a]),
-                (vp - arr) / dx[a],
-                (arr - vm) / dx[a],
-            ):
-                g = np.where(np.isfinite(g), g, alt)
-            out[..., a] = g
+            out[..., a] = _one_sided_gradient(arr, sh(1), sh(-1), sh(2), sh(-2), dx[a])
         return out

@@ -44,6 +44,10 @@ from .io import InputError
 
 __all__ = [
     "enclosed_quadrature",
+    "quadrature_blocks",
+    "quadrature_counts",
+    "station_cell_sizes",
+    "jacobian_ratio",
     "enclosed_momentum",
     "momentum_flux",
     "body_momentum",
@@ -59,7 +63,174 @@ def _gauss(n):
     return 0.5 * (x + 1.0), 0.5 * w
 
 
-def enclosed_quadrature(surface, n_axial=2, n_radial=4, n_angular=2):
+def _station_cells(surface):
+    """The volume inside ``surface`` as station cells: vertex rows ``V`` (n_cells + 1, m, 3) from end
+    point to end point, their centres ``C``, arc lengths ``st`` and each cell's segment."""
+    rings = surface.rings
+    if rings is None:
+        raise ValueError("the surface carries no station rings (built by fishbeam.surface.body_surface)")
+    m = rings.shape[1]
+    end0, end1 = surface.end_points
+    V = np.concatenate([np.repeat(end0[None, None], m, axis=1), rings, np.repeat(end1[None, None], m, axis=1)])
+    C = np.concatenate([end0[None], surface.ring_centres, end1[None]])
+    st = np.concatenate([[surface.ring_s[0]], surface.ring_s, [surface.ring_s[-1]]])
+    n_seg = surface.segment_edges.size - 1
+    cell_seg = np.concatenate([[0], surface.ring_segment, [n_seg - 1]])
+    return V, C, st, cell_seg
+
+
+def station_cell_sizes(surface):
+    """Extents of every station cell of the enclosed volume [m].
+
+    (n_cells, 4): the longest vertex-to-vertex step between the cell's two rings (axial), the
+    longest and the shortest centre-to-vertex distance (radial), and the longest edge along either
+    ring (angular). With :func:`quadrature_counts` they set a rule per cell that resolves the grid
+    where the volume is thick and spends few points where it is thin (a tapering tail, the caps)."""
+    V, C, _, _ = _station_cells(surface)
+    axial = np.linalg.norm(V[1:] - V[:-1], axis=2).max(axis=1)
+    rad = np.linalg.norm(V - C[:, None], axis=2)
+    edge = np.linalg.norm(np.roll(V, -1, axis=1) - V, axis=2).max(axis=1)
+    r_max = np.maximum(rad[1:].max(axis=1), rad[:-1].max(axis=1))
+    r_min = np.minimum(rad[1:].min(axis=1), rad[:-1].min(axis=1))
+    return np.stack([axial, r_max, r_min, np.maximum(edge[1:], edge[:-1])], axis=1)
+
+
+def quadrature_counts(sizes, points_per_cell, finest, band=0.0, core_points_per_cell=None):
+    """Gauss points of every station cell for ``points_per_cell`` points per finest grid cell
+    ``finest`` [m] along each direction (at least one; a cell whose size is within 5 % of a whole
+    number of grid cells gets that many times ``points_per_cell``, not one more).
+
+    With ``band`` [m] the radial direction is split in two: the outer band, ``band`` deep inside
+    the surface along the shortest radius (the offset plus the reach of the immersed boundary's
+    kernel inside the skin: where the velocity varies on the grid scale), at ``points_per_cell``;
+    and the core inside it, the body's interior, which moves with the body and is smooth on the
+    body's own scale, at ``core_points_per_cell``.
+
+    Returns
+    -------
+    (n_cells, 2, 4) : per cell and zone (core, band): the radial fraction where the zone starts
+    and its axial, radial and angular counts (a core of zero depth has counts 0).
+    """
+    sizes = np.asarray(sizes, float)
+    axial, r_max, r_min, edge = sizes.T
+
+    def n(size, ppc):
+        x = ppc * size / finest
+        return np.maximum(1, np.ceil(x - 0.05 * ppc)).astype(int)
+
+    split = np.clip(1.0 - band / np.where(r_min > 0, r_min, np.inf), 0.0, 1.0) if band > 0 else np.zeros_like(r_max)
+    core_ppc = points_per_cell if core_points_per_cell is None else core_points_per_cell
+    out = np.zeros((sizes.shape[0], 2, 4))
+    out[:, 1, 0] = split
+    out[:, 1, 1] = n(axial, points_per_cell)
+    out[:, 1, 2] = n((1 - split) * r_max, points_per_cell)
+    out[:, 1, 3] = n(edge, points_per_cell)
+    core = split > 0
+    out[core, 0, 1] = n(axial[core], core_ppc)
+    out[core, 0, 2] = n(split[core] * r_max[core], core_ppc)
+    out[core, 0, 3] = n(split[core] * edge[core], core_ppc)
+    return out
+
+
+def _cell_rule(V, C, st, k, counts, r0=0.0, r1=1.0):
+    """Points, Jacobians (with the Gauss weights) and arc lengths of cells ``k`` that share
+    ``counts``, over the radial zone ``r0 .. r1`` (per cell: arrays of k's size, or numbers)."""
+    m = V.shape[1]
+    gs, ws = _gauss(counts[0])
+    gr, wr = _gauss(counts[1])
+    gp, wp = _gauss(counts[2])
+    S, R, Pp = (a.ravel() for a in np.meshgrid(gs, gr, gp, indexing="ij"))  # (g,)
+    W = (ws[:, None, None] * wr[None, :, None] * wp[None, None, :]).ravel()
+    r0 = np.broadcast_to(np.asarray(r0, float), k.shape)[:, None, None, None]
+    r1 = np.broadcast_to(np.asarray(r1, float), k.shape)[:, None, None, None]
+    j = np.arange(m)
+    jn = (j + 1) % m
+    p = Pp[None, None, :, None]
+    # (cells k, j, g, 3)
+    Vk = V[k][:, j, None, :] * (1 - p) + V[k][:, jn, None, :] * p
+    Vk1 = V[k + 1][:, j, None, :] * (1 - p) + V[k + 1][:, jn, None, :] * p
+    Ck, Ck1 = C[k][:, None, None, :], C[k + 1][:, None, None, :]
+    r = r0 + (r1 - r0) * R[None, None, :, None]
+    sg = S[None, None, :, None]
+    Pk = Ck + r * (Vk - Ck)
+    Pk1 = Ck1 + r * (Vk1 - Ck1)
+    X = (1 - sg) * Pk + sg * Pk1
+    X_s = Pk1 - Pk
+    X_r = ((1 - sg) * (Vk - Ck) + sg * (Vk1 - Ck1)) * (r1 - r0)
+    dVk = (V[k][:, jn] - V[k][:, j])[:, :, None, :]
+    dVk1 = (V[k + 1][:, jn] - V[k + 1][:, j])[:, :, None, :]
+    X_p = r * ((1 - sg) * dVk + sg * dVk1)
+    J = np.einsum("...i,...i->...", X_s, np.cross(X_r, X_p))
+    # arc length of every point: one of the cells' axial Gauss stations
+    s_axial = (1 - gs)[None, :] * st[k][:, None] + gs[None, :] * st[k + 1][:, None]  # (k, na)
+    axial_index = np.broadcast_to(np.repeat(np.arange(gs.size), gr.size * gp.size)[None, None, :], J.shape)
+    return X, J, W, s_axial, axial_index
+
+
+def _zones(counts, n_cells):
+    """Per-cell zones (n_cells, z, 4) [start fraction, axial, radial, angular] from the accepted forms."""
+    c = np.asarray(counts, float)
+    if c.ndim == 3:
+        return c
+    c = np.broadcast_to(c, (n_cells, 3))
+    return np.concatenate([np.zeros((n_cells, 1, 1)), c[:, None, :]], axis=2)
+
+
+def quadrature_blocks(surface, counts, max_points=1 << 19):
+    """The quadrature of :func:`enclosed_quadrature` in blocks of whole station cells of about
+    ``max_points`` points, so that memory stays bounded whatever the volume's size.
+
+    ``counts`` : Gauss points per cell (axial, radial, angular): one triple for all, (n_cells, 3),
+    or zones from :func:`quadrature_counts`.
+
+    Yields dicts with ``points`` (q, 3) [m], ``weights`` (q,) [m3], ``s_values`` (n,) and
+    ``s_index`` (q,) (each point's station arc length is ``s_values[s_index]``) [m],
+    ``s_segment`` (n,) the segment of each station value, ``segment`` (q,) and ``jacobian_range``
+    (min, max) of the block's oriented Jacobians.
+    """
+    V, C, st, cell_seg = _station_cells(surface)
+    n_cells, m = V.shape[0] - 1, V.shape[1]
+    zones = _zones(counts, n_cells)
+    ends = np.concatenate([zones[:, 1:, 0], np.ones((n_cells, 1))], axis=1)  # each zone's outer fraction
+    # orientation of the blend from one centre point per cell (the rings' winding fixes it)
+    _, J1, _, _, _ = _cell_rule(V, C, st, np.arange(n_cells), (1, 1, 1))
+    sign = np.sign(np.median(J1[J1 != 0])) if np.any(J1 != 0) else 1.0
+    per_cell = m * zones[:, :, 1:].prod(axis=2).sum(axis=1)
+    start = 0
+    while start < n_cells:
+        stop = start + 1
+        while stop < n_cells and per_cell[start : stop + 1].sum() <= max_points:
+            stop += 1
+        pts, wts, sv, si, sseg, seg, jmin, jmax = [], [], [], [], [], [], np.inf, -np.inf
+        offset = 0
+        cells = np.arange(start, stop)
+        for z in range(zones.shape[1]):
+            zc = zones[cells, z, 1:].astype(int)
+            for c in np.unique(zc[zc.min(axis=1) > 0], axis=0):
+                k = cells[np.all(zc == c, axis=1)]
+                X, J, W, s_axial, axial_index = _cell_rule(V, C, st, k, tuple(c), zones[k, z, 0], ends[k, z])
+                J = J * sign
+                jmin, jmax = min(jmin, float(J.min())), max(jmax, float(J.max()))
+                pts.append(X.reshape(-1, 3))
+                wts.append((J * W[None, None, :]).ravel())
+                si.append((offset + np.arange(k.size)[:, None, None] * c[0] + axial_index).ravel())
+                sv.append(s_axial.ravel())
+                sseg.append(np.repeat(cell_seg[k], c[0]))
+                offset += s_axial.size
+                seg.append(np.broadcast_to(cell_seg[k][:, None, None], J.shape).ravel())
+        yield {
+            "points": np.concatenate(pts),
+            "weights": np.concatenate(wts),
+            "s_values": np.concatenate(sv),
+            "s_index": np.concatenate(si),
+            "s_segment": np.concatenate(sseg),
+            "segment": np.concatenate(seg),
+            "jacobian_range": (jmin, jmax),
+        }
+        start = stop
+
+
+def enclosed_quadrature(surface, n_axial=2, n_radial=4, n_angular=2, counts=None):
     """Quadrature of the volume inside an offset body surface, station by station.
 
     Between consecutive stations ``k`` and ``k + 1`` (cap rings included; the flat end faces
@@ -71,69 +242,36 @@ def enclosed_quadrature(surface, n_axial=2, n_radial=4, n_angular=2):
     ``c_k`` the point the station's ring is star-shaped about (its centreline point), ``V_k(psi)`` the
     surface's vertex ring, linear between vertices. Its outer boundary (r = 1) is the mesh's own
     quadrilaterals, so the volume is the mesh's up to their non-planarity. Gauss-Legendre rules
-    of ``n_axial``, ``n_radial`` and ``n_angular`` points per cell in (sigma, r, psi); the
-    Jacobian is exact for the blend.
+    of ``n_axial``, ``n_radial`` and ``n_angular`` points per cell in (sigma, r, psi), or per cell
+    ``counts`` (n_cells, 3) (:func:`quadrature_counts`); the Jacobian is exact for the blend.
+    Large volumes: iterate over :func:`quadrature_blocks` instead, which holds one block at a time.
 
     Returns
     -------
     dict with ``points`` (Q, 3) [m], ``weights`` (Q,) [m3], ``s`` (Q,) the station arc length of
-    each point [m] (end values for the caps), ``segment`` (Q,) and ``min_jacobian_ratio``, the
-    smallest over the largest Jacobian (negative where the blend folds over itself: an offset
-    larger than the centreline's radius of curvature).
+    each point [m] (end values for the caps), ``s_values`` and ``s_index`` (``s = s_values[s_index]``),
+    ``segment`` (Q,) and ``min_jacobian_ratio``, the smallest over the largest Jacobian (negative
+    where the blend folds over itself: an offset larger than the centreline's radius of curvature).
     """
-    rings = surface.rings
-    if rings is None:
-        raise ValueError("the surface carries no station rings (built by fishbeam.surface.body_surface)")
-    n_rings, m, _ = rings.shape
-    end0, end1 = surface.end_points
-    V = np.concatenate([np.repeat(end0[None, None], m, axis=1), rings, np.repeat(end1[None, None], m, axis=1)])
-    C = np.concatenate([end0[None], surface.ring_centres, end1[None]])
-    st = np.concatenate([[surface.ring_s[0]], surface.ring_s, [surface.ring_s[-1]]])
-    n_seg = surface.segment_edges.size - 1
-    cell_seg = np.concatenate([[0], surface.ring_segment, [n_seg - 1]])
-    gs, ws = _gauss(n_axial)
-    gr, wr = _gauss(n_radial)
-    gp, wp = _gauss(n_angular)
-    S, R, Pp = np.meshgrid(gs, gr, gp, indexing="ij")
-    W = (ws[:, None, None] * wr[None, :, None] * wp[None, None, :]).ravel()
-    S, R, Pp = S.ravel(), R.ravel(), Pp.ravel()  # (g,)
-    k = np.arange(V.shape[0] - 1)
-    j = np.arange(m)
-    jn = (j + 1) % m
-    # (cells k, j, g, 3)
-    Vk = V[k][:, j, None, :] * (1 - Pp)[None, None, :, None] + V[k][:, jn, None, :] * Pp[None, None, :, None]
-    Vk1 = V[k + 1][:, j, None, :] * (1 - Pp)[None, None, :, None] + V[k + 1][:, jn, None, :] * Pp[None, None, :, None]
-    Ck, Ck1 = C[k][:, None, None, :], C[k + 1][:, None, None, :]
-    r = R[None, None, :, None]
-    sg = S[None, None, :, None]
-    Pk = Ck + r * (Vk - Ck)
-    Pk1 = Ck1 + r * (Vk1 - Ck1)
-    X = (1 - sg) * Pk + sg * Pk1
-    X_s = Pk1 - Pk
-    X_r = (1 - sg) * (Vk - Ck) + sg * (Vk1 - Ck1)
-    dVk = (V[k][:, jn] - V[k][:, j])[:, :, None, :]
-    dVk1 = (V[k + 1][:, jn] - V[k + 1][:, j])[:, :, None, :]
-    X_p = r * ((1 - sg) * dVk + sg * dVk1)
-    J = np.einsum("...i,...i->...", X_s, np.cross(X_r, X_p))
-    sign = np.sign(np.median(J))
-    J = J * sign
-    jmax = float(J.max())
-    s_pt = (1 - S)[None, :] * st[k][:, None] + S[None, :] * st[k + 1][:, None]  # (k, g)
-    s_pt = np.broadcast_to(s_pt[:, None, :], J.shape)
-    seg = np.broadcast_to(cell_seg[:, None, None], J.shape)
-    return {
-        "points": X.reshape(-1, 3),
-        "weights": (J * W[None, None, :]).ravel(),
-        "s": np.ascontiguousarray(s_pt).ravel(),
-        "segment": np.ascontiguousarray(seg).ravel(),
-        "min_jacobian_ratio": float(J.min()) / jmax if jmax > 0 else 0.0,
-    }
+    counts = (n_axial, n_radial, n_angular) if counts is None else counts
+    (b,) = quadrature_blocks(surface, counts, max_points=np.inf)
+    b["s"] = b["s_values"][b["s_index"]]
+    b["min_jacobian_ratio"] = jacobian_ratio([b])
+    return b
+
+
+def jacobian_ratio(blocks):
+    """Smallest over largest oriented Jacobian of a quadrature's blocks (< 0: folded)."""
+    jmin = min(b["jacobian_range"][0] for b in blocks)
+    jmax = max(b["jacobian_range"][1] for b in blocks)
+    return jmin / jmax if jmax > 0 else 0.0
 
 
 def _segment_sum(values, segment, n_seg):
-    out = np.zeros((n_seg,) + values.shape[1:])
-    np.add.at(out, segment, values)
-    return out
+    values = np.asarray(values, float)
+    flat = values.reshape(values.shape[0], -1)
+    out = np.stack([np.bincount(segment, weights=flat[:, k], minlength=n_seg) for k in range(flat.shape[1])], axis=1)
+    return out.reshape((n_seg,) + values.shape[1:])
 
 
 def enclosed_momentum(quad, velocity, rho, station_centre, station_velocity, station_tangent, normal, n_seg):
@@ -141,7 +279,7 @@ def enclosed_momentum(quad, velocity, rho, station_centre, station_velocity, sta
 
     Parameters
     ----------
-    quad : from :func:`enclosed_quadrature`
+    quad : from :func:`enclosed_quadrature`, or one block of :func:`quadrature_blocks`
     velocity : (Q, 3) fluid velocity at the quadrature points [m s-1]
     rho : fluid density [kg m-3]
     station_centre, station_velocity, station_tangent : callables s -> (n, 3): centreline point,
@@ -155,16 +293,24 @@ def enclosed_momentum(quad, velocity, rho, station_centre, station_velocity, sta
     points (n_seg,) [kg m2 s-1] and the transport term of those moving points (n_seg,) [N m],
     see the module docstring.
     """
-    w = quad["weights"]
-    mom = rho * velocity * w[:, None]
-    s = quad["s"]
-    arm = quad["points"] - station_centre(s)
-    vc = station_velocity(s)
-    tan = station_tangent(s)
+    mom = rho * velocity * quad["weights"][:, None]
+    seg = quad["segment"]
+    if "s_values" in quad:  # the station functions at the few distinct stations, not per point
+        sv, si, s_seg = quad["s_values"], quad["s_index"], quad["s_segment"]
+    else:
+        sv, first, si = np.unique(quad["s"], return_index=True, return_inverse=True)
+        s_seg = seg[first]
+    # (a x mom) . n = a . (mom x n): one cross product per point, then sums per station
+    q = np.cross(mom, normal)
+    q_station = np.stack([np.bincount(si, weights=q[:, k], minlength=sv.size) for k in range(3)], axis=1)
+    vc = station_velocity(sv)
+    tan = station_tangent(sv)
     vperp = vc - np.sum(vc * tan, axis=1, keepdims=True) * tan
-    P = _segment_sum(mom, quad["segment"], n_seg)
-    L = _segment_sum(np.cross(arm, mom) @ normal, quad["segment"], n_seg)
-    T = _segment_sum(np.cross(vperp, mom) @ normal, quad["segment"], n_seg)
+    P = _segment_sum(mom, seg, n_seg)
+    L = np.bincount(seg, weights=np.einsum("ij,ij->i", quad["points"], q), minlength=n_seg) - np.bincount(
+        s_seg, weights=np.einsum("ij,ij->i", station_centre(sv), q_station), minlength=n_seg
+    )
+    T = np.bincount(s_seg, weights=np.einsum("ij,ij->i", vperp, q_station), minlength=n_seg)
     return P, L, T
 
 

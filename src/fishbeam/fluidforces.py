@@ -25,7 +25,7 @@ import xarray as xr
 from . import controlvolume as cv
 from .fluid import gather_ibamr
 from .frames import orientation_dataset
-from .amr import Sampler
+from .amr import Sampler, WholeFieldSampler
 from .ibamr import VisItDump, list_dumps
 from .io import InputError, attrs
 from .kinematics import FrameInterpolator, KinematicsInterpolator
@@ -106,27 +106,51 @@ class ControlVolume:
 
     enabled : correct the offset-surface traction to the force on the body
     points_per_cell : quadrature points of the enclosed volume per finest grid cell, along each of
-        the three directions (the sampled field is piecewise trilinear on the grid, so the rule
-        must resolve the cells, not only the body)
+        the three directions, in the band next to the surface where the velocity varies on the grid
+        scale (the sampled field is piecewise trilinear on the grid, so the rule must resolve the
+        cells there)
+    core_points_per_cell : the same inside that band, in the body's interior, which moves with the
+        body and is smooth on the body's scale (``None``: ``points_per_cell`` everywhere)
+    band_cells : how far the band reaches inside the skin [finest cells]: the immersed boundary's
+        kernel spreads the skin over about two cells either side
     body_volume : the CFD body's volume [m3] where it differs from the morphology's (IBAMR
         prints it as "VOLUME OF THE STRUCTURE"); the body's momentum is scaled to it
     """
 
     enabled: bool = True
-    points_per_cell: float = 2.0
+    points_per_cell: float = 1.5
     body_volume: float | None = None
+    core_points_per_cell: float = 0.5
+    band_cells: float = 2.0
 
     def counts(self, morph: xr.Dataset, surface: SurfaceParameters, offset: float, finest: float):
-        """Gauss points per quadrature cell (axial, radial, angular) for this body and grid.
+        """Gauss points per station cell (n_cells, 3: axial, radial, angular) for this body and grid.
 
-        From the trial's own sizes only (morphology, surface resolution, offset, finest cell), so
-        every dump of a trial, in whatever chunk, is integrated with the same rule."""
-        length = float(morph.s.values[-1] - morph.s.values[0])
-        radius = 0.5 * float(max(morph.width.max(), morph.height.max())) + offset
-        station = length / (surface.n_segments * surface.rings_per_segment)
-        edge = 2 * np.pi * radius / surface.points_per_ring
-        k = self.points_per_cell / finest
-        return tuple(max(1, int(np.ceil(k * size))) for size in (station, radius, edge))
+        From the cells of the trial's own surface laid straight (morphology, surface resolution,
+        offset), not of any one dump's, so every dump, in whatever chunk, is integrated with the same
+        rule; each cell gets the points its own size needs (:func:`fishbeam.controlvolume.quadrature_counts`).
+        """
+        s = morph.s.values
+        straight = body_surface(
+            np.stack([s, 0 * s, 0 * s], 1),
+            s,
+            morph.width.values,
+            morph.height.values,
+            np.array([0.0, 0.0, 1.0]),
+            surface.n_segments,
+            surface.rings_per_segment,
+            surface.points_per_ring,
+            offset,
+        )
+        band = offset + self.band_cells * finest if self.core_points_per_cell is not None else 0.0
+        return cv.quadrature_counts(
+            cv.station_cell_sizes(straight), self.points_per_cell, finest, band, self.core_points_per_cell
+        )
+
+
+def quadrature_points(counts, points_per_ring):
+    """Points of the enclosed-volume rule ``counts`` (:meth:`ControlVolume.counts`) per dump."""
+    return int(points_per_ring * np.prod(np.asarray(counts)[..., 1:], axis=-1).sum())
 
 
 def finest_cell(dump_paths, units: CFDUnits) -> float:
@@ -189,9 +213,10 @@ def dump_terms(
     surf = build(t)
     mesh = surf.mesh
     centres = mesh.triangles_center / units.length
-    p, _, lp = Sampler(dump, pressure, read_all).sample(centres, gradient=False)
-    u_sampler = Sampler(dump, velocity, read_all)
-    u_f, gu, lu = u_sampler.sample(centres, gradient=True)
+    sampler = WholeFieldSampler if read_all else Sampler
+    p, _, lp = _sample(sampler(dump, pressure), centres, False, "the offset surface's face centres")
+    u_sampler = sampler(dump, velocity)
+    u_f, gu, lu = _sample(u_sampler, centres, True, "the offset surface's face centres")
     p = p[:, 0] * units.pressure
     t_p, t_f = traction(p, gu * units.velocity_gradient, mesh.face_normals, viscosity)
     area = mesh.area_faces[:, None]
@@ -216,12 +241,22 @@ def dump_terms(
         u_S = cv.surface_velocity(build, t, dt)
         u_f = u_f * units.velocity
         flux, flux_m = cv.momentum_flux(surf, u_f, u_S, fluid_density)
-        quad = cv.enclosed_quadrature(surf, *counts)
-        u_q, _, _ = u_sampler.sample(quad["points"] / units.length, gradient=False)
         vel = ki.velocity(t)
         x_c = ki.centreline(t)
         station = _station_functions(ki.s, x_c, vel)
-        P_in, L_in, T_in = cv.enclosed_momentum(quad, u_q * units.velocity, fluid_density, *station, normal, n_seg)
+        P_in, L_in, T_in = np.zeros((n_seg, 3)), np.zeros(n_seg), np.zeros(n_seg)
+        blocks, volume, at_rest = [], 0.0, not np.any(u_f)
+        # the enclosed volume block by block: one block of points and velocities in memory at a time
+        for quad in cv.quadrature_blocks(surf, counts):
+            what = f"the enclosed-volume quadrature ({quad['points'].shape[0]} points of a block)"
+            u_q, _, _ = _sample(u_sampler, quad["points"] / units.length, False, what)
+            at_rest = at_rest and not np.any(u_q)
+            P, L, T = cv.enclosed_momentum(quad, u_q * units.velocity, fluid_density, *station, normal, n_seg)
+            P_in += P
+            L_in += L
+            T_in += T
+            volume += float(quad["weights"].sum())
+            blocks.append({"jacobian_range": quad["jacobian_range"]})
         rho_A = (morph.density * morph.area).values
         rho_I = (morph.density * morph.second_moment).values
         volume_morph = float(np.trapezoid(morph.area.values, ki.s))
@@ -229,7 +264,6 @@ def dump_terms(
         P_b, L_b, T_b = cv.body_momentum(x_c, vel, ki.s, scale * rho_A, scale * rho_I, normal, surf.segment_edges)
         # the fluid at rest while the body moves: the dump before an impulsive start (IBAMR's
         # step 0); the momentum jumps just after it, so no time derivative may span it
-        at_rest = not (np.any(u_f) or np.any(u_q))
         moving = float(np.linalg.norm(vel, axis=1).max()) > 1e-6 * ki.speed_scale
         out.update(
             momentum_flux=flux / ds[:, None],
@@ -240,13 +274,25 @@ def dump_terms(
             body_momentum=P_b / ds[:, None],
             body_angular_momentum=L_b / ds,
             body_transport=T_b / ds,
-            enclosed_volume=float(quad["weights"].sum()),
-            min_jacobian_ratio=quad["min_jacobian_ratio"],
+            enclosed_volume=volume,
+            min_jacobian_ratio=cv.jacobian_ratio(blocks),
             body_volume_morphology=volume_morph,
             body_volume_used=control.body_volume or volume_morph,
             impulsive_start=int(at_rest and moving),
         )
     return out
+
+
+def _sample(sampler, points, gradient, what):
+    """``sampler.sample`` with a memory error that names the dump, the variable and the point set."""
+    try:
+        return sampler.sample(points, gradient=gradient)
+    except MemoryError as exc:
+        raise MemoryError(
+            f"{sampler.dump.path}: out of memory sampling '{sampler.var.name}' at {what}; "
+            f"{len(sampler.dump.patches)} patches in the dump, {len(sampler.dump.patches_read)} read so far "
+            "(raise the job's mem_mb, or lower fluid.control_volume.points_per_cell)"
+        ) from exc
 
 
 def _station_functions(s, centreline, velocity):
@@ -433,18 +479,23 @@ def _chunk_dataset(rows, surface, offset, finest, control, units, counts) -> xr.
                 "body_volume_used": rows[0]["body_volume_used"],
                 "body_volume_source": "cfd_body_volume" if control.body_volume else "morphology",
                 "quadrature_points_per_finest_cell": control.points_per_cell,
-                "quadrature_points_per_station_cell": f"{counts[0]} x {counts[1]} x {counts[2]} "
-                "(axial x radial x angular)",
+                "quadrature_points_per_dump": quadrature_points(counts, surface.points_per_ring),
+                "quadrature_core_points_per_finest_cell": -1.0
+                if control.core_points_per_cell is None
+                else control.core_points_per_cell,
+                "quadrature_band_cells": control.band_cells,
             }
         )
     return ds
 
 
-def trial_dumps(dumps_dir, chunk=0, n_chunks=1):
-    """The dump folders of chunk ``chunk`` (0-based) of ``n_chunks`` contiguous blocks, and all of them."""
+def trial_dumps(dumps_dir, chunk=0, dumps_per_chunk=None):
+    """The dump folders of chunk ``chunk`` (0-based) of contiguous blocks of ``dumps_per_chunk``
+    (``None``: one block of all), and all of them."""
     dumps = list_dumps(dumps_dir)
-    mine = np.array_split(np.arange(len(dumps)), n_chunks)[chunk]
-    return [dumps[i] for i in mine], dumps
+    if dumps_per_chunk is None:
+        return (dumps if chunk == 0 else []), dumps
+    return dumps[chunk * dumps_per_chunk : (chunk + 1) * dumps_per_chunk], dumps
 
 
 def fluid_forces(

@@ -35,7 +35,7 @@ def fictitious(kin, morph, head_fraction=0.1, plane="global", derivative_scheme=
 def fluid_chunk(
     dumps_dir,
     chunk,
-    n_chunks,
+    dumps_per_chunk,
     kin,
     frame,
     morph,
@@ -48,11 +48,12 @@ def fluid_chunk(
     velocity="U",
     progress=None,
 ):
-    """Per-dump fluid-force terms of chunk ``chunk`` (0-based) of ``n_chunks`` contiguous blocks of the dumps.
+    """Per-dump fluid-force terms of chunk ``chunk`` (0-based) of a trial's dumps in blocks of
+    ``dumps_per_chunk`` (``None``: all of them, one chunk).
 
     The offset in cells refers to the finest cell of all the trial's dumps, so every chunk builds
     the same surface."""
-    mine, every = trial_dumps(dumps_dir, chunk, n_chunks)
+    mine, every = trial_dumps(dumps_dir, chunk, dumps_per_chunk)
     if not mine:
         return xr.Dataset()
     return ibamr_chunk(

@@ -3,7 +3,7 @@
 # dumps) and the inputs of IBAMR's own eel3d run (data/ibamr-eel3d).
 
 
-rule bundled_larva:
+checkpoint bundled_larva:
     output:
         kinematics="results/bundled/larva/kinematics.nc",
         morphology="results/bundled/larva/morphology.nc",
@@ -11,6 +11,8 @@ rule bundled_larva:
         dumps=directory("results/bundled/larva/viz_larva"),
     log:
         "logs/bundled/larva.log",
+    benchmark:
+        "logs/bundled/benchmarks/larva.tsv"
     conda:
         "../envs/fishbeam.yaml"
     resources:
@@ -37,8 +39,13 @@ rule eel3d_inputs:
         morphology="results/bundled/eel3d/morphology.nc",
     log:
         "logs/bundled/eel3d.log",
+    benchmark:
+        "logs/bundled/benchmarks/eel3d.tsv"
     conda:
         "../envs/fishbeam.yaml"
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         lib=lib_hash("eel3d_inputs.py"),
     script:

@@ -6,6 +6,7 @@ import json
 import hashlib
 import math
 import os
+import re
 from pathlib import Path
 
 import jsonschema
@@ -241,7 +242,7 @@ def load_manifest(path):
 
 
 TRIALS = load_manifest(config["trials"])
-CHUNKS = config["fluid"]["chunks"]
+DUMPS_PER_CHUNK = config["fluid"]["dumps_per_chunk"]
 
 
 def trial(wildcards):
@@ -263,7 +264,13 @@ def control_volume_params(w):
     row = TRIALS[w.trial]
     cv = config["fluid"]["control_volume"]
     enabled = cv["enabled"] if row["control_volume"] is None else row["control_volume"]
-    return {"enabled": bool(enabled), "points_per_cell": cv["points_per_cell"], "body_volume": row["cfd_body_volume"]}
+    return {
+        "enabled": bool(enabled),
+        "points_per_cell": cv["points_per_cell"],
+        "core_points_per_cell": cv["core_points_per_cell"],
+        "band_cells": cv["band_cells"],
+        "body_volume": row["cfd_body_volume"],
+    }
 
 
 def trial_units(w):
@@ -280,11 +287,33 @@ def trial_dumps(w):
     return dump_files(TRIALS[w.trial]["dumps"])
 
 
+def dump_count(trial):
+    """Number of dumps of an ibamr trial; a folder this workflow writes (the bundled larva) is counted
+    once its checkpoint has run."""
+    folder = TRIALS[trial]["dumps"]
+    if _produced_here(folder):
+        checkpoints.bundled_larva.get()
+    if not os.path.isdir(folder):
+        raise ValueError(f"trial '{trial}': dump folder {folder} does not exist (manifest column 'dumps')")
+    return sum(1 for p in Path(folder).iterdir() if p.is_dir() and re.fullmatch(r"visit_dump\.\d+", p.name))
+
+
+def chunk_files(pattern, trial, **wildcards):
+    """The chunk files of a trial's dumps: one per ``fluid.dumps_per_chunk`` dumps."""
+    n = max(1, math.ceil(dump_count(trial) / DUMPS_PER_CHUNK))
+    return expand(pattern, trial=trial, chunk=range(n), **wildcards)
+
+
+def chunk_runtime(w):
+    """Minutes a fluid-force job asks for: its dumps times ``fluid.job.seconds_per_dump``, at least 10."""
+    return max(10, math.ceil(DUMPS_PER_CHUNK * config["fluid"]["job"]["seconds_per_dump"] / 60))
+
+
 def fluid_inputs(w):
     """Inputs of the fluid_forces step: the chunks of an ibamr trial, or the files other sources need."""
     row = TRIALS[w.trial]
     if row["fluid_source"] == "ibamr":
-        return {"chunks": expand(rules.fluid_forces_chunk.output[0], trial=w.trial, chunk=range(CHUNKS))}
+        return {"chunks": chunk_files(rules.fluid_forces_chunk.output[0], w.trial)}
     if row["fluid_source"] == "precomputed":
         return {"precomputed": row["fluid_forces"], "kinematics": row["kinematics"]}
     return {

@@ -17,8 +17,13 @@ rule trial_maps:
         pdf="results/{trial}/maps.pdf",
     log:
         "logs/{trial}/maps.log",
+    benchmark:
+        "logs/{trial}/benchmarks/maps.tsv"
     conda:
         "../envs/fishbeam.yaml"
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         units=trial_units,
         lib=lib_hash("trial_maps.py"),

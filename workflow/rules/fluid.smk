@@ -13,16 +13,18 @@ rule fluid_forces_chunk:
         temp("results/{trial}/fluid_chunks/chunk{chunk}.nc"),
     log:
         "logs/{trial}/fluid_chunk{chunk}.log",
+    benchmark:
+        "logs/{trial}/benchmarks/fluid_chunk{chunk}.tsv"
     conda:
         "../envs/fishbeam.yaml"
     resources:
-        mem_mb=4000,
-        runtime=120,
+        mem_mb=config["fluid"]["job"]["mem_mb"],
+        runtime=chunk_runtime,
     params:
         checks=config["checks"],
         dumps=trial_file("dumps"),
         chunk=lambda w: int(w.chunk),
-        n_chunks=CHUNKS,
+        dumps_per_chunk=DUMPS_PER_CHUNK,
         surface=surface_params(),
         control=control_volume_params,
         variables={"pressure": config["fluid"]["pressure_variable"], "velocity": config["fluid"]["velocity_variable"]},
@@ -40,6 +42,8 @@ rule fluid_forces:
         "results/{trial}/fluid_forces.nc",
     log:
         "logs/{trial}/fluid_forces.log",
+    benchmark:
+        "logs/{trial}/benchmarks/fluid_forces.tsv"
     conda:
         "../envs/fishbeam.yaml"
     resources:

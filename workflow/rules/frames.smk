@@ -9,6 +9,8 @@ rule fictitious_forces:
         "results/{trial}/fictitious_forces.nc",
     log:
         "logs/{trial}/fictitious_forces.log",
+    benchmark:
+        "logs/{trial}/benchmarks/fictitious_forces.tsv"
     conda:
         "../envs/fishbeam.yaml"
     resources:

@@ -9,6 +9,8 @@ rule import_kinematics:
         "results/imported/{trial}/kinematics.nc",
     log:
         "logs/{trial}/import_kinematics.log",
+    benchmark:
+        "logs/{trial}/benchmarks/import_kinematics.tsv"
     conda:
         "../envs/fishbeam.yaml"
     resources:

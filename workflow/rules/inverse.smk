@@ -10,6 +10,8 @@ rule internal_forces:
         "results/{trial}/internal_forces.nc",
     log:
         "logs/{trial}/internal_forces.log",
+    benchmark:
+        "logs/{trial}/benchmarks/internal_forces.tsv"
     conda:
         "../envs/fishbeam.yaml"
     resources:

@@ -10,6 +10,8 @@ rule power:
         "results/{trial}/power.nc",
     log:
         "logs/{trial}/power.log",
+    benchmark:
+        "logs/{trial}/benchmarks/power.tsv"
     conda:
         "../envs/fishbeam.yaml"
     resources:

@@ -10,8 +10,13 @@ rule cantilever:
         pdf="results/validation/cantilever.pdf",
     log:
         "logs/validation/cantilever.log",
+    benchmark:
+        "logs/validation/benchmarks/cantilever.tsv"
     conda:
         "../envs/fishbeam.yaml"
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         cfg=config["validation"]["cantilever"],
         lib=lib_hash("cantilever.py"),
@@ -32,8 +37,13 @@ rule reference_swimmer:
         pdf="results/validation/reconstruction.pdf",
     log:
         "logs/validation/reference_swimmer.log",
+    benchmark:
+        "logs/validation/benchmarks/reference_swimmer.tsv"
     conda:
         "../envs/fishbeam.yaml"
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         cfg=config["validation"]["swimmer"],
         head_fraction=config["frames"]["head_fraction"],
@@ -50,8 +60,13 @@ rule offset_study:
         pdf="results/validation/offset.pdf",
     log:
         "logs/validation/offset.log",
+    benchmark:
+        "logs/validation/benchmarks/offset_study.tsv"
     conda:
         "../envs/fishbeam.yaml"
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         chosen={k: config["fluid"][k] for k in ("offset", "offset_unit")},
         cfg=config["validation"]["offset_study"],
@@ -73,8 +88,13 @@ rule larva_comparison:
         pdf="results/validation/larva_comparison.pdf",
     log:
         "logs/validation/larva_comparison.log",
+    benchmark:
+        "logs/validation/benchmarks/larva_comparison.tsv"
     conda:
         "../envs/fishbeam.yaml"
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         lib=lib_hash("larva_comparison.py"),
     script:
@@ -96,8 +116,13 @@ rule reduced_comparison:
         pdf="results/validation/reduced_comparison.pdf",
     log:
         "logs/validation/reduced_comparison.log",
+    benchmark:
+        "logs/validation/benchmarks/reduced_comparison.tsv"
     conda:
         "../envs/fishbeam.yaml"
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         lib=lib_hash("reduced_comparison.py"),
     script:
@@ -124,6 +149,8 @@ rule ibamr_eel3d:
         pdf="results/validation/ibamr_eel3d.pdf",
     log:
         "logs/validation/ibamr_eel3d.log",
+    benchmark:
+        "logs/validation/benchmarks/ibamr_eel3d.tsv"
     conda:
         "../envs/fishbeam.yaml"
     resources:

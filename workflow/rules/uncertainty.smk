@@ -2,24 +2,53 @@
 # and spline basis, each through the trial's own stages.
 
 
-rule fluid_forces_offset:
+rule fluid_forces_offset_chunk:
     input:
         dumps=trial_dumps,
         kinematics=trial_file("kinematics"),
         morphology=trial_file("morphology"),
         frame=rules.fictitious_forces.output[0],
     output:
-        "results/{trial}/uncertainty/fluid_forces_offset{offset}.nc",
+        temp("results/{trial}/uncertainty/offset{offset}/chunk{chunk}.nc"),
     log:
-        "logs/{trial}/fluid_forces_offset{offset}.log",
+        "logs/{trial}/fluid_offset{offset}_chunk{chunk}.log",
+    benchmark:
+        "logs/{trial}/benchmarks/fluid_offset{offset}_chunk{chunk}.tsv"
     conda:
         "../envs/fishbeam.yaml"
     resources:
-        mem_mb=4000,
-        runtime=120,
+        mem_mb=config["fluid"]["job"]["mem_mb"],
+        runtime=chunk_runtime,
     params:
         checks=config["checks"],
         dumps=trial_file("dumps"),
+        chunk=lambda w: int(w.chunk),
+        dumps_per_chunk=DUMPS_PER_CHUNK,
+        surface=lambda w: {**surface_params(), "offset": float(w.offset)},
+        control=control_volume_params,
+        variables={"pressure": config["fluid"]["pressure_variable"], "velocity": config["fluid"]["velocity_variable"]},
+        fluid=lambda w: {k: TRIALS[w.trial][k] for k in ("fluid_density", "viscosity")},
+        units=trial_units,
+        lib=lib_hash("fluid_forces_chunk.py"),
+    script:
+        "../scripts/fluid_forces_chunk.py"
+
+
+rule fluid_forces_offset:
+    input:
+        chunks=lambda w: chunk_files(rules.fluid_forces_offset_chunk.output[0], w.trial, offset=w.offset),
+    output:
+        "results/{trial}/uncertainty/fluid_forces_offset{offset}.nc",
+    log:
+        "logs/{trial}/fluid_forces_offset{offset}.log",
+    benchmark:
+        "logs/{trial}/benchmarks/fluid_forces_offset{offset}.tsv"
+    conda:
+        "../envs/fishbeam.yaml"
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
         surface=lambda w: {**surface_params(), "offset": float(w.offset)},
         control=control_volume_params,
         variables={"pressure": config["fluid"]["pressure_variable"], "velocity": config["fluid"]["velocity_variable"]},
@@ -41,6 +70,8 @@ rule uncertainty:
         "results/{trial}/uncertainty.nc",
     log:
         "logs/{trial}/uncertainty.log",
+    benchmark:
+        "logs/{trial}/benchmarks/uncertainty.tsv"
     conda:
         "../envs/fishbeam.yaml"
     resources:
@@ -75,8 +106,13 @@ rule uncertainty_figure:
         pdf="results/{trial}/uncertainty.pdf",
     log:
         "logs/{trial}/uncertainty_figure.log",
+    benchmark:
+        "logs/{trial}/benchmarks/uncertainty_figure.tsv"
     conda:
         "../envs/fishbeam.yaml"
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         units=trial_units,
         lib=lib_hash("uncertainty_figure.py"),

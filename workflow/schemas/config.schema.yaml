@@ -135,7 +135,8 @@ properties:
     - points_per_ring
     - pressure_variable
     - velocity_variable
-    - chunks
+    - dumps_per_chunk
+    - job
     - control_volume
     properties:
       offset:
@@ -153,6 +154,8 @@ properties:
         required:
         - enabled
         - points_per_cell
+        - core_points_per_cell
+        - band_cells
         properties:
           enabled:
             type: boolean
@@ -160,7 +163,16 @@ properties:
           points_per_cell:
             type: number
             exclusiveMinimum: 0
-            description: quadrature points of the enclosed volume per finest cell and direction
+            description: quadrature points of the enclosed volume per finest cell and direction, in the
+              band next to the surface
+          core_points_per_cell:
+            type: number
+            exclusiveMinimum: 0
+            description: quadrature points per finest cell and direction in the body's interior inside the band
+          band_cells:
+            type: number
+            minimum: 0
+            description: how far the band reaches inside the skin [finest cells]
         description: 'the moving control volume: force on the body, not on the offset surface'
       n_segments:
         type: integer
@@ -180,10 +192,26 @@ properties:
       velocity_variable:
         type: string
         description: name of the velocity in the dumps
-      chunks:
+      dumps_per_chunk:
         type: integer
         minimum: 1
-        description: fluid-force jobs per trial (the dumps split into this many blocks)
+        description: dumps per fluid-force job (a trial's dumps split into blocks of this many)
+      job:
+        type: object
+        additionalProperties: false
+        required:
+        - mem_mb
+        - seconds_per_dump
+        description: what one fluid-force job asks its scheduler for
+        properties:
+          mem_mb:
+            type: integer
+            minimum: 100
+            description: memory of one fluid-force job [MB]
+          seconds_per_dump:
+            type: number
+            exclusiveMinimum: 0
+            description: run time allowed per dump [s]; a job's runtime is its dumps times this (at least 10 min)
     description: fluid forces from IBAMR dumps (section 1)
   uncertainty:
     type: object

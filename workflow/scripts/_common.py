@@ -56,9 +56,10 @@ def unit_attributes(params):
     return {"unit_system": cfd_units(params).label}
 
 
-def fluid_chunk_terms(snakemake, chunk, n_chunks, surface):
-    """Per-dump fluid-force terms of a rule's trial (its dumps split into ``n_chunks``) at the
-    surface ``surface`` (a dict of :class:`fishbeam.fluidforces.SurfaceParameters`)."""
+def fluid_chunk_terms(snakemake, chunk, dumps_per_chunk, surface):
+    """Per-dump fluid-force terms of chunk ``chunk`` of a rule's trial (its dumps split into blocks of
+    ``dumps_per_chunk``; None: all of them) at the surface ``surface`` (a dict of
+    :class:`fishbeam.fluidforces.SurfaceParameters`)."""
     import xarray as xr
 
     from fishbeam.fluidforces import ControlVolume, SurfaceParameters
@@ -77,7 +78,7 @@ def fluid_chunk_terms(snakemake, chunk, n_chunks, surface):
     return fluid_chunk(
         p.dumps,
         chunk,
-        n_chunks,
+        dumps_per_chunk,
         kin,
         frame,
         morph,

@@ -6,7 +6,7 @@ from fishbeam.io import save_dataset
 
 log = setup_logging(snakemake)
 p = snakemake.params
-ds = fluid_chunk_terms(snakemake, p.chunk, p.n_chunks, p.surface)
+ds = fluid_chunk_terms(snakemake, p.chunk, p.dumps_per_chunk, p.surface)
 if "time" not in ds.dims:
     log.info("no dumps in this chunk")
 save_dataset(

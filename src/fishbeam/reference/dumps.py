@@ -10,6 +10,7 @@ shuffle and deflate.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -61,6 +62,36 @@ def uniform_hierarchy(xlo, xup, n0, refine_boxes, ratio=4, split=2):
         ihi = ((ihi + 1 + ratio - 1) // ratio) * ratio - 1
         levels.append(Level(dx.copy(), _split_box(ilo, ihi, split), (ratio,) * len(dx)))
     return xlo, levels
+
+
+def tiled_hierarchy(xlo, xup, n0, refine_boxes, ratio=2, max_patch=32):
+    """Levels for a box domain tiled the way SAMRAI's load balancer cuts them: level 0 of ``n0``
+    cells, then one level per ``(lo, hi)`` physical box of ``refine_boxes``, each ``ratio`` times
+    finer than the one before and nested in it, every level cut into patches of at most
+    ``max_patch`` cells along each axis (production IBAMR runs: hundreds to thousands of patches)."""
+    xlo, xup, n0 = np.asarray(xlo, float), np.asarray(xup, float), np.asarray(n0, int)
+    dx = (xup - xlo) / n0
+    levels = [Level(dx, _tile_box(np.zeros_like(n0), n0 - 1, max_patch))]
+    clo, chi = np.zeros_like(n0), n0 - 1  # the coarser level's box, in its own cells
+    for lo, hi in refine_boxes:
+        dx = dx / ratio
+        ilo = np.floor((np.asarray(lo) - xlo) / dx).astype(int)
+        ihi = np.ceil((np.asarray(hi) - xlo) / dx).astype(int) - 1
+        ilo = np.maximum((ilo // ratio) * ratio, (clo + 1) * ratio)  # nested, one coarse cell inside
+        ihi = np.minimum(((ihi + ratio) // ratio) * ratio - 1, chi * ratio - 1)
+        levels.append(Level(dx.copy(), _tile_box(ilo, ihi, max_patch), (ratio,) * len(dx)))
+        clo, chi = ilo, ihi
+    return xlo, levels
+
+
+def _tile_box(lo, hi, size):
+    """Cut the inclusive cell box ``lo..hi`` into boxes of at most ``size`` cells along each axis."""
+    lo, hi = np.asarray(lo), np.asarray(hi)
+    cuts = [np.append(np.arange(a, b + 1, size), b + 1) for a, b in zip(lo, hi)]
+    boxes = []
+    for starts in itertools.product(*[list(zip(c[:-1], c[1:] - 1)) for c in cuts]):
+        boxes.append((np.array([a for a, _ in starts]), np.array([b for _, b in starts])))
+    return boxes
 
 
 def _split_box(lo, hi, parts):

@@ -1,0 +1,192 @@
+"""Fluid forces on production-size IBAMR dumps: time and memory per dump, with and without the
+moving control volume, against the raw read of the patches the stage touches.
+
+Writes (with fishbeam's own IBAMR-format writer, into a temporary folder deleted afterwards) two
+hierarchies around the bundled larva (3.8 mm, its kinematics and morphology) as production runs
+of the method have them: 4 levels, ratio 2, finest cell l/250 (15.2 um, the method's 15.1 um),
+every level cut into patches of at most 32^3 (h1, about 600 patches) or 22^3 cells (h2, about
+2000), over 8 or 16 processor-cluster files, with the variables IBAMR writes (U, P, Omega node;
+F, Div U cell), 1-D big-endian float32, chunked, shuffle + deflate. Then, per hierarchy, dump
+and setting, one fresh process runs the fluid stage on that one dump (``ibamr_chunk``) and
+reports wall and CPU seconds, its peak resident memory (``ru_maxrss``: the whole process,
+Python and libraries included), the patches and bytes read, and the raw read of the touched P
+and U patches with h5py (decompression included) in the same process after the stage.
+
+Last line: ``ratio <stage with the correction / raw read of the touched patches>`` on h1.
+Run: .venv/bin/python benchmarks/fluid_scale.py [--dumps 3]   (about 5 minutes here)
+"""
+
+import argparse
+import json
+import resource
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+HIERARCHIES = {"h1": (32, 8), "h2": (22, 16)}  # largest patch (cells per axis), processor files
+
+
+def write_trial(folder, n_dumps):
+    """Kinematics, morphology, head frame and the dumps of both hierarchies under ``folder``."""
+    from fishbeam.frames import orientation_dataset
+    from fishbeam.reference.larva import LarvaTrial
+
+    larva = LarvaTrial()
+    kin = larva.kinematics()
+    kin.to_netcdf(folder / "kinematics.nc")
+    larva.morphology().to_netcdf(folder / "morphology.nc")
+    orientation_dataset(kin).to_netcdf(folder / "frame.nc")
+    with ProcessPoolExecutor(2) as pool:  # the two hierarchies side by side, one core each
+        jobs = [pool.submit(_write_hierarchy, folder, name, n_dumps) for name in HIERARCHIES]
+        for job in jobs:
+            print(job.result(), flush=True)
+
+
+def _write_hierarchy(folder, name, n_dumps):
+    from fishbeam.reference.production import write_production_dumps
+
+    size, files = HIERARCHIES[name]
+    t0 = time.time()
+    levels, dumps = write_production_dumps(folder / name, n_dumps, size, files)
+    disk = sum(f.stat().st_size for f in dumps[0].glob("*.samrai")) / 1e6
+    cells = sum(int(np.prod(u - a + 1)) for L in levels for a, u in L.boxes)
+    return (
+        f"{name}: {sum(len(L.boxes) for L in levels)} patches (per level {[len(L.boxes) for L in levels]}, at most "
+        f"{size}^3 cells, {files} processor files), {cells / 1e6:.1f} M cells, {disk:.0f} MB per dump on disk "
+        f"(U, P, Omega, F, Div U); {n_dumps} dumps written in {time.time() - t0:.0f} s"
+    )
+
+
+def run_one(folder, hierarchy, dump, control):
+    """The child: the fluid stage on one dump, then the raw read of what it touched (prints JSON)."""
+    import h5py
+    import xarray as xr
+
+    from fishbeam.fluidforces import (
+        CFDUnits,
+        ControlVolume,
+        SurfaceParameters,
+        dump_terms,
+        finest_cell,
+        quadrature_points,
+    )
+    from fishbeam.ibamr import VisItDump, list_dumps
+    from fishbeam.kinematics import FrameInterpolator, KinematicsInterpolator
+    from fishbeam.morphology import on_grid
+
+    def load(name):
+        with xr.open_dataset(folder / name) as ds:
+            return ds.load()
+
+    kin, morph, frame = load("kinematics.nc"), load("morphology.nc"), load("frame.nc")
+    dumps = list_dumps(folder / hierarchy)
+    units = CFDUnits(1e-3, 1e-3, 1e-6)
+    finest = finest_cell(dumps, units)
+    surface, cvol = SurfaceParameters(), ControlVolume(enabled=control)
+    w0, c0 = time.perf_counter(), time.process_time()
+    # what fishbeam.fluidforces.ibamr_chunk does per dump, on a dump this process keeps open
+    ki = KinematicsInterpolator(kin)
+    morph = on_grid(morph, ki.s)
+    offset = surface.offset_m(finest)
+    counts = cvol.counts(morph, surface, offset, finest)
+    with VisItDump.open(dumps[dump]) as d:
+        dump_terms(d, ki, FrameInterpolator(frame), morph, units, 1000.0, 0.8301e-3, surface, offset, cvol, counts)
+        wall, cpu = time.perf_counter() - w0, time.process_time() - c0
+        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # MiB (Linux reports kB)
+        touched = [d.patches[i] for i in sorted(d.patches_read)]
+        n_patches, bytes_read = len(d.patches), d.bytes_read
+    files = {}
+    r0 = time.perf_counter()
+    nbytes = 0
+    for p in touched:
+        if p.cluster not in files:
+            files[p.cluster] = h5py.File(dumps[dump] / f"processor_cluster.{p.cluster:05d}.samrai", "r")
+        g = files[p.cluster][f"processor.{p.processor:05d}/level.{p.level:05d}/patch.{p.number:05d}"]
+        for comp in ("P", "U.00", "U.01", "U.02"):
+            nbytes += g[comp][()].nbytes
+    raw = time.perf_counter() - r0
+    for f in files.values():
+        f.close()
+    points = quadrature_points(counts, surface.points_per_ring) if control else 0
+    print(
+        json.dumps(
+            {
+                "wall": wall,
+                "cpu": cpu,
+                "peak_mib": peak,
+                "patches_read": len(touched),
+                "patches_total": n_patches,
+                "bytes_read": bytes_read,
+                "raw_read": raw,
+                "raw_bytes": nbytes,
+                "quadrature_points": points,
+            }
+        )
+    )
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--dumps", type=int, default=3)
+    ap.add_argument("--child", nargs=4, metavar=("FOLDER", "HIERARCHY", "DUMP", "CONTROL"), help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.child:
+        folder, hierarchy, dump, control = args.child
+        run_one(Path(folder), hierarchy, int(dump), control == "1")
+        return
+    folder = Path(tempfile.mkdtemp(prefix="fishbeam-scale-"))
+    try:
+        write_trial(folder, args.dumps)
+        results = {}
+        for name in HIERARCHIES:
+            for control in (False, True):
+                rows = []
+                for k in range(args.dumps):
+                    out = subprocess.run(
+                        [sys.executable, __file__, "--child", str(folder), name, str(k), "1" if control else "0"],
+                        check=True,
+                        capture_output=True,
+                        text=True,
+                    )
+                    r = json.loads(out.stdout.strip().splitlines()[-1])
+                    rows.append(r)
+                    print(
+                        f"{name} {'with' if control else 'without'} correction, dump {k}: "
+                        f"{r['wall']:.2f} s wall, {r['cpu']:.2f} s CPU, peak {r['peak_mib']:.0f} MiB, "
+                        f"{r['patches_read']}/{r['patches_total']} patches read "
+                        f"({r['bytes_read'] / 1e6:.0f} MB as float64), "
+                        f"{r['quadrature_points']} quadrature points; raw read of the touched P, U "
+                        f"{r['raw_read']:.3f} s ({r['raw_bytes'] / 1e6:.0f} MB); "
+                        f"ratio {r['wall'] / r['raw_read']:.1f}",
+                        flush=True,
+                    )
+                results[name, control] = rows
+        med = {key: float(np.median([r["wall"] for r in rows])) for key, rows in results.items()}
+        peak = {key: max(r["peak_mib"] for r in rows) for key, rows in results.items()}
+        touched = {key: float(np.median([r["patches_read"] for r in rows])) for key, rows in results.items()}
+        raw = float(np.median([r["raw_read"] for r in results["h1", True]]))
+        for name in HIERARCHIES:
+            print(
+                f"{name}: median {med[name, False]:.2f} s per dump without the correction, {med[name, True]:.2f} s "
+                f"with it (x{med[name, True] / med[name, False]:.2f}); peak {peak[name, False]:.0f} / "
+                f"{peak[name, True]:.0f} MiB"
+            )
+        per_patch = {name: med[name, True] / touched[name, True] for name in HIERARCHIES}
+        print(f"cost per touched patch, h2 over h1 (with the correction): {per_patch['h2'] / per_patch['h1']:.2f}")
+        print(
+            f"a 1000-dump trial (h1, with the correction): {1000 * med['h1', True] / 3600:.2f} core-hours; "
+            f"jobs of peak {peak['h1', True]:.0f} MiB: {int(24 * 1024 // peak['h1', True])} fit in 24 GiB"
+        )
+        print(f"ratio {med['h1', True] / raw:.1f}")
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()
