@@ -47,7 +47,7 @@ fluid:
   control_volume:             # forces on the body, not on the offset surface (moving control volume)
     enabled: true             # default for ibamr trials; the manifest's control_volume column overrides
     points_per_cell: 1.5      # quadrature points per finest cell and direction, in the band next to the surface
-    core_points_per_cell: 0.5 # the same in the body's interior inside that band (smooth, moves with the body)
+    core_points_per_cell: 0.25 # the same in the body's interior inside that band (smooth, moves with the body)
     band_cells: 2.0           # how far the band reaches inside the skin, in finest cells (the IB kernel's reach)
 
 # uncertainty bands on N, Q and M per trial (results/<trial>/uncertainty.nc)

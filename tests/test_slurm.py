@@ -39,35 +39,109 @@ def _completed_jobs(name):
     return [l for l in JOBCOMP.read_text().splitlines() if f"Name={name} " in l and "JobState=COMPLETED" in l]
 
 
-def test_default_workflow_through_slurm_equals_local_run(cluster, ran, tmp_path):
+def _submitted(log):
+    """(rule, SLURM job id) of every job the SLURM executor submitted, from Snakemake's console."""
+    return re.findall(r"Job \d+ has been submitted with SLURM jobid (\d+) \(log: [^)]*rule_(\w+?)/", log)
+
+
+def test_larva_trial_through_slurm_equals_local_run(cluster, ran, tmp_path):
+    """The bundled larva's stages through SLURM, its dumps in 5 fluid-force jobs (the local run has
+    2): every job completes in SLURM's own records and the outputs equal the local run's bytes."""
     local, _ = ran
     project = copy_project(tmp_path)
-    extra = tmp_path / "chunks.yaml"
-    extra.write_text("fluid:\n  chunks: 4\n")  # more fluid-force jobs than the local run's 2
+    targets = ["larva/fluid_forces.nc", "larva/internal_forces.nc", "larva/power.nc", "larva-truth/internal_forces.nc"]
     t0 = time.time()
-    r = smk(project, "--profile", "profiles/slurm", "--configfile", "config/config.yaml", str(extra))
+    r = smk(
+        project,
+        "--profile",
+        "profiles/slurm",
+        *[f"results/{t}" for t in targets],
+        "--config",
+        "fluid={" + _fluid_config(project, dumps_per_chunk=6) + "}",
+    )
     log = r.stdout + r.stderr
     run_id = re.search(r"SLURM run ID: ([0-9a-f-]{36})", log)
     assert run_id, log[-3000:]
-    # SLURM's own records: every submitted job completed under this run's name
-    n_submitted = len(re.findall(r"Job \d+ has been submitted with SLURM jobid (\d+)", log))
-    assert n_submitted >= 10, log[-3000:]
+    jobs = _submitted(log)
+    assert sum(rule == "fluid_forces_chunk" for _, rule in jobs) == 5, log[-3000:]
     time.sleep(2)
-    assert len(_completed_jobs(run_id.group(1))) == n_submitted
+    assert len(_completed_jobs(run_id.group(1))) == len(jobs)
     assert subprocess.run(["squeue", "-h"], capture_output=True, text=True).stdout.strip() == ""
-    # outputs equal the local run (the 4-chunk gather included)
-    for rel in (
-        "larva/fluid_forces.nc",
-        "larva/internal_forces.nc",
-        "larva/power.nc",
-        "larva/fictitious_forces.nc",
-        "larva-truth/internal_forces.nc",
-        "validation/cantilever.nc",
-        "validation/reconstruction.nc",
-    ):
+    for rel in targets + ["larva/fictitious_forces.nc"]:
         with xr.open_dataset(local / "results" / rel) as a, xr.open_dataset(project / "results" / rel) as b:
             assert a.identical(b), rel
     assert (project / "results/larva/fluid_forces.nc").read_bytes() == (
         local / "results/larva/fluid_forces.nc"
     ).read_bytes()
-    print(f"SLURM run: {n_submitted} jobs in {time.time() - t0:.0f} s")
+    print(f"SLURM run: {len(jobs)} jobs in {time.time() - t0:.0f} s")
+
+
+def _fluid_config(project, **changes):
+    """The project's fluid config with ``changes``, as a --config value (YAML flow mapping)."""
+    import yaml
+
+    fluid = yaml.safe_load((project / "config" / "config.yaml").read_text())["fluid"]
+    fluid.update(changes)
+    return ", ".join(f"{k}: {yaml.safe_dump(v, default_flow_style=True).strip()}" for k, v in fluid.items())
+
+
+def test_production_size_chunk_within_its_memory_request(cluster, tmp_path):
+    """One fluid-force job of a production-size trial (the larva at l/250: 4 levels, 602 patches of
+    at most 32^3 cells over 8 processor files; two dumps, P and U) through SLURM with the
+    control volume: SLURM gives it the rule's mem_mb, and the job's own peak memory (Snakemake's
+    benchmark of it) stays within that request."""
+    import yaml
+
+    from fishbeam.reference.larva import LarvaTrial
+    from fishbeam.reference.production import write_production_dumps
+
+    project = copy_project(tmp_path)
+    data = project / "data" / "production"
+    levels, _ = write_production_dumps(data / "viz", n_dumps=2, extra=False)
+    assert sum(len(L.boxes) for L in levels) > 500
+    larva = LarvaTrial()
+    larva.kinematics().to_netcdf(data / "kinematics.nc")
+    larva.morphology().to_netcdf(data / "morphology.nc")
+    header = (project / "config" / "trials.tsv").read_text().splitlines()[0].split("\t")
+    row = dict.fromkeys(header, "")
+    row.update(
+        trial="production",
+        kinematics="../data/production/kinematics.nc",
+        morphology="../data/production/morphology.nc",
+        fluid_source="ibamr",
+        dumps="../data/production/viz",
+        fluid_density="1000",
+        viscosity="0.0008301",
+        cfd_length_unit="0.001",
+        cfd_time_unit="0.001",
+        cfd_mass_unit="0.000001",
+        nondimensional="false",
+        control_volume="true",
+    )
+    manifest = project / "config" / "production.tsv"
+    manifest.write_text("\t".join(header) + "\n" + "\t".join(row[c] for c in header) + "\n")
+    mem_mb = yaml.safe_load((project / "config" / "config.yaml").read_text())["fluid"]["job"]["mem_mb"]
+    r = smk(
+        project,
+        "--profile",
+        "profiles/slurm",
+        "results/production/fluid_chunks/chunk0.nc",
+        "--config",
+        f"trials={manifest}",
+        "validation={comparisons: {}}",
+    )
+    log = r.stdout + r.stderr
+    (job,) = [j for j, rule in _submitted(log) if rule == "fluid_forces_chunk"]
+    time.sleep(2)
+    record = [l for l in JOBCOMP.read_text().splitlines() if f"JobId={job} " in l]
+    assert record and "JobState=COMPLETED" in record[0], record
+    tres = re.search(r"Tres=\S*mem=(\d+)M", record[0])
+    assert tres and int(tres.group(1)) == mem_mb, record[0]  # SLURM was asked for the rule's mem_mb
+    bench = (project / "logs/production/benchmarks/fluid_chunk0.tsv").read_text().splitlines()
+    cols = dict(zip(bench[0].split("\t"), bench[1].split("\t")))
+    peak = float(cols["max_rss"])
+    assert 0 < peak <= mem_mb, cols
+    with xr.open_dataset(project / "results/production/fluid_chunks/chunk0.nc") as ds:
+        assert ds.sizes["time"] == 2 and ds.attrs["control_volume"] == 1
+        assert ds.attrs["quadrature_points_per_dump"] > 100_000 and ds.patches_read.values.min() > 20
+    print(f"production chunk: peak {peak:.0f} MB of {mem_mb} MB requested, {cols['s']} s")

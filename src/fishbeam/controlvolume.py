@@ -97,8 +97,10 @@ def station_cell_sizes(surface):
 
 def quadrature_counts(sizes, points_per_cell, finest, band=0.0, core_points_per_cell=None):
     """Gauss points of every station cell for ``points_per_cell`` points per finest grid cell
-    ``finest`` [m] along each direction (at least one; a cell whose size is within 5 % of a whole
-    number of grid cells gets that many times ``points_per_cell``, not one more).
+    ``finest`` [m] along each direction (at least two, so that the blend's geometry, of degree 3
+    in each direction with a linear field, is integrated exactly: volume, centroid, the momentum of
+    a uniform or linear flow; a cell whose size is within 5 % of a whole number of grid cells gets
+    that many times ``points_per_cell``, not one more).
 
     With ``band`` [m] the radial direction is split in two: the outer band, ``band`` deep inside
     the surface along the shortest radius (the offset plus the reach of the immersed boundary's
@@ -116,9 +118,10 @@ def quadrature_counts(sizes, points_per_cell, finest, band=0.0, core_points_per_
 
     def n(size, ppc):
         x = ppc * size / finest
-        return np.maximum(1, np.ceil(x - 0.05 * ppc)).astype(int)
+        return np.maximum(2, np.ceil(x - 0.05 * ppc)).astype(int)
 
-    split = np.clip(1.0 - band / np.where(r_min > 0, r_min, np.inf), 0.0, 1.0) if band > 0 else np.zeros_like(r_max)
+    safe = np.where(r_min > 0, r_min, 1.0)
+    split = np.where((r_min > 0) & (band > 0), np.clip(1.0 - band / safe, 0.0, 1.0), 0.0)
     core_ppc = points_per_cell if core_points_per_cell is None else core_points_per_cell
     out = np.zeros((sizes.shape[0], 2, 4))
     out[:, 1, 0] = split
@@ -133,38 +136,53 @@ def quadrature_counts(sizes, points_per_cell, finest, band=0.0, core_points_per_
 
 
 def _cell_rule(V, C, st, k, counts, r0=0.0, r1=1.0):
-    """Points, Jacobians (with the Gauss weights) and arc lengths of cells ``k`` that share
-    ``counts``, over the radial zone ``r0 .. r1`` (per cell: arrays of k's size, or numbers)."""
-    m = V.shape[1]
+    """Points, Jacobians and arc lengths of cells ``k`` that share ``counts``, over the radial zone
+    ``r0 .. r1`` (per cell: arrays of k's size, or numbers).
+
+    With ``a = c_k``, ``b = c_k+1 - c_k``, ``c = V_k,j - c_k``, ``d = (V_k+1,j - c_k+1) - c``,
+    ``e = V_k,j+1 - V_k,j`` and ``f`` its change from ring k to k + 1, the blend is
+
+        X = a + sigma b + r (c + sigma d) + r psi (e + sigma f),
+
+    so that ``X_r x X_psi = r (c + sigma d) x (e + sigma f)`` and the Jacobian is
+    ``r (r1 - r0) (b + r (d + psi f)) . g(sigma)``, ``g`` that cross product: one cross product per
+    axial station and vertex, not per point.
+
+    Returns X (k, m, na, nr, np, 3), J (same without the last axis), the Gauss weights W
+    (na, nr, np) and s_axial (k, na), the arc length of each axial station.
+    """
     gs, ws = _gauss(counts[0])
     gr, wr = _gauss(counts[1])
     gp, wp = _gauss(counts[2])
-    S, R, Pp = (a.ravel() for a in np.meshgrid(gs, gr, gp, indexing="ij"))  # (g,)
-    W = (ws[:, None, None] * wr[None, :, None] * wp[None, None, :]).ravel()
-    r0 = np.broadcast_to(np.asarray(r0, float), k.shape)[:, None, None, None]
-    r1 = np.broadcast_to(np.asarray(r1, float), k.shape)[:, None, None, None]
-    j = np.arange(m)
-    jn = (j + 1) % m
-    p = Pp[None, None, :, None]
-    # (cells k, j, g, 3)
-    Vk = V[k][:, j, None, :] * (1 - p) + V[k][:, jn, None, :] * p
-    Vk1 = V[k + 1][:, j, None, :] * (1 - p) + V[k + 1][:, jn, None, :] * p
-    Ck, Ck1 = C[k][:, None, None, :], C[k + 1][:, None, None, :]
-    r = r0 + (r1 - r0) * R[None, None, :, None]
-    sg = S[None, None, :, None]
-    Pk = Ck + r * (Vk - Ck)
-    Pk1 = Ck1 + r * (Vk1 - Ck1)
-    X = (1 - sg) * Pk + sg * Pk1
-    X_s = Pk1 - Pk
-    X_r = ((1 - sg) * (Vk - Ck) + sg * (Vk1 - Ck1)) * (r1 - r0)
-    dVk = (V[k][:, jn] - V[k][:, j])[:, :, None, :]
-    dVk1 = (V[k + 1][:, jn] - V[k + 1][:, j])[:, :, None, :]
-    X_p = r * ((1 - sg) * dVk + sg * dVk1)
-    J = np.einsum("...i,...i->...", X_s, np.cross(X_r, X_p))
-    # arc length of every point: one of the cells' axial Gauss stations
+    r0 = np.broadcast_to(np.asarray(r0, float), k.shape)
+    r1 = np.broadcast_to(np.asarray(r1, float), k.shape)
+    Vk, Vk1 = V[k], V[k + 1]  # (K, m, 3)
+    Ck, Ck1 = C[k][:, None, :], C[k + 1][:, None, :]
+    c = Vk - Ck
+    d = (Vk1 - Ck1) - c
+    e = np.roll(Vk, -1, axis=1) - Vk
+    f = (np.roll(Vk1, -1, axis=1) - Vk1) - e
+    sg = gs[None, None, :, None]  # (1, 1, na, 1)
+    cs = c[:, :, None] + sg * d[:, :, None]  # (K, m, na, 3)
+    es = e[:, :, None] + sg * f[:, :, None]
+    g = np.cross(cs, es)
+    beta = np.einsum("kni,kmai->kma", (Ck1 - Ck), g)  # b . g
+    delta = np.einsum("kmai,kmai->kma", d[:, :, None], g)
+    phi = np.einsum("kmai,kmai->kma", f[:, :, None], g)
+    r = r0[:, None] + (r1 - r0)[:, None] * gr[None]  # (K, nr)
+    rr = r[:, None, None, :, None]
+    J = (
+        (r1 - r0)[:, None, None, None, None]
+        * rr
+        * (beta[..., None, None] + rr * (delta[..., None, None] + gp * phi[..., None, None]))
+    )
+    W = ws[:, None, None] * wr[None, :, None] * wp[None, None, :]
+    a_s = Ck[:, :, None] + sg * (Ck1 - Ck)[:, :, None]  # (K, 1, na, 3)
+    X = a_s[:, :, :, None, None] + rr[..., None] * (
+        cs[:, :, :, None, None] + gp[:, None] * es[:, :, :, None, None]
+    )
     s_axial = (1 - gs)[None, :] * st[k][:, None] + gs[None, :] * st[k + 1][:, None]  # (k, na)
-    axial_index = np.broadcast_to(np.repeat(np.arange(gs.size), gr.size * gp.size)[None, None, :], J.shape)
-    return X, J, W, s_axial, axial_index
+    return X, J, W, s_axial
 
 
 def _zones(counts, n_cells):
@@ -193,7 +211,7 @@ def quadrature_blocks(surface, counts, max_points=1 << 19):
     zones = _zones(counts, n_cells)
     ends = np.concatenate([zones[:, 1:, 0], np.ones((n_cells, 1))], axis=1)  # each zone's outer fraction
     # orientation of the blend from one centre point per cell (the rings' winding fixes it)
-    _, J1, _, _, _ = _cell_rule(V, C, st, np.arange(n_cells), (1, 1, 1))
+    _, J1, _, _ = _cell_rule(V, C, st, np.arange(n_cells), (1, 1, 1))
     sign = np.sign(np.median(J1[J1 != 0])) if np.any(J1 != 0) else 1.0
     per_cell = m * zones[:, :, 1:].prod(axis=2).sum(axis=1)
     start = 0
@@ -208,16 +226,17 @@ def quadrature_blocks(surface, counts, max_points=1 << 19):
             zc = zones[cells, z, 1:].astype(int)
             for c in np.unique(zc[zc.min(axis=1) > 0], axis=0):
                 k = cells[np.all(zc == c, axis=1)]
-                X, J, W, s_axial, axial_index = _cell_rule(V, C, st, k, tuple(c), zones[k, z, 0], ends[k, z])
+                X, J, W, s_axial = _cell_rule(V, C, st, k, tuple(c), zones[k, z, 0], ends[k, z])
                 J = J * sign
                 jmin, jmax = min(jmin, float(J.min())), max(jmax, float(J.max()))
                 pts.append(X.reshape(-1, 3))
-                wts.append((J * W[None, None, :]).ravel())
-                si.append((offset + np.arange(k.size)[:, None, None] * c[0] + axial_index).ravel())
+                wts.append((J * W).ravel())
+                axial = np.arange(k.size)[:, None, None, None, None] * c[0] + np.arange(c[0])[:, None, None]
+                si.append(np.broadcast_to(offset + axial, J.shape).ravel())
                 sv.append(s_axial.ravel())
                 sseg.append(np.repeat(cell_seg[k], c[0]))
                 offset += s_axial.size
-                seg.append(np.broadcast_to(cell_seg[k][:, None, None], J.shape).ravel())
+                seg.append(np.broadcast_to(cell_seg[k][:, None, None, None, None], J.shape).ravel())
         yield {
             "points": np.concatenate(pts),
             "weights": np.concatenate(wts),

@@ -120,7 +120,7 @@ class ControlVolume:
     enabled: bool = True
     points_per_cell: float = 1.5
     body_volume: float | None = None
-    core_points_per_cell: float = 0.5
+    core_points_per_cell: float = 0.25
     band_cells: float = 2.0
 
     def counts(self, morph: xr.Dataset, surface: SurfaceParameters, offset: float, finest: float):

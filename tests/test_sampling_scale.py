@@ -1,0 +1,169 @@
+"""The scalable AMR sampler and the enclosed-volume rule: the same answers as the whole-field
+algorithm on real IBAMR output, bounded memory on many patches and points, each patch read once."""
+
+import tracemalloc
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fishbeam import amr
+from fishbeam import controlvolume as cv
+from fishbeam.amr import Sampler, WholeFieldSampler
+from fishbeam.ibamr import VisItDump
+from fishbeam.morphology import larva_morphology
+from fishbeam.reference.dumps import tiled_hierarchy, write_visit_dump
+from fishbeam.surface import body_surface
+
+REAL = Path(__file__).parents[1] / "data" / "ibamr-eel3d" / "viz_eel3d"
+
+
+@pytest.mark.parametrize("dump", ["visit_dump.00120", "visit_dump.00200"])
+@pytest.mark.parametrize("variable", ["U", "P"])
+def test_brick_sampler_equals_the_whole_field_algorithm_on_real_ibamr_output(dump, variable):
+    """Values, gradients and levels bit for bit, at points over every level of IBAMR's own dump
+    (node- and cell-centred data, anisotropic cells, patch boundaries, coarse-level fallbacks)."""
+    d = VisItDump.open(REAL / dump)
+    info = d.describe()
+    rng = np.random.default_rng(7)
+    fine = info["levels"][-1]
+    pts = np.concatenate(
+        [
+            rng.uniform(fine["box_lower"], fine["box_upper"], (4000, 3)),
+            rng.uniform(np.array(info["domain_lower"]) + 1e-6, np.array(info["domain_upper"]) - 1e-6, (2000, 3)),
+        ]
+    )
+    for gradient in (False, True):
+        a = Sampler(d, variable).sample(pts, gradient=gradient)
+        b = WholeFieldSampler(d, variable).sample(pts, gradient=gradient)
+        np.testing.assert_array_equal(a[0], b[0])
+        np.testing.assert_array_equal(a[2], b[2])
+        if gradient:
+            np.testing.assert_array_equal(a[1], b[1])
+    assert len(np.unique(a[2])) == 3  # every level was used
+
+
+def test_brick_sampler_reads_only_touched_patches_once_and_splits_blocks(monkeypatch):
+    """Across calls and blocks (BLOCK made small), every patch is read once, and a point set that
+    touches one corner of the finest level reads fewer patches than the dump holds."""
+    monkeypatch.setattr(amr, "BLOCK", 97)
+    d = VisItDump.open(REAL / "visit_dump.00160")
+    reads = []
+    s = Sampler(d, "U")
+    original = s._read
+
+    def counting(patch):
+        if patch.index not in s._cache:
+            reads.append(patch.index)
+        return original(patch)
+
+    s._read = counting
+    fine = d.describe()["levels"][-1]
+    lo, hi = np.array(fine["box_lower"]), np.array(fine["box_upper"])
+    pts = np.random.default_rng(1).uniform(lo, lo + 0.2 * (hi - lo), (1000, 3))
+    v1, g1, _ = s.sample(pts, gradient=True)
+    v2, _, _ = s.sample(pts[::-1], gradient=False)
+    assert len(reads) == len(set(reads)) < len(d.patches)
+    np.testing.assert_array_equal(v1[::-1], v2)
+    ref = WholeFieldSampler(d, "U").sample(pts, gradient=True)
+    np.testing.assert_array_equal(g1, ref[1])
+
+
+def test_sampling_memory_does_not_grow_with_points_times_patches(tmp_path):
+    """A level cut into 4096 patches of 4^3 cells and 400 000 points: the old patch test alone
+    would allocate points x patches x 3 booleans (4.9 GB); the sampler stays under 200 MB and
+    interpolates a linear field exactly."""
+    n = 64
+    xlo, levels = tiled_hierarchy([0.0, 0.0, 0.0], [1.0, 1.0, 1.0], [n, n, n], [], max_patch=4)
+    assert len(levels[0].boxes) == 4096
+
+    def field(x):
+        return np.stack([1 + 2 * x[:, 0] - x[:, 1], 3 * x[:, 2], x[:, 0] + x[:, 1] + x[:, 2]], 1)
+
+    folder = write_visit_dump(tmp_path / "visit_dump.00000", 0.0, 0, xlo, levels, {"U": (field, False)}, n_clusters=4)
+    pts = np.random.default_rng(3).uniform(0.01, 0.99, (400_000, 3))
+    with VisItDump.open(folder) as d:
+        tracemalloc.start()
+        v, _, _ = Sampler(d, "U").sample(pts)
+        peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+    assert peak < 200e6, peak
+    np.testing.assert_allclose(v, field(pts), rtol=0, atol=2e-6)  # float32 data
+
+
+def test_cell_centred_data_across_levels_and_patches(tmp_path):
+    """Cell-centred data on a 2-level tiled hierarchy: a linear field is interpolated exactly and
+    its gradient is exact, the same as the whole-field algorithm, on both levels."""
+    xlo, levels = tiled_hierarchy([0, 0, 0], [2.0, 1.0, 1.0], [16, 8, 8], [([0.5, 0.25, 0.25], [1.5, 0.75, 0.75])], 2, 5)
+
+    def field(x):
+        return (3 * x[:, 0] - x[:, 1] + 0.5 * x[:, 2])[:, None]
+
+    folder = write_visit_dump(tmp_path / "visit_dump.00000", 0.0, 0, xlo, levels, {"C": (field, True)})
+    pts = np.random.default_rng(5).uniform([0.1, 0.1, 0.1], [1.9, 0.9, 0.9], (3000, 3))
+    with VisItDump.open(folder) as d:
+        v, g, lev = Sampler(d, "C").sample(pts, gradient=True)
+        ref = WholeFieldSampler(d, "C").sample(pts, gradient=True)
+    assert set(np.unique(lev)) == {0, 1}
+    np.testing.assert_allclose(v, field(pts), atol=2e-6)
+    np.testing.assert_allclose(g[:, 0], np.tile([3.0, -1.0, 0.5], (len(pts), 1)), atol=2e-5)
+    for a, b in zip((v, g, lev), ref):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_tiled_hierarchy_nests_and_covers():
+    xlo, levels = tiled_hierarchy([0, 0, 0], [8.0, 4.0, 4.0], [16, 8, 8], [([2, 1, 1], [6, 3, 3])], 2, 5)
+    for L, lev in enumerate(levels):
+        cells = np.zeros(tuple(np.max([u for _, u in lev.boxes], axis=0) + 1), int)
+        for lo, hi in lev.boxes:
+            assert np.all(hi - lo + 1 <= 5)
+            cells[tuple(slice(a, b + 1) for a, b in zip(lo, hi))] += 1
+        assert cells.max() == 1  # disjoint
+    lo1 = np.min([lo for lo, _ in levels[1].boxes], axis=0)
+    hi1 = np.max([hi for _, hi in levels[1].boxes], axis=0)
+    assert np.all(lo1 % 2 == 0) and np.all((hi1 + 1) % 2 == 0)  # aligned to the coarser cells
+    assert np.all(lo1 // 2 >= 1) and np.all(hi1 // 2 <= np.array([16, 8, 8]) - 2)  # nested inside level 0
+
+
+def _larva_surface(offset):
+    m = larva_morphology()
+    s = m.s.values
+    cl = np.stack([s, 2e-4 * np.sin(2 * np.pi * s / s[-1]), 0 * s], 1)
+    return body_surface(cl, s, m.width.values, m.height.values, np.array([0.0, 0, 1]), 40, 6, 48, offset)
+
+
+def test_zoned_quadrature_is_exact_for_volume_and_linear_fields():
+    """The band and core rule with per-cell counts integrates 1 and x exactly (the blend's
+    Jacobian is exact): the mesh's volume and centroid, whatever the counts."""
+    surf = _larva_surface(5e-5)
+    sizes = cv.station_cell_sizes(surf)
+    for ppc, core, band in ((1.5, 0.5, 8e-5), (1.0, None, 0.0), (2.5, 0.25, 4e-5)):
+        counts = cv.quadrature_counts(sizes, ppc, 1.5e-5, band, core)
+        blocks = list(cv.quadrature_blocks(surf, counts, max_points=20_000))
+        assert len(blocks) > 1
+        w = np.concatenate([b["weights"] for b in blocks])
+        x = np.concatenate([b["points"] for b in blocks])
+        assert w.sum() == pytest.approx(surf.mesh.volume, rel=1e-9)
+        # the rule spans bilinear quads, the mesh their two triangles: equal to ~1e-9 of the length
+        np.testing.assert_allclose((x * w[:, None]).sum(0)[:2] / w.sum(), surf.mesh.center_mass[:2], rtol=0, atol=4e-12)
+        for b in blocks:  # every point's station and segment
+            assert b["s_values"][b["s_index"]].shape == b["weights"].shape
+            np.testing.assert_array_equal(b["s_segment"][b["s_index"]], b["segment"])
+
+
+def test_quadrature_counts_follow_the_cells():
+    """Counts per cell from its own size: more points where the volume is thick, a core of few
+    points inside the band, at least one point, and one more only past 5 % of a whole cell."""
+    surf = _larva_surface(5e-5)
+    sizes = cv.station_cell_sizes(surf)
+    counts = cv.quadrature_counts(sizes, 2.0, 1.5e-5, 8e-5, 0.5)
+    band, core = counts[:, 1, 1:], counts[:, 0, 1:]
+    assert band.min() >= 1
+    thick, thin = np.argmax(sizes[:, 1]), np.argmin(sizes[6:-7, 1]) + 6  # body cells (not the caps)
+    assert band[thick].prod() + core[thick].prod() > band[thin].prod() + core[thin].prod()
+    assert np.all(core[counts[:, 1, 0] == 0] == 0)  # no core where the band fills the section
+    assert np.all(counts[:, 1, 0] < 1)
+    one = cv.quadrature_counts(np.array([[1.02e-5, 1e-5, 1e-5, 2.05e-5]]), 1.0, 1e-5)
+    np.testing.assert_array_equal(one[0, 1, 1:], [2, 2, 2])  # 2.05 cells: within 5 % of 2
+    two = cv.quadrature_counts(np.array([[3.02e-5, 1e-5, 1e-5, 4.2e-5]]), 1.0, 1e-5)
+    np.testing.assert_array_equal(two[0, 1, 1:], [3, 2, 5])
