@@ -12,7 +12,10 @@ reports wall and CPU seconds, its peak resident memory (``ru_maxrss``: the whole
 Python and libraries included), the patches and bytes read, and the raw read of the touched P
 and U patches with h5py (decompression included) in the same process after the stage.
 
-Last line: ``ratio <stage with the correction / raw read of the touched patches>`` on h1.
+On h1 the method's own whole-field algorithm (every patch read, gradient fields formed on whole
+levels, :class:`fishbeam.amr.WholeFieldSampler`) runs once on one dump, without the correction,
+for comparison. Last line: ``ratio <stage with the correction / raw read of the touched
+patches>`` on h1.
 Run: .venv/bin/python benchmarks/fluid_scale.py [--dumps 3]   (about 5 minutes here)
 """
 
@@ -63,7 +66,7 @@ def _write_hierarchy(folder, name, n_dumps):
     )
 
 
-def run_one(folder, hierarchy, dump, control):
+def run_one(folder, hierarchy, dump, control, read_all=False):
     """The child: the fluid stage on one dump, then the raw read of what it touched (prints JSON)."""
     import h5py
     import xarray as xr
@@ -96,7 +99,20 @@ def run_one(folder, hierarchy, dump, control):
     offset = surface.offset_m(finest)
     counts = cvol.counts(morph, surface, offset, finest)
     with VisItDump.open(dumps[dump]) as d:
-        dump_terms(d, ki, FrameInterpolator(frame), morph, units, 1000.0, 0.8301e-3, surface, offset, cvol, counts)
+        dump_terms(
+            d,
+            ki,
+            FrameInterpolator(frame),
+            morph,
+            units,
+            1000.0,
+            0.8301e-3,
+            surface,
+            offset,
+            cvol,
+            counts,
+            read_all=read_all,
+        )
         wall, cpu = time.perf_counter() - w0, time.process_time() - c0
         peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # MiB (Linux reports kB)
         touched = [d.patches[i] for i in sorted(d.patches_read)]
@@ -131,14 +147,23 @@ def run_one(folder, hierarchy, dump, control):
     )
 
 
+def _child(folder, name, dump, control, read_all=False):
+    """One dump in a fresh process (so that its peak memory is its own)."""
+    args = [str(folder), name, str(dump), "1" if control else "0", "1" if read_all else "0"]
+    out = subprocess.run([sys.executable, __file__, "--child", *args], check=True, capture_output=True, text=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dumps", type=int, default=3)
-    ap.add_argument("--child", nargs=4, metavar=("FOLDER", "HIERARCHY", "DUMP", "CONTROL"), help=argparse.SUPPRESS)
+    ap.add_argument(
+        "--child", nargs=5, metavar=("FOLDER", "HIERARCHY", "DUMP", "CONTROL", "ALL"), help=argparse.SUPPRESS
+    )
     args = ap.parse_args()
     if args.child:
-        folder, hierarchy, dump, control = args.child
-        run_one(Path(folder), hierarchy, int(dump), control == "1")
+        folder, hierarchy, dump, control, read_all = args.child
+        run_one(Path(folder), hierarchy, int(dump), control == "1", read_all == "1")
         return
     folder = Path(tempfile.mkdtemp(prefix="fishbeam-scale-"))
     try:
@@ -148,13 +173,7 @@ def main():
             for control in (False, True):
                 rows = []
                 for k in range(args.dumps):
-                    out = subprocess.run(
-                        [sys.executable, __file__, "--child", str(folder), name, str(k), "1" if control else "0"],
-                        check=True,
-                        capture_output=True,
-                        text=True,
-                    )
-                    r = json.loads(out.stdout.strip().splitlines()[-1])
+                    r = _child(folder, name, k, control)
                     rows.append(r)
                     print(
                         f"{name} {'with' if control else 'without'} correction, dump {k}: "
@@ -167,6 +186,13 @@ def main():
                         flush=True,
                     )
                 results[name, control] = rows
+        # the method's own algorithm on one dump: every patch read, gradient fields on whole levels
+        base = _child(folder, "h1", 1, False, read_all=True)
+        print(
+            f"h1 whole-field algorithm (the method's), without correction, dump 1: {base['wall']:.2f} s wall, "
+            f"peak {base['peak_mib']:.0f} MiB, {base['patches_read']}/{base['patches_total']} patches read",
+            flush=True,
+        )
         med = {key: float(np.median([r["wall"] for r in rows])) for key, rows in results.items()}
         peak = {key: max(r["peak_mib"] for r in rows) for key, rows in results.items()}
         touched = {key: float(np.median([r["patches_read"] for r in rows])) for key, rows in results.items()}
@@ -182,6 +208,10 @@ def main():
         print(
             f"a 1000-dump trial (h1, with the correction): {1000 * med['h1', True] / 3600:.2f} core-hours; "
             f"jobs of peak {peak['h1', True]:.0f} MiB: {int(24 * 1024 // peak['h1', True])} fit in 24 GiB"
+        )
+        print(
+            f"h1 dump 1 without correction: the whole-field algorithm takes "
+            f"{base['wall'] / results['h1', False][1]['wall']:.1f} times fishbeam's stage"
         )
         print(f"ratio {med['h1', True] / raw:.1f}")
     finally:

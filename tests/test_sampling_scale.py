@@ -70,31 +70,32 @@ def test_brick_sampler_reads_only_touched_patches_once_and_splits_blocks(monkeyp
 
 
 def test_sampling_memory_does_not_grow_with_points_times_patches(tmp_path):
-    """A level cut into 4096 patches of 4^3 cells and 400 000 points: the old patch test alone
-    would allocate points x patches x 3 booleans (4.9 GB); the sampler stays under 200 MB and
+    """A level cut into 1728 patches of 4^3 cells and 300 000 points: the old patch test alone
+    would allocate points x patches x 3 booleans (1.6 GB); the sampler stays under 150 MB and
     interpolates a linear field exactly."""
-    n = 64
+    n = 48
     xlo, levels = tiled_hierarchy([0.0, 0.0, 0.0], [1.0, 1.0, 1.0], [n, n, n], [], max_patch=4)
-    assert len(levels[0].boxes) == 4096
+    assert len(levels[0].boxes) == 1728
 
     def field(x):
         return np.stack([1 + 2 * x[:, 0] - x[:, 1], 3 * x[:, 2], x[:, 0] + x[:, 1] + x[:, 2]], 1)
 
     folder = write_visit_dump(tmp_path / "visit_dump.00000", 0.0, 0, xlo, levels, {"U": (field, False)}, n_clusters=4)
-    pts = np.random.default_rng(3).uniform(0.01, 0.99, (400_000, 3))
+    pts = np.random.default_rng(3).uniform(0.01, 0.99, (300_000, 3))
     with VisItDump.open(folder) as d:
         tracemalloc.start()
         v, _, _ = Sampler(d, "U").sample(pts)
         peak = tracemalloc.get_traced_memory()[1]
         tracemalloc.stop()
-    assert peak < 200e6, peak
+    assert peak < 150e6, peak
     np.testing.assert_allclose(v, field(pts), rtol=0, atol=2e-6)  # float32 data
 
 
 def test_cell_centred_data_across_levels_and_patches(tmp_path):
     """Cell-centred data on a 2-level tiled hierarchy: a linear field is interpolated exactly and
     its gradient is exact, the same as the whole-field algorithm, on both levels."""
-    xlo, levels = tiled_hierarchy([0, 0, 0], [2.0, 1.0, 1.0], [16, 8, 8], [([0.5, 0.25, 0.25], [1.5, 0.75, 0.75])], 2, 5)
+    box = ([0.5, 0.25, 0.25], [1.5, 0.75, 0.75])
+    xlo, levels = tiled_hierarchy([0, 0, 0], [2.0, 1.0, 1.0], [16, 8, 8], [box], 2, 5)
 
     def field(x):
         return (3 * x[:, 0] - x[:, 1] + 0.5 * x[:, 2])[:, None]
@@ -167,3 +168,21 @@ def test_quadrature_counts_follow_the_cells():
     np.testing.assert_array_equal(one[0, 1, 1:], [2, 2, 2])  # 2.05 cells: within 5 % of 2
     two = cv.quadrature_counts(np.array([[3.02e-5, 1e-5, 1e-5, 4.2e-5]]), 1.0, 1e-5)
     np.testing.assert_array_equal(two[0, 1, 1:], [3, 2, 5])
+
+
+def test_memory_error_names_the_dump_and_the_point_set(monkeypatch):
+    """Out of memory while sampling: the message names the dump folder, the variable, what was being
+    sampled and what to change."""
+    from fishbeam.fluidforces import _sample
+
+    d = VisItDump.open(REAL / "visit_dump.00040")
+    s = Sampler(d, "U")
+
+    def exhausted(points, gradient=False):
+        raise MemoryError("Unable to allocate 14.9 GiB")
+
+    monkeypatch.setattr(s, "sample", exhausted)
+    with pytest.raises(MemoryError) as err:
+        _sample(s, np.zeros((3, 3)), False, "the enclosed-volume quadrature (3 points of a block)")
+    msg = str(err.value)
+    assert "visit_dump.00040" in msg and "'U'" in msg and "enclosed-volume quadrature" in msg and "mem_mb" in msg

@@ -12,7 +12,7 @@ import xarray as xr
 
 from conftest import ROOT, copy_project, smk
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("workflow")]  # with the default run it compares
 TOOL = ROOT / "tools" / "slurm-local.sh"
 JOBCOMP = Path("/var/log/slurm/jobcomp.log")
 
@@ -50,14 +50,17 @@ def test_larva_trial_through_slurm_equals_local_run(cluster, ran, tmp_path):
     local, _ = ran
     project = copy_project(tmp_path)
     targets = ["larva/fluid_forces.nc", "larva/internal_forces.nc", "larva/power.nc", "larva-truth/internal_forces.nc"]
+    extra = tmp_path / "chunks.yaml"
+    extra.write_text("fluid:\n  dumps_per_chunk: 6\n")  # 5 fluid-force jobs of the 29 dumps
     t0 = time.time()
     r = smk(
         project,
         "--profile",
         "profiles/slurm",
         *[f"results/{t}" for t in targets],
-        "--config",
-        "fluid={" + _fluid_config(project, dumps_per_chunk=6) + "}",
+        "--configfile",
+        "config/config.yaml",
+        str(extra),
     )
     log = r.stdout + r.stderr
     run_id = re.search(r"SLURM run ID: ([0-9a-f-]{36})", log)
@@ -74,15 +77,6 @@ def test_larva_trial_through_slurm_equals_local_run(cluster, ran, tmp_path):
         local / "results/larva/fluid_forces.nc"
     ).read_bytes()
     print(f"SLURM run: {len(jobs)} jobs in {time.time() - t0:.0f} s")
-
-
-def _fluid_config(project, **changes):
-    """The project's fluid config with ``changes``, as a --config value (YAML flow mapping)."""
-    import yaml
-
-    fluid = yaml.safe_load((project / "config" / "config.yaml").read_text())["fluid"]
-    fluid.update(changes)
-    return ", ".join(f"{k}: {yaml.safe_dump(v, default_flow_style=True).strip()}" for k, v in fluid.items())
 
 
 def test_production_size_chunk_within_its_memory_request(cluster, tmp_path):

@@ -15,21 +15,13 @@ default-resources:
   mem_mb: 2000
   cpus_per_task: 1
 
-# per-rule resources: fluid-force extraction is the heavy, memory-bound stage (it holds the
-# finest AMR patches the body touches); raise `fluid.chunks` in config.yaml to spread a trial's
-# dumps over more jobs
-set-resources:
-  fluid_forces_chunk:
-    mem_mb: 8000
-    runtime: 240
-  bundled_larva:
-    mem_mb: 2000
-    runtime: 60
-  reference_swimmer:
-    runtime: 30
-  offset_study:
-    mem_mb: 4000
-    runtime: 30
+# Every rule declares its own mem_mb and runtime (measured; workflow/rules/*.smk). A fluid-force
+# job takes fluid.dumps_per_chunk dumps, one at a time, and asks for fluid.job.mem_mb and
+# fluid.job.seconds_per_dump per dump (config/config.yaml): set those there, or override a rule
+# here, for example
+# set-resources:
+#   fluid_forces_chunk:
+#     mem_mb: 2000
 
 # Job status: without SLURM accounting storage `sacct` fails and Snakemake waits forever;
 # squeue works everywhere. On clusters with accounting, delete these two lines to use sacct.

@@ -19,7 +19,7 @@ Modules, each with one responsibility:
 ``derivatives`` time derivatives of sampled kinematics
 ``signals``     small signal helpers (dominant period)
 ``ibamr``       reading IBAMR VisIt dumps, lazily
-``amr``         sampling an AMR hierarchy: finest covering patch, interpolation, gradients
+``amr``         sampling an AMR hierarchy in bricks: finest covering level, interpolation, gradients
 ``surface``     offset body surface from centreline and sections
 ``traction``    S1-S3 on faces and grouping into forces per unit length
 ``controlvolume`` forces on the body: momentum flux, enclosed and body momentum, rates
@@ -32,7 +32,9 @@ Modules, each with one responsibility:
 ``validation``  the validation studies (sections 5 and 6)
 ``reference``   analytic and synthetic problems (elastica, modes, swimmer, exact flows, dump writer)
 ``plots``       figures from datasets
-``cli``         the ``fishbeam`` command (inspect-dump, eel3d-inputs)
+``trackers``    tracker keypoints (DeepLabCut, SLEAP, CSV, NumPy) to kinematics.nc
+``uncertainty`` uncertainty bands on N, Q and M (tracking noise, surface offset, spline basis)
+``cli``         the ``fishbeam`` command (inspect-dump, eel3d-inputs, import-kinematics)
 """
 
 __version__ = "0.1.0"

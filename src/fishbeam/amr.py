@@ -32,7 +32,8 @@ import numpy as np
 from .ibamr import VisItDump
 from .io import InputError
 
-BRICK = 16  # grid points along each axis of a brick (>= the 6-point window of a gradient stencil)
+SHIFT = 4
+BRICK = 1 << SHIFT  # grid points along each axis of a brick (>= the 6-point window of a gradient stencil)
 BLOCK = 1 << 17  # points processed at once
 DENSE_TABLE = 1 << 24  # bricks a level may span for a dense lookup table (else sorted searches)
 
@@ -168,8 +169,8 @@ class _Bricks:
     def _flat(self, idx):
         """Row of ``idx`` (..., d) in ``rows`` (the all-NaN brick's rows where no brick holds it)."""
         B = BRICK
-        b = idx // B
-        loc = idx - b * B
+        b = idx >> SHIFT  # floor division by the brick size, negative indices included
+        loc = idx & (B - 1)
         b = b - self.origin
         inside = np.all((b >= 0) & (b < self.extent), axis=-1)
         if self.table is not None:
@@ -202,7 +203,7 @@ class _Bricks:
         strides = B ** np.arange(self.dim - 1, -1, -1)
         base = self._flat(lower)
         flat = base[:, None] + (corners @ strides)[None]
-        loc = lower - (lower // B) * B
+        loc = lower & (B - 1)
         split = np.any(loc + corners.max(axis=0) >= B, axis=1)
         if split.any():
             flat[split] = self._flat(lower[split][:, None, :] + corners[None])
@@ -226,7 +227,7 @@ class _Bricks:
         idx = idx.reshape(-1, self.dim)[first]  # each grid point once (neighbouring stencils share them)
         rows = self.rows
         v = rows[flat]
-        loc = idx - (idx // B) * B
+        loc = idx & (B - 1)
         out = np.empty(idx.shape[:-1] + (self.depth, self.dim))
         for a in range(self.dim):
             stride = B ** (self.dim - 1 - a)
@@ -307,7 +308,8 @@ class Sampler:
                 continue
             dx = self.dump.dx[L]
             blocks = [todo[a : a + BLOCK] for a in range(0, todo.size, BLOCK)]
-            lower = [np.floor((pts[b] - self.dump.xlo) / dx - self.offset).astype(np.int64) for b in blocks]
+            grid = [(pts[b] - self.dump.xlo) / dx - self.offset for b in blocks]  # in grid spacings
+            lower = [np.floor(xi).astype(np.int64) for xi in grid]
             if L not in self._bricks:
                 self._bricks[L] = _Bricks(self, level)
             bricks = self._bricks[L]
@@ -315,16 +317,19 @@ class Sampler:
             if bricks.n == 0:
                 continue
             done = np.zeros(P, bool)
-            for b, i0 in zip(blocks, lower):
-                x = pts[b]
-                frac = (x - self.dump.xlo) / dx - self.offset - i0
-                cell = None if self.extra else np.floor((x - self.dump.xlo) / dx).astype(np.int64)
+            for b, i0, xi in zip(blocks, lower, grid):
+                frac = xi - i0
                 cv, base = bricks.stencil(i0, corners)  # (n, 2^d, depth)
                 # node data: the point's cell is its lower corner's index, whose row is known
-                ok = bricks.covered_at(base) if self.extra else bricks.covered(cell)
-                w = np.ones((frac.shape[0], corners.shape[0]))
+                if self.extra:
+                    ok = bricks.covered_at(base)
+                else:  # cell data: the point's cell, from the point itself
+                    ok = bricks.covered(np.floor((pts[b] - self.dump.xlo) / dx).astype(np.int64))
+                # multilinear weights in the corners' order (the first axis slowest)
+                w = np.ones((frac.shape[0], 1))
                 for a in range(dim):
-                    w *= np.where(corners[:, a] == 1, frac[:, a : a + 1], 1 - frac[:, a : a + 1])
+                    wa = np.stack([1 - frac[:, a], frac[:, a]], axis=1)
+                    w = (w[:, :, None] * wa[:, None, :]).reshape(frac.shape[0], -1)
                 v = np.einsum("nc,ncv->nv", w, cv)  # NaN wherever a corner has no data
                 ok &= np.all(np.isfinite(v), axis=1)
                 if not ok.any():

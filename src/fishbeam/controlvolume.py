@@ -178,9 +178,7 @@ def _cell_rule(V, C, st, k, counts, r0=0.0, r1=1.0):
     )
     W = ws[:, None, None] * wr[None, :, None] * wp[None, None, :]
     a_s = Ck[:, :, None] + sg * (Ck1 - Ck)[:, :, None]  # (K, 1, na, 3)
-    X = a_s[:, :, :, None, None] + rr[..., None] * (
-        cs[:, :, :, None, None] + gp[:, None] * es[:, :, :, None, None]
-    )
+    X = a_s[:, :, :, None, None] + rr[..., None] * (cs[:, :, :, None, None] + gp[:, None] * es[:, :, :, None, None])
     s_axial = (1 - gs)[None, :] * st[k][:, None] + gs[None, :] * st[k + 1][:, None]  # (k, na)
     return X, J, W, s_axial
 

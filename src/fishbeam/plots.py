@@ -36,7 +36,10 @@ def _map(ax, t, s, values, title, unit, period, length, cmap="RdBu_r", symmetric
     vmax = vmax if vmax is not None else (np.nanmax(np.abs(v)) or 1.0)
     kw = dict(vmin=-vmax, vmax=vmax) if symmetric else {}
     tt = np.asarray(t) - t[0]
-    im = ax.pcolormesh(np.asarray(s) / length, tt / period if period else tt, v, shading="auto", cmap=cmap, **kw)
+    # rasterized: a map of 10^5 cells as vector quads makes a 10 MB PDF and takes minutes to write
+    im = ax.pcolormesh(
+        np.asarray(s) / length, tt / period if period else tt, v, shading="auto", cmap=cmap, rasterized=True, **kw
+    )
     ax.set_title(title)
     ax.set_xlabel("s / l")
     ax.set_ylabel("t / T" if period else "t - t0 (less than one beat recorded)")

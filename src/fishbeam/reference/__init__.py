@@ -5,4 +5,6 @@
 ``flows``    flow fields with exact fluid forces (uniform, hydrostatic, Stokes sphere, Stokeslets)
 ``dumps``    a writer of IBAMR-format VisIt dumps on a multi-level hierarchy
 ``larva``    the bundled larva-like trial: travelling curvature wave kinematics
+``production`` production-size dumps around the larva (l/250, hundreds to thousands of patches)
+``stokeslet_body``, ``accelerating_sphere`` exact checks of the fluid-force extraction
 """
