@@ -7,8 +7,9 @@ of the method have them: 4 levels, ratio 2, finest cell l/250 (15.2 um, the meth
 every level cut into patches of at most 32^3 (h1, about 600 patches) or 22^3 cells (h2, about
 2000), over 8 or 16 processor-cluster files, with the variables IBAMR writes (U, P, Omega node;
 F, Div U cell), 1-D big-endian float32, chunked, shuffle + deflate. Then, per hierarchy, dump
-and setting, one fresh process runs the fluid stage on that one dump (``ibamr_chunk``) and
-reports wall and CPU seconds, its peak resident memory (``ru_maxrss``: the whole process,
+and setting, one fresh process runs the fluid stage on that one dump (what ``ibamr_chunk`` does
+per dump; its once-per-chunk set-up, the quadrature rule included, is not timed) and reports
+wall and CPU seconds, its peak resident memory (``ru_maxrss``: the whole process,
 Python and libraries included), the patches and bytes read, and the raw read of the touched P
 and U patches with h5py (decompression included) in the same process after the stage.
 
@@ -92,12 +93,13 @@ def run_one(folder, hierarchy, dump, control, read_all=False):
     units = CFDUnits(1e-3, 1e-3, 1e-6)
     finest = finest_cell(dumps, units)
     surface, cvol = SurfaceParameters(), ControlVolume(enabled=control)
-    w0, c0 = time.perf_counter(), time.process_time()
-    # what fishbeam.fluidforces.ibamr_chunk does per dump, on a dump this process keeps open
+    # what fishbeam.fluidforces.ibamr_chunk does once per chunk ...
     ki = KinematicsInterpolator(kin)
     morph = on_grid(morph, ki.s)
     offset = surface.offset_m(finest)
     counts = cvol.counts(morph, surface, offset, finest)
+    # ... and per dump, on a dump this process keeps open (timed)
+    w0, c0 = time.perf_counter(), time.process_time()
     with VisItDump.open(dumps[dump]) as d:
         dump_terms(
             d,

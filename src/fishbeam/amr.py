@@ -53,8 +53,9 @@ class _Bricks:
 
     Bricks are added as sample calls need them (:meth:`ensure`) and kept for the sampler's life,
     so sampling the same region again (the enclosed volume block after block) copies nothing
-    twice. ``values(idx)`` gives the data at grid indices ``idx`` (n, d) (NaN where the level holds
-    none), ``covered(cells)`` whether a cell lies in one of the level's patches.
+    twice. ``stencil`` gives the data at the corners of interpolation cells (NaN where the level
+    holds none), ``gradient`` differences at grid points, ``covered`` whether a cell lies in one
+    of the level's patches.
     """
 
     def __init__(self, sampler, level: _Level):
@@ -186,11 +187,6 @@ class _Bricks:
     @property
     def rows(self):
         return self.data.reshape(-1, self.depth)
-
-    def values(self, idx):
-        if self.n == 0:
-            return np.full(idx.shape[:-1] + (self.depth,), np.nan)
-        return np.take(self.rows, self._flat(idx), axis=0)
 
     def stencil(self, lower, corners):
         """Values (n, 2^d, depth) at the corners ``lower + corners`` of every point's interpolation cell.
