@@ -12,7 +12,7 @@ import xarray as xr
 
 from conftest import ROOT, copy_project, smk
 
-pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("workflow")]  # with the default run it compares
+pytestmark = pytest.mark.slow
 TOOL = ROOT / "tools" / "slurm-local.sh"
 JOBCOMP = Path("/var/log/slurm/jobcomp.log")
 

@@ -9,8 +9,7 @@ import pytest
 
 from conftest import copy_project, planned_rules, smk
 
-# one xdist worker runs every test of the workflow group, so the default run happens once
-pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("workflow")]
+pytestmark = pytest.mark.slow
 
 
 def test_dry_run_plans_the_whole_dag(tmp_path):
@@ -37,7 +36,7 @@ def test_full_default_run_within_time_and_bars(ran):
     from conftest import CONSOLE
 
     project, elapsed = ran
-    # the work of the run, robust to a loaded machine (the suite runs tests side by side): the CPU
+    # the work of the run, robust to a loaded machine: the CPU
     # seconds of every job, from Snakemake's benchmark files, fit 5 minutes of this machine's 2 cores
     benchmarks = list((project / "logs").rglob("benchmarks/*.tsv"))
     assert len(benchmarks) >= 40

@@ -49,14 +49,16 @@ def regularized_stokeslets(points, centres, strengths, eps, mu, chunk=4096):
     f = np.asarray(strengths, float)
     p = np.zeros(len(pts))
     u = np.zeros((len(pts), 3))
+    cf = np.sum(c * f, axis=1)  # (K,)
+    cc = np.sum(c * c, axis=1)
     for a in range(0, len(pts), chunk):
-        x = pts[a : a + chunk, None, :] - c[None]  # (n, K, 3)
-        r2 = np.sum(x * x, axis=-1)
+        x = pts[a : a + chunk]  # (n, 3); the separation x - c_k enters through products only
+        r2 = np.maximum(np.sum(x * x, axis=1)[:, None] + cc[None] - 2 * x @ c.T, 0.0)  # (n, K)
         d2 = r2 + eps**2
-        d3 = d2**1.5
-        fx = np.einsum("nkj,kj->nk", x, f)
-        u[a : a + chunk] = (np.einsum("nk,kj->nj", (r2 + 2 * eps**2) / d3, f) + np.einsum("nk,nkj->nj", fx / d3, x)) / (
-            8 * np.pi * mu
-        )
-        p[a : a + chunk] = np.sum(fx * (2 * r2 + 5 * eps**2) / d2**2.5, axis=1) / (8 * np.pi)
+        d3 = d2 * np.sqrt(d2)  # d^3 and d^5 without a power function
+        fx = x @ f.T - cf[None]  # (x - c_k) . f_k
+        g = fx / d3
+        # sum_k [(r2 + 2 eps^2) / d3 f_k + (fx / d3) (x - c_k)]
+        u[a : a + chunk] = (((r2 + 2 * eps**2) / d3) @ f + g.sum(axis=1)[:, None] * x - g @ c) / (8 * np.pi * mu)
+        p[a : a + chunk] = np.sum(fx * (2 * r2 + 5 * eps**2) / (d3 * d2), axis=1) / (8 * np.pi)
     return p, u
