@@ -186,3 +186,35 @@ def test_memory_error_names_the_dump_and_the_point_set(monkeypatch):
         _sample(s, np.zeros((3, 3)), False, "the enclosed-volume quadrature (3 points of a block)")
     msg = str(err.value)
     assert "visit_dump.00040" in msg and "'U'" in msg and "enclosed-volume quadrature" in msg and "mem_mb" in msg
+
+
+def test_each_brick_is_allocated_once_across_calls():
+    """Point sets that overlap earlier ones (stencils crossing into bricks already looked at) add
+    only the bricks not held yet: every allocated brick has exactly one slot."""
+    d = VisItDump.open(REAL / "visit_dump.00160")
+    s = Sampler(d, "U")
+    fine = d.describe()["levels"][-1]
+    lo, hi = np.array(fine["box_lower"]), np.array(fine["box_upper"])
+    rng = np.random.default_rng(2)
+    for shift in (0.0, 0.05, 0.1):
+        s.sample(rng.uniform(lo + shift * (hi - lo), lo + (shift + 0.3) * (hi - lo), (3000, 3)), gradient=True)
+    b = s._bricks[d.n_levels - 1]
+    assert b.n == np.count_nonzero(b.table) and len(set(b.table[b.table > 0])) == b.n
+
+
+@pytest.mark.parametrize("variable", ["U", "P"])
+def test_sparse_brick_index_equals_the_dense_one(monkeypatch, variable):
+    """Levels too large for a dense table of bricks are searched by sorted ids: the same answers."""
+    monkeypatch.setattr(amr, "DENSE_TABLE", 0)
+    d = VisItDump.open(REAL / "visit_dump.00200")
+    info = d.describe()
+    rng = np.random.default_rng(4)
+    pts = rng.uniform(np.array(info["domain_lower"]) + 1e-6, np.array(info["domain_upper"]) - 1e-6, (3000, 3))
+    s = Sampler(d, variable)
+    a = s.sample(pts, gradient=True)
+    a2 = s.sample(pts[::-1], gradient=False)  # bricks added over two calls
+    assert s._bricks[d.n_levels - 1].table is None
+    ref = WholeFieldSampler(d, variable).sample(pts, gradient=True)
+    for x, y in zip(a, ref):
+        np.testing.assert_array_equal(x, y)
+    np.testing.assert_array_equal(a2[0], a[0][::-1])

@@ -64,14 +64,15 @@ class _Bricks:
         B = BRICK
         self.origin = level.lo.min(axis=0) // B
         self.extent = level.data_hi.max(axis=0) // B - self.origin + 1  # bricks the level's boxes span
-        self.ids = np.empty(0, np.int64)  # sorted linear ids of the allocated bricks ...
-        self.slots = np.empty(0, np.int64)  # ... and their slots (slot 0: the all-NaN brick)
-        self.checked = np.empty(0, np.int64)  # sorted ids already looked at (allocated or empty)
-        # where the level spans few enough bricks, a dense table of slots and of checked bricks
-        # replaces the sorted searches (64 MB at the most)
+        # a brick's slot (0: the all-NaN brick) and whether it was looked at already (allocated or
+        # empty): a dense table where the level spans few enough bricks (64 MB at the most), else
+        # sorted linear ids searched
         dense = int(np.prod(self.extent.astype(float))) <= DENSE_TABLE
         self.table = np.zeros(int(np.prod(self.extent)), np.int32) if dense else None
         self.seen = np.zeros(int(np.prod(self.extent)), bool) if dense else None
+        self.ids = np.empty(0, np.int64)  # sparse: sorted ids of the allocated bricks ...
+        self.slots = np.empty(0, np.int64)  # ... and their slots
+        self.checked = np.empty(0, np.int64)  # sparse: sorted ids looked at
         self.data = np.full((1,) + (B,) * self.dim + (self.depth,), np.nan)
         self.cells = np.zeros((1,) + (B,) * self.dim, bool)
         self.n = 0
@@ -105,13 +106,15 @@ class _Bricks:
                     found.append(np.unique(self._lin(np.where(np.array(pick, bool), b_hi[cross], b_lo[cross]))))
         if not found:
             return
-        new = np.setdiff1d(np.unique(np.concatenate(found)), self.checked, assume_unique=True)
-        if new.size == 0:
-            return
-        if self.seen is not None:
+        new = np.unique(np.concatenate(found))
+        if self.seen is not None:  # a fresh window's other bricks may have been looked at already
+            new = new[~self.seen[new]]
             self.seen[new] = True
         else:
+            new = np.setdiff1d(new, self.checked, assume_unique=True)
             self.checked = np.union1d(self.checked, new)
+        if new.size == 0:
+            return
         coords = np.stack(np.unravel_index(new, tuple(self.extent)), axis=1)
         glo, ghi = coords.min(axis=0), coords.max(axis=0)
         shape = ghi - glo + 1
@@ -159,12 +162,13 @@ class _Bricks:
         ids = self._lin(np.argwhere(alloc) + glo)  # row-major, as slot numbers were given
         self.data = np.concatenate([self.data, data])
         self.cells = np.concatenate([self.cells, cells])
-        all_ids = np.concatenate([self.ids, ids])
-        all_slots = np.concatenate([self.slots, self.n + 1 + np.arange(n_new)])
-        order = np.argsort(all_ids, kind="stable")
-        self.ids, self.slots = all_ids[order], all_slots[order]
         if self.table is not None:
             self.table[ids] = self.n + 1 + np.arange(n_new)
+        else:
+            all_ids = np.concatenate([self.ids, ids])
+            order = np.argsort(all_ids)
+            self.ids = all_ids[order]
+            self.slots = np.concatenate([self.slots, self.n + 1 + np.arange(n_new)])[order]
         self.n += n_new
 
     def _flat(self, idx):
@@ -297,9 +301,9 @@ class Sampler:
         corners = np.array(list(itertools.product((0, 1), repeat=dim)))  # (2^d, d)
         reach = 2 if gradient else 0  # a gradient at a corner uses up to 2 neighbours each way
         for L in range(self.dump.n_levels - 1, -1, -1):
-            level = self._level(L)
             if todo.size == 0:
                 break
+            level = self._level(L)
             if level is None:
                 continue
             dx = self.dump.dx[L]

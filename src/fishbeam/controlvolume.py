@@ -260,27 +260,28 @@ def enclosed_quadrature(surface, n_axial=2, n_radial=4, n_angular=2, counts=None
     surface's vertex ring, linear between vertices. Its outer boundary (r = 1) is the mesh's own
     quadrilaterals, so the volume is the mesh's up to their non-planarity. Gauss-Legendre rules
     of ``n_axial``, ``n_radial`` and ``n_angular`` points per cell in (sigma, r, psi), or per cell
-    ``counts`` (n_cells, 3) (:func:`quadrature_counts`); the Jacobian is exact for the blend.
+    ``counts`` ((n_cells, 3), or the zones of :func:`quadrature_counts`); the Jacobian is exact for
+    the blend.
     Large volumes: iterate over :func:`quadrature_blocks` instead, which holds one block at a time.
 
     Returns
     -------
-    dict with ``points`` (Q, 3) [m], ``weights`` (Q,) [m3], ``s`` (Q,) the station arc length of
-    each point [m] (end values for the caps), ``s_values`` and ``s_index`` (``s = s_values[s_index]``),
-    ``segment`` (Q,) and ``min_jacobian_ratio``, the smallest over the largest Jacobian (negative
+    dict with ``points`` (Q, 3) [m], ``weights`` (Q,) [m3], ``s_values`` and ``s_index`` (the
+    station arc length of each point is ``s_values[s_index]`` [m], end values for the caps),
+    ``s_segment``, ``segment`` (Q,) and ``min_jacobian_ratio``, the smallest over the largest Jacobian (negative
     where the blend folds over itself: an offset larger than the centreline's radius of curvature).
     """
     counts = (n_axial, n_radial, n_angular) if counts is None else counts
     (b,) = quadrature_blocks(surface, counts, max_points=np.inf)
-    b["s"] = b["s_values"][b["s_index"]]
-    b["min_jacobian_ratio"] = jacobian_ratio([b])
+    b["min_jacobian_ratio"] = jacobian_ratio([b["jacobian_range"]])
     return b
 
 
-def jacobian_ratio(blocks):
-    """Smallest over largest oriented Jacobian of a quadrature's blocks (< 0: folded)."""
-    jmin = min(b["jacobian_range"][0] for b in blocks)
-    jmax = max(b["jacobian_range"][1] for b in blocks)
+def jacobian_ratio(ranges):
+    """Smallest over largest oriented Jacobian, from the (min, max) of a quadrature's blocks
+    (< 0: folded)."""
+    jmin = min(r[0] for r in ranges)
+    jmax = max(r[1] for r in ranges)
     return jmin / jmax if jmax > 0 else 0.0
 
 
@@ -296,7 +297,8 @@ def enclosed_momentum(quad, velocity, rho, station_centre, station_velocity, sta
 
     Parameters
     ----------
-    quad : from :func:`enclosed_quadrature`, or one block of :func:`quadrature_blocks`
+    quad : from :func:`enclosed_quadrature`, or one block of :func:`quadrature_blocks` (its
+        ``s_values``, ``s_index`` and ``s_segment`` give every point's station)
     velocity : (Q, 3) fluid velocity at the quadrature points [m s-1]
     rho : fluid density [kg m-3]
     station_centre, station_velocity, station_tangent : callables s -> (n, 3): centreline point,
@@ -312,21 +314,17 @@ def enclosed_momentum(quad, velocity, rho, station_centre, station_velocity, sta
     """
     mom = rho * velocity * quad["weights"][:, None]
     seg = quad["segment"]
-    if "s_values" in quad:  # the station functions at the few distinct stations, not per point
-        sv, si, s_seg = quad["s_values"], quad["s_index"], quad["s_segment"]
-    else:
-        sv, first, si = np.unique(quad["s"], return_index=True, return_inverse=True)
-        s_seg = seg[first]
-    # (a x mom) . n = a . (mom x n): one cross product per point, then sums per station
+    # the station functions at the few distinct stations, not per point
+    sv, si, s_seg = quad["s_values"], quad["s_index"], quad["s_segment"]
+    # (a x mom) . n = a . (mom x n): one cross product per point
     q = np.cross(mom, normal)
-    q_station = np.stack([np.bincount(si, weights=q[:, k], minlength=sv.size) for k in range(3)], axis=1)
+    arm = quad["points"] - station_centre(sv)[si]  # about the station's point (no cancellation far from 0)
     vc = station_velocity(sv)
     tan = station_tangent(sv)
     vperp = vc - np.sum(vc * tan, axis=1, keepdims=True) * tan
+    q_station = np.stack([np.bincount(si, weights=q[:, k], minlength=sv.size) for k in range(3)], axis=1)
     P = _segment_sum(mom, seg, n_seg)
-    L = np.bincount(seg, weights=np.einsum("ij,ij->i", quad["points"], q), minlength=n_seg) - np.bincount(
-        s_seg, weights=np.einsum("ij,ij->i", station_centre(sv), q_station), minlength=n_seg
-    )
+    L = np.bincount(seg, weights=np.einsum("ij,ij->i", arm, q), minlength=n_seg)
     T = np.bincount(s_seg, weights=np.einsum("ij,ij->i", vperp, q_station), minlength=n_seg)
     return P, L, T
 

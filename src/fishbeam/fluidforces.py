@@ -124,7 +124,8 @@ class ControlVolume:
     band_cells: float = 2.0
 
     def counts(self, morph: xr.Dataset, surface: SurfaceParameters, offset: float, finest: float):
-        """Gauss points per station cell (n_cells, 3: axial, radial, angular) for this body and grid.
+        """Gauss points per station cell and radial zone for this body and grid: (n_cells, 2, 4), see
+        :func:`fishbeam.controlvolume.quadrature_counts`.
 
         From the cells of the trial's own surface laid straight (morphology, surface resolution,
         offset), not of any one dump's, so every dump, in whatever chunk, is integrated with the same
@@ -245,7 +246,7 @@ def dump_terms(
         x_c = ki.centreline(t)
         station = _station_functions(ki.s, x_c, vel)
         P_in, L_in, T_in = np.zeros((n_seg, 3)), np.zeros(n_seg), np.zeros(n_seg)
-        blocks, volume, at_rest = [], 0.0, not np.any(u_f)
+        ranges, volume, at_rest = [], 0.0, not np.any(u_f)
         # the enclosed volume block by block: one block of points and velocities in memory at a time
         for quad in cv.quadrature_blocks(surf, counts):
             what = f"the enclosed-volume quadrature ({quad['points'].shape[0]} points of a block)"
@@ -256,7 +257,7 @@ def dump_terms(
             L_in += L
             T_in += T
             volume += float(quad["weights"].sum())
-            blocks.append({"jacobian_range": quad["jacobian_range"]})
+            ranges.append(quad["jacobian_range"])
         rho_A = (morph.density * morph.area).values
         rho_I = (morph.density * morph.second_moment).values
         volume_morph = float(np.trapezoid(morph.area.values, ki.s))
@@ -275,7 +276,7 @@ def dump_terms(
             body_angular_momentum=L_b / ds,
             body_transport=T_b / ds,
             enclosed_volume=volume,
-            min_jacobian_ratio=cv.jacobian_ratio(blocks),
+            min_jacobian_ratio=cv.jacobian_ratio(ranges),
             body_volume_morphology=volume_morph,
             body_volume_used=control.body_volume or volume_morph,
             impulsive_start=int(at_rest and moving),

@@ -1,21 +1,15 @@
 """A trial's fluid forces at another surface offset, gathered from its chunks, for the uncertainty stage."""
 
-import xarray as xr
 from _common import setup_logging, unit_attributes
 
-from fishbeam.io import save_dataset
+from fishbeam.io import read_netcdf, save_dataset
 from fishbeam.stages import fluid_forces
 
 log = setup_logging(snakemake)
 p = snakemake.params
 
 
-def load(path):
-    with xr.open_dataset(path) as ds:
-        return ds.load()
-
-
-ds = fluid_forces("ibamr", chunks=[load(c) for c in snakemake.input.chunks])
+ds = fluid_forces("ibamr", chunks=[read_netcdf(c) for c in snakemake.input.chunks])
 ds.attrs.update(unit_attributes(p))
 log.info("fluid forces at offset %s at %d times", p.surface["offset"], ds.sizes["time"])
 save_dataset(ds, snakemake.output[0], "fluid_forces", {**p.surface, **p.control, **p.variables, **p.fluid, **p.units})
