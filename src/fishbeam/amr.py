@@ -78,10 +78,19 @@ class _Bricks:
         self.n = 0
 
     def _lin(self, b):
-        lin = np.zeros(b.shape[:-1], np.int64)
-        for a in range(self.dim):
-            lin = lin * self.extent[a] + b[..., a]
+        """Linear ids of brick coordinates ``b`` (..., d), relative to the level's first brick."""
+        lin = b[..., 0].astype(np.int64)
+        for a in range(1, self.dim):
+            lin *= int(self.extent[a])
+            lin += b[..., a]
         return lin
+
+    def _inside(self, b):
+        """Whether brick coordinates ``b`` (..., d) lie in the level's span (None: all of them)."""
+        flat = b.reshape(-1, self.dim)
+        if all(flat[:, a].min(initial=0) >= 0 and flat[:, a].max(initial=0) < self.extent[a] for a in range(self.dim)):
+            return None
+        return _all_axes((b >= 0) & (b < self.extent))
 
     def ensure(self, windows):
         """Allocate and fill the bricks the stencil windows ``[(lo, hi), ...]`` reach (a window spans
@@ -89,18 +98,21 @@ class _Bricks:
         B, dim, level = BRICK, self.dim, self.level
         found = []
         for lo, hi in windows:
-            b_lo = lo // B - self.origin
-            b_hi = hi // B - self.origin
-            keep = np.all((b_hi >= 0) & (b_lo < self.extent), axis=1)  # windows that touch the level at all
-            b_lo = np.clip(b_lo[keep], 0, self.extent - 1)
-            b_hi = np.clip(b_hi[keep], 0, self.extent - 1)
+            b_lo = (lo >> SHIFT) - self.origin
+            b_hi = (hi >> SHIFT) - self.origin
+            if self._inside(b_lo) is not None or self._inside(b_hi) is not None:
+                keep = _all_axes((b_hi >= 0) & (b_lo < self.extent))  # windows that touch the level
+                b_lo = np.clip(b_lo[keep], 0, self.extent - 1)
+                b_hi = np.clip(b_hi[keep], 0, self.extent - 1)
             lin = self._lin(b_lo)
-            cross = np.any(b_hi != b_lo, axis=1)
+            cross = np.flatnonzero(_any_axes(b_hi != b_lo))
             if self.seen is not None:  # only windows that reach a brick not looked at yet
-                fresh = ~self.seen[lin] | (cross & ~self.seen[self._lin(b_hi)])
-                b_lo, b_hi, lin, cross = b_lo[fresh], b_hi[fresh], lin[fresh], cross[fresh]
-            found.append(np.unique(lin))
-            cross = np.flatnonzero(cross)
+                fresh = ~self.seen[lin]
+                fresh[cross] |= ~self.seen[self._lin(b_hi[cross])]
+                lin, b_lo, b_hi = lin[fresh], b_lo[fresh], b_hi[fresh]
+                cross = np.flatnonzero(_any_axes(b_hi != b_lo)) if cross.size else cross
+            if lin.size:  # neighbouring points share bricks: runs first, then the sort
+                found.append(np.unique(lin[np.r_[True, lin[1:] != lin[:-1]]]))
             for pick in itertools.product((0, 1), repeat=dim):
                 if any(pick) and cross.size:
                     found.append(np.unique(self._lin(np.where(np.array(pick, bool), b_hi[cross], b_lo[cross]))))
@@ -174,18 +186,21 @@ class _Bricks:
     def _flat(self, idx):
         """Row of ``idx`` (..., d) in ``rows`` (the all-NaN brick's rows where no brick holds it)."""
         B = BRICK
-        b = idx >> SHIFT  # floor division by the brick size, negative indices included
-        loc = idx & (B - 1)
-        b = b - self.origin
-        inside = np.all((b >= 0) & (b < self.extent), axis=-1)
+        b = (idx >> SHIFT) - self.origin  # floor division by the brick size, negative indices included
+        inside = self._inside(b)
+        if inside is not None:
+            b = np.where(inside[..., None], b, 0)
+        lin = self._lin(b)
         if self.table is not None:
-            flat = np.where(inside, self.table[np.where(inside, self._lin(b), 0)], 0).astype(np.int64)
+            flat = self.table[lin].astype(np.int64)
         else:
-            lin = np.where(inside, self._lin(b), -1)
             pos = np.minimum(np.searchsorted(self.ids, lin), max(self.ids.size - 1, 0))
-            flat = np.where(inside & (self.ids[pos] == lin), self.slots[pos], 0) if self.ids.size else 0 * lin
+            flat = np.where(self.ids[pos] == lin, self.slots[pos], 0) if self.ids.size else 0 * lin
+        if inside is not None:
+            flat[~inside] = 0
         for a in range(self.dim):
-            flat = flat * B + loc[..., a]
+            flat *= B
+            flat += idx[..., a] & (B - 1)
         return flat
 
     @property
@@ -204,7 +219,7 @@ class _Bricks:
         base = self._flat(lower)
         flat = base[:, None] + (corners @ strides)[None]
         loc = lower & (B - 1)
-        split = np.any(loc + corners.max(axis=0) >= B, axis=1)
+        split = _any_axes(loc + corners.max(axis=0) >= B)
         if split.any():
             flat[split] = self._flat(lower[split][:, None, :] + corners[None])
         return np.take(self.rows, flat, axis=0), base
@@ -242,6 +257,34 @@ class _Bricks:
                 near[step] = rows[f]
             out[..., a] = _one_sided_gradient(v, near[1], near[-1], near[2], near[-2], dx[a])
         return out[back].reshape(shape + out.shape[1:])
+
+
+def _all_axes(mask):
+    """``mask.all(axis=-1)`` for a short last axis, column by column (numpy's reduction over a
+    short inner axis is several times slower than a few elementwise passes)."""
+    out = mask[..., 0].copy()
+    for k in range(1, mask.shape[-1]):
+        out &= mask[..., k]
+    return out
+
+
+def _any_axes(mask):
+    """``mask.any(axis=-1)`` for a short last axis, column by column."""
+    out = mask[..., 0].copy()
+    for k in range(1, mask.shape[-1]):
+        out |= mask[..., k]
+    return out
+
+
+def _weights(frac):
+    """Multilinear weights (n, 2^d) of the corners of each point's cell, in the order of
+    ``itertools.product((0, 1), repeat=d)`` (the first axis slowest), from the fractional
+    positions ``frac`` (n, d): the product of ``1 - f`` or ``f`` over the axes, first axis first."""
+    cols = [1 - frac[:, 0], frac[:, 0]]
+    for a in range(1, frac.shape[1]):
+        lo, hi = 1 - frac[:, a], frac[:, a]
+        cols = [c * f for c in cols for f in (lo, hi)]
+    return np.stack(cols, axis=1)
 
 
 def _one_sided_gradient(v, vp, vm, vp2, vm2, h):
@@ -325,22 +368,19 @@ class Sampler:
                     ok = bricks.covered_at(base)
                 else:  # cell data: the point's cell, from the point itself
                     ok = bricks.covered(np.floor((pts[b] - self.dump.xlo) / dx).astype(np.int64))
-                # multilinear weights in the corners' order (the first axis slowest)
-                w = np.ones((frac.shape[0], 1))
-                for a in range(dim):
-                    wa = np.stack([1 - frac[:, a], frac[:, a]], axis=1)
-                    w = (w[:, :, None] * wa[:, None, :]).reshape(frac.shape[0], -1)
+                w = _weights(frac)
                 v = np.einsum("nc,ncv->nv", w, cv)  # NaN wherever a corner has no data
-                ok &= np.all(np.isfinite(v), axis=1)
-                if not ok.any():
-                    continue
-                values[b[ok]] = v[ok]
-                w = w[ok]
+                ok &= _all_axes(np.isfinite(v))
+                if not ok.all():
+                    if not ok.any():
+                        continue
+                    b, i0, v, w = b[ok], i0[ok], v[ok], w[ok]
+                values[b] = v
                 if gradient:
-                    nodes = i0[ok][:, None, :] + corners[None]  # (n, 2^d, d)
-                    grads[b[ok]] = np.einsum("nc,ncvd->nvd", w, bricks.gradient(nodes, dx))
-                level_of[b[ok]] = L
-                done[b[ok]] = True
+                    nodes = i0[:, None, :] + corners[None]  # (n, 2^d, d)
+                    grads[b] = np.einsum("nc,ncvd->nvd", w, bricks.gradient(nodes, dx))
+                level_of[b] = L
+                done[b] = True
             todo = todo[~done[todo]]
         if todo.size:
             p = pts[todo[0]]
@@ -405,7 +445,7 @@ class WholeFieldSampler(Sampler):
             cv = np.full(idx.shape[:2] + (depth,), np.nan)
             cv[ok] = arr[tuple(idx[ok][..., d] for d in range(dim))]
             ok &= np.all(np.isfinite(cv), axis=(1, 2))
-            w = np.prod(np.where(corners[None] == 1, frac[ok][:, None, :], 1 - frac[ok][:, None, :]), axis=2)
+            w = _weights(frac[ok])
             values[todo[ok]] = np.einsum("nc,ncv->nv", w, cv[ok])
             if gradient:
                 cg = garr[tuple(idx[ok][..., d] for d in range(dim))]
