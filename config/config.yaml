@@ -40,6 +40,7 @@ fluid:
   points_per_ring: 48         # surface mesh points around each section
   pressure_variable: P
   velocity_variable: U
+  pressure_reference: far_field # constant taken off the dumps' pressure: far_field (median on the domain's faces) | none | a number (dump units)
   dumps_per_chunk: 15         # dumps per fluid-force job (a trial's dumps split into blocks of this many)
   job:                        # what one fluid-force job asks its scheduler for (measured: README, Benchmarks)
     mem_mb: 1000              # peak 0.5 GB measured on l/250 dumps of 600 and 1600 patches

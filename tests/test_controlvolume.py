@@ -332,3 +332,144 @@ def test_balance_of_a_known_field_around_the_real_eel_motion(tmp_path):
     err = np.linalg.norm(closure - exact, axis=1) / np.linalg.norm(exact, axis=1)
     assert err[1:-1].max() < 0.03 and err.max() < 0.06  # second order inside, one-sided at the ends
     assert flux > 10 * np.abs(closure - exact).max()  # the terms themselves are far larger
+
+
+class _UniformlyAccelerated:
+    """A straight spindle (elliptical sections, w != h) carried by a uniformly accelerating flow,
+    ``u = U0 + a t`` everywhere (its interior moving with it, as an immersed boundary's does),
+    ``p = p0 - rho a . x``, with ``a`` along the body as well as across it.
+
+    The force of the fluid on the slice of body between s and s + ds is the lateral skin's
+    traction only: by the divergence theorem over the slice, with ``P(s) = int p dA`` over the
+    section (``p`` linear: ``p(c(s)) A(s)``),
+
+        f(s) = rho A a + P'(s) e_x,   F_i = rho a V_i + (P(s_i+1) - P(s_i)) e_x
+
+    per segment: the section-change term ``p A'`` carries force along the body from segment to
+    segment, depending on the pressure's level; over the whole body it is zero."""
+
+    rho, p0 = 1.0, 3.0
+    a = np.array([0.8, -0.5, 0.0])
+    U0 = np.array([0.1, 0.05, 0.0])
+    length, cell = 1.0, 1.0 / 64
+
+    def __init__(self):
+        self.s = np.linspace(0.0, self.length, 201)
+        shape = np.sqrt(np.clip(self.s * (self.length - self.s), 0, None)) * (1 + 0.6 * self.s)
+        self.width, self.height = 0.22 * shape, 0.15 * shape
+
+    def centre(self, t):
+        return self.U0 * t + 0.5 * self.a * t**2
+
+    def kinematics(self, times):
+        s = self.s
+        cl = np.stack([np.stack([s, 0 * s, 0 * s], -1) + self.centre(t) for t in times])
+        return xr.Dataset(
+            {"centreline": (("time", "s", "component"), cl, {"units": "m"})},
+            coords={"time": ("time", times, {"units": "s"}), "s": ("s", s, {"units": "m"}), "component": list("xyz")},
+        )
+
+    def segment_forces(self, edges, t, p_ref=0.0):
+        from scipy.integrate import quad
+
+        def area(q):
+            return np.pi / 4 * np.interp(q, self.s, self.width) * np.interp(q, self.s, self.height)
+
+        def P(q):
+            x = np.array([q, 0.0, 0.0]) + self.centre(t)
+            return (self.p0 - p_ref - self.rho * self.a @ x) * area(q)
+
+        V = np.array([quad(area, a, b, limit=200)[0] for a, b in zip(edges[:-1], edges[1:])])
+        F = self.rho * V[:, None] * self.a[None]
+        F[:, 0] += np.diff([P(q) for q in edges])
+        return F
+
+    def write(self, folder, times, p_shift=0.0):
+        from fishbeam.reference.dumps import uniform_hierarchy, write_dumps
+
+        xlo, levels = uniform_hierarchy(
+            [-0.75, -0.5, -0.5], [1.75, 0.5, 0.5], [40, 16, 16], [([-0.12, -0.2, -0.15], [1.12, 0.2, 0.15])], ratio=4
+        )
+
+        def fields(i):
+            t = times[i]
+            U = self.U0 + self.a * t
+            return {
+                "P": (lambda x: (self.p0 + p_shift - self.rho * x @ self.a)[:, None], False),
+                "U": (lambda x: np.broadcast_to(U, x.shape).copy(), False),
+            }
+
+        write_dumps(folder, times, np.arange(len(times)) * 10, xlo, lambda i: levels, fields, double=True)
+
+
+@pytest.fixture(scope="module")
+def accelerated(tmp_path_factory):
+    flow = _UniformlyAccelerated()
+    times = np.array([0.0, 0.05, 0.1])
+    root = tmp_path_factory.mktemp("accelerated")
+    flow.write(root / "viz", times)
+    flow.write(root / "shifted", times, p_shift=250.0)
+    kin = flow.kinematics(np.linspace(-0.05, 0.15, 41))
+    morph = make_morphology(flow.s, flow.width, flow.height, flow.rho)
+    frame = AcceleratingSphere().frame(kin.time.values)
+    return flow, times, root, kin, morph, frame
+
+
+def _accelerated_forces(accelerated, folder, reference):
+    from fishbeam.fluidforces import PressureReference
+
+    flow, times, root, kin, morph, frame = accelerated
+    ch = ibamr_chunk(
+        list_dumps(root / folder),
+        kin,
+        frame,
+        morph,
+        CFDUnits(nondimensional=True),
+        flow.rho,
+        1e-6,
+        SurfaceParameters(3.0, "cells", 20, 6, 48),
+        ControlVolume(True, 1.5),
+        finest=flow.cell,
+        pressure_reference=PressureReference(*reference),
+    )
+    return ch, gather_ibamr([ch])
+
+
+@pytest.mark.parametrize("reference", [("far_field",), ("value", 3.0), ("none",)])
+def test_segment_balances_are_closed_in_a_uniformly_accelerating_flow(accelerated, reference):
+    """Per segment, the corrected force is the closed form (section-change term included) within
+    2 % of its peak at every segment, ends included, whatever pressure constant is used (the
+    exact answer is computed with the same constant); without the annular faces it is not."""
+    flow, times = accelerated[:2]
+    ch, ff = _accelerated_forces(accelerated, "viz", reference)
+    edges = ff.s.values[0] * 2 * np.arange(ff.sizes["s"] + 1)
+    seg = np.diff(edges)
+    p_ref = ch.pressure_reference.values
+    if reference[0] == "far_field":  # the median over the box's faces: the pressure at its centre
+        np.testing.assert_allclose(p_ref, flow.p0 - flow.rho * flow.a @ [0.5, 0.0, 0.0], rtol=1e-12)
+    for k, t in enumerate(ff.time.values):
+        exact = flow.segment_forces(edges, t, p_ref[k]) / seg[:, None]
+        peak = np.abs(exact).max()
+        got = ff.force_world.values[k]
+        assert np.abs(got - exact).max() / peak < 0.02, np.abs(got - exact).max() / peak
+        open_balance = got - ch.annulus_force.values[k]
+        assert np.abs(open_balance - exact).max() / peak > 0.1  # the annular faces matter per segment
+        # exchanged between segments: nothing over the whole body
+        total = (ch.annulus_force.values[k] * seg[:, None]).sum(0)
+        assert np.abs(total).max() < 1e-12 * peak * flow.length
+        volume = float(np.trapezoid(np.pi / 4 * flow.width * flow.height, flow.s))
+        np.testing.assert_allclose(ff.total_force.values[k], flow.rho * volume * flow.a, rtol=0, atol=2e-3 * peak)
+
+
+def test_a_constant_added_to_the_pressure_changes_nothing(accelerated):
+    """With the far-field reference, every output of the stage is the same to round-off when
+    the dumps' pressure carries another constant (IBAMR's is arbitrary; dumps in double precision,
+    so that the constant does not change the float32 rounding of the pressure)."""
+    _, ff = _accelerated_forces(accelerated, "viz", ("far_field",))
+    _, shifted = _accelerated_forces(accelerated, "shifted", ("far_field",))
+    for name, var in ff.data_vars.items():
+        if var.dtype.kind != "f" or name == "pressure_reference":
+            continue
+        scale = max(float(np.abs(var.values).max()), 1e-300)
+        np.testing.assert_allclose(shifted[name].values, var.values, rtol=0, atol=1e-9 * scale, err_msg=name)
+    np.testing.assert_allclose(shifted.pressure_reference.values - ff.pressure_reference.values, 250.0, rtol=1e-12)

@@ -53,6 +53,11 @@ __all__ = [
     "body_momentum",
     "segment_integrals",
     "surface_velocity",
+    "surface_motion",
+    "annulus_quadrature",
+    "annulus_counts",
+    "annulus_velocity",
+    "annulus_exchange",
     "section_rotation_rate",
     "time_rate",
 ]
@@ -344,6 +349,141 @@ def momentum_flux(surface, velocity, surface_velocity_, rho):
         _segment_sum(flux, surface.face_segment, n_seg),
         _segment_sum(np.cross(arm, flux) @ surface.normal, surface.face_segment, n_seg),
     )
+
+
+def surface_motion(build, t, dt):
+    """Velocities of a surface that moves with the body [m s-1]: of every face centre (F, 3), of
+    every ring vertex (n_rings, m, 3) and of every ring centre (n_rings, 3).
+
+    ``build(t)`` returns the surface at time ``t`` (same topology at every time); the velocities are
+    central differences over ``t +- dt``, which follow the mesh's own motion (translation,
+    rotation and deformation of the sections) to O(dt^2).
+    """
+    ahead, behind = build(t + dt), build(t - dt)
+    return tuple(
+        (a - b) / (2 * dt)
+        for a, b in (
+            (ahead.mesh.triangles_center, behind.mesh.triangles_center),
+            (ahead.rings, behind.rings),
+            (ahead.ring_centres, behind.ring_centres),
+        )
+    )
+
+
+def annulus_quadrature(surface, n_angular=2, n_radial=3):
+    """Gauss points of the annular faces between the skin and the offset surface at the interior
+    segment edges: the faces through which a segment's shell of fluid meets its neighbours'.
+
+    Each face is the part outside the skin of the ruled surface the enclosed-volume quadrature
+    cuts its segments with: ``X(r, psi) = c + r (V(psi) - c)``, ``c`` the edge's centreline point
+    and ``V(psi)`` its ring of surface vertices, linear between vertices (the cells' ``sigma = 0``
+    face, :func:`_cell_rule`). The skin is met where the ray's components in the section's plane
+    reach the skin ellipse: ``r_skin = 1 / sqrt((a / w)^2 + (b / h)^2)``; ``r`` runs from there to 1
+    (``n_radial`` Gauss points), ``psi`` over each vertex interval (``n_angular``).
+
+    Returns
+    -------
+    dict with ``points`` (q, 3) [m], ``area`` (q, 3) area vectors [m2] pointing along +s (from
+    the segment before the edge into the one after it), ``edge`` (q,) the edge's index (1 ..
+    n_seg - 1), ``ring``, ``vertex`` (q,) and ``psi``, ``r`` (q,) to place each point on the
+    moving surface (:func:`annulus_velocity`).
+    """
+    n_seg = surface.segment_edges.size - 1
+    edges = np.arange(1, n_seg)
+    rings = surface.edge_rings[edges]
+    V, c = surface.rings[rings], surface.ring_centres[rings]  # (E, m, 3), (E, 3)
+    axes, semi = surface.edge_axes[edges], surface.edge_semi_axes[edges]
+    e = np.roll(V, -1, axis=1) - V  # (E, m, 3)
+    gp, wp = _gauss(n_angular)
+    gr, wr = _gauss(n_radial)
+    Vp = V[:, :, None] + gp[None, None, :, None] * e[:, :, None]  # (E, m, na, 3)
+    rel = Vp - c[:, None, None]
+    r_skin = _skin_fraction(rel, axes, semi)  # (E, m, na)
+    r = r_skin[..., None] + (1 - r_skin)[..., None] * gr  # (E, m, na, nr)
+    X = c[:, None, None, None] + r[..., None] * rel[:, :, :, None]
+    # dX/dr x dX/dpsi = (V(psi) - c) x r e, over the unit square of (r, psi)
+    g = np.cross(rel, e[:, :, None])  # (E, m, na, 3)
+    tangent = np.cross(axes[:, 0], axes[:, 1])  # the section plane's normal, turned to point along +s
+    ahead = surface.ring_centres[rings + 1] - c
+    tangent *= np.where(np.einsum("ei,ei->e", tangent, ahead) < 0, -1.0, 1.0)[:, None]
+    sign = np.sign(np.einsum("ejpi,ei->e", g, tangent))  # the rings' winding
+    weight = ((1 - r_skin)[..., None] * r) * (wp[:, None] * wr[None, :])  # (E, m, na, nr)
+    area = (sign[:, None, None, None, None] * weight[..., None]) * g[:, :, :, None]
+    shape = X.shape[:-1]
+    idx = np.indices(shape)
+    return {
+        "points": X.reshape(-1, 3),
+        "area": area.reshape(-1, 3),
+        "edge": edges[idx[0]].ravel(),
+        "ring": rings[idx[0]].ravel(),
+        "vertex": idx[1].ravel(),
+        "psi": np.broadcast_to(gp[None, None, :, None], shape).ravel(),
+        "r": r.ravel(),
+    }
+
+
+def _skin_fraction(rel, axes, semi):
+    """Where rays ``c + r rel`` (E, ..., 3) from each edge's centreline point meet the skin ellipse
+    of semi-axes ``semi`` (E, 2) along ``axes`` (E, 2, 3), from their in-plane components (0 where
+    the section has no extent in the ray's direction)."""
+    extra = (None,) * (rel.ndim - 2)
+    a = np.einsum("e...i,ei->e...", rel, axes[:, 0])
+    b = np.einsum("e...i,ei->e...", rel, axes[:, 1])
+    w, h = semi[(slice(None), 0) + extra], semi[(slice(None), 1) + extra]
+    w, h = np.broadcast_to(w, a.shape), np.broadcast_to(h, b.shape)
+    qa = np.divide(a, w, out=np.full_like(a, np.inf), where=w > 0)
+    qb = np.divide(b, h, out=np.full_like(b, np.inf), where=h > 0)
+    q = np.sqrt(qa**2 + qb**2)
+    return np.clip(np.divide(1.0, q, out=np.zeros_like(q), where=q > 0), 0.0, 1.0)
+
+
+def annulus_counts(surface, points_per_cell, finest):
+    """Gauss points (angular per vertex interval, radial) of :func:`annulus_quadrature` for
+    ``points_per_cell`` per finest grid cell ``finest`` [m] along each direction (at least 2
+    each), from the longest vertex interval and the deepest annulus of the interior edges."""
+    edges = surface.edge_rings[1:-1]
+    if edges.size == 0:
+        return 2, 2
+    V, c = surface.rings[edges], surface.ring_centres[edges]
+    rel = V - c[:, None]
+    skin = _skin_fraction(rel, surface.edge_axes[1:-1], surface.edge_semi_axes[1:-1])
+    depth = (1 - skin) * np.linalg.norm(rel, axis=2)
+    interval = np.linalg.norm(np.roll(V, -1, axis=1) - V, axis=2)
+
+    def n(size):
+        return int(max(2, np.ceil(points_per_cell * size / finest - 0.05 * points_per_cell)))
+
+    return n(interval.max()), n(depth.max())
+
+
+def annulus_velocity(quad, ring_velocity, centre_velocity):
+    """Velocity of the annular faces' points as the surface moves (:func:`surface_motion`) [m s-1]."""
+    ring, j, psi, r = quad["ring"], quad["vertex"], quad["psi"][:, None], quad["r"][:, None]
+    m = ring_velocity.shape[1]
+    v_psi = (1 - psi) * ring_velocity[ring, j] + psi * ring_velocity[ring, (j + 1) % m]
+    v_c = centre_velocity[ring]
+    return v_c + r * (v_psi - v_c)
+
+
+def annulus_exchange(quad, traction_area, velocity, face_velocity, rho, centres, normal, n_seg):
+    """Force and in-plane moment each segment's shell gets through its two annular faces [N], [N m].
+
+    ``traction_area`` (q, 3): ``sigma . dA`` at the faces' points (pressure and viscous stress times
+    the area vectors of :func:`annulus_quadrature`, which point along +s) [N]; ``velocity`` and
+    ``face_velocity`` (q, 3) [m s-1]. Through each face the segment before it gets the stress
+    ``int sigma . dA`` minus the momentum it loses, ``int rho u ((u - u_face) . dA)``; the segment
+    after it gets the opposite, so the sum over the body is zero. Moments are about each edge's
+    centreline point ``centres`` (n_seg + 1, 3), in the plane of normal ``normal``.
+
+    Returns (n_seg, 3) forces and (n_seg,) moments.
+    """
+    rel = np.sum((velocity - face_velocity) * quad["area"], axis=1)
+    per_point = traction_area - rho * velocity * rel[:, None]
+    edge = quad["edge"]
+    arm = quad["points"] - centres[edge]
+    A = _segment_sum(per_point, edge, n_seg + 1)  # through every edge (none at the two ends)
+    M = _segment_sum(np.cross(arm, per_point) @ normal, edge, n_seg + 1)
+    return A[1:] - A[:-1], M[1:] - M[:-1]
 
 
 def surface_velocity(build, t, dt):

@@ -140,7 +140,8 @@ def gather_ibamr(chunks) -> xr.Dataset:
     """``fluid_forces.nc`` of an ``ibamr`` trial from its chunks.
 
     With the control volume (the chunks say whether it was on): the force on the body per unit
-    length is ``surface_force - momentum_flux - d/dt (enclosed_momentum - body_momentum)``, the
+    length is ``surface_force - momentum_flux + annulus_force - d/dt (enclosed_momentum -
+    body_momentum)``, the
     moment likewise (see :mod:`fishbeam.controlvolume`); every term stays in the dataset as its
     own variable, with ``total_force`` the force on the body and ``total_surface_traction`` the
     method's raw offset-surface traction. A dump whose fluid is at rest while the body moves (the
@@ -174,10 +175,15 @@ def gather_ibamr(chunks) -> xr.Dataset:
     if control:
         rate, schemes = cv.time_rate(ds.enclosed_momentum.values - ds.body_momentum.values, t)
         arate, _ = cv.time_rate(ds.enclosed_angular_momentum.values - ds.body_angular_momentum.values, t)
-        force = raw - ds.momentum_flux.values - rate
+        # the annular faces at the segment edges (zero over the body; chunks written before they
+        # were computed hold none)
+        a_force = ds.annulus_force.values if "annulus_force" in ds else 0.0
+        a_moment = ds.annulus_moment.values if "annulus_moment" in ds else 0.0
+        force = raw - ds.momentum_flux.values + a_force - rate
         moment = (
             ds.surface_moment.values
             - ds.flux_moment.values
+            + a_moment
             - arate
             - (ds.enclosed_transport.values - ds.body_transport.values)
         )
@@ -229,7 +235,7 @@ def gather_ibamr(chunks) -> xr.Dataset:
             "the force there is an impulse, and no time derivative spans it"
         )
     out.attrs["force_definition"] = (
-        "surface_force - momentum_flux - momentum_rate (moving control volume)"
+        "surface_force - momentum_flux + annulus_force - momentum_rate (moving control volume)"
         if control
         else "surface_force (the method's offset-surface traction, no control volume)"
     )

@@ -101,6 +101,77 @@ class SurfaceParameters:
 
 
 @dataclass(frozen=True)
+class PressureReference:
+    """The constant subtracted from the dump's pressure before the traction.
+
+    Incompressible solvers fix their pressure's constant arbitrarily (IBAMR's projection leaves it
+    free), and through the change of section area along the body that constant moves force from
+    segment to segment along the body axis (N and the power per unit length change; the totals, Q
+    and M do not). ``kind``:
+
+    * ``"far_field"``: the median of the pressure at a lattice of ``FAR_FIELD_POINTS`` per side on
+      the six faces of the coarsest level's box, ``FAR_FIELD_INSET`` coarsest cells inside it;
+    * ``"value"``: ``value`` in the dump's pressure unit;
+    * ``"none"``: the dump's pressure as it is.
+
+    The constant used is recorded per dump (``pressure_reference``, Pa).
+    """
+
+    kind: str = "far_field"
+    value: float = 0.0
+
+    KINDS = ("far_field", "value", "none")
+    FAR_FIELD_POINTS = 5
+    FAR_FIELD_INSET = 2.0
+
+    @classmethod
+    def from_config(cls, value) -> "PressureReference":
+        """From the config's ``fluid.pressure_reference``: ``far_field``, ``none`` or a number."""
+        if isinstance(value, bool) or not isinstance(value, (str, int, float)):
+            raise InputError(f"fluid.pressure_reference: far_field, none or a number, not {value!r}")
+        return cls(value) if isinstance(value, str) else cls("value", float(value))
+
+    def __post_init__(self):
+        if self.kind not in self.KINDS:
+            raise InputError(f"pressure reference must be one of {self.KINDS}, not {self.kind!r}")
+        if not np.isfinite(self.value):
+            raise InputError(f"pressure reference value must be a finite number, got {self.value!r}")
+
+    def far_field_points(self, dump: VisItDump) -> np.ndarray:
+        """The far-field lattice of ``dump`` (dump units): on the faces of the coarsest level's box."""
+        coarse = dump.patches_at(0)
+        lo = np.min([p.xlo for p in coarse], axis=0) + self.FAR_FIELD_INSET * dump.dx[0]
+        hi = np.max([p.xup for p in coarse], axis=0) - self.FAR_FIELD_INSET * dump.dx[0]
+        u = np.linspace(0.0, 1.0, self.FAR_FIELD_POINTS)
+        faces = []
+        for a in range(dump.dim):
+            others = [k for k in range(dump.dim) if k != a]
+            grid = np.stack(np.meshgrid(*([u] * len(others)), indexing="ij"), -1).reshape(-1, len(others))
+            for side in (lo[a], hi[a]):
+                pts = np.empty((grid.shape[0], dump.dim))
+                pts[:, a] = side
+                pts[:, others] = lo[others] + grid * (hi - lo)[others]
+                faces.append(pts)
+        pts = np.concatenate(faces)
+        # the coarsest level need not fill its box: keep the points some coarsest patch holds
+        inside = np.zeros(len(pts), bool)
+        for p in coarse:
+            inside |= np.all((pts >= np.array(p.xlo)) & (pts <= np.array(p.xup)), axis=1)
+        if not inside.any():
+            raise InputError(f"{dump.path}: no far-field point of the pressure reference lies in a coarsest patch")
+        return pts[inside]
+
+    def constant(self, dump: VisItDump, sampler) -> float:
+        """The constant for ``dump`` in the dump's pressure unit (``sampler`` samples its pressure)."""
+        if self.kind == "none":
+            return 0.0
+        if self.kind == "value":
+            return float(self.value)
+        p, _, _ = sampler.sample(self.far_field_points(dump))
+        return float(np.median(p[:, 0]))
+
+
+@dataclass(frozen=True)
 class ControlVolume:
     """The moving control volume (:mod:`fishbeam.controlvolume`).
 
@@ -179,6 +250,9 @@ def dump_terms(
     pressure="P",
     velocity="U",
     read_all=False,
+    *,
+    pressure_reference: PressureReference = PressureReference(),
+    annulus_points_per_cell: float = 1.0,
 ) -> dict:
     """Every per-dump integral of one dump (SI, world frame; nothing differentiated in time).
 
@@ -215,10 +289,12 @@ def dump_terms(
     mesh = surf.mesh
     centres = mesh.triangles_center / units.length
     sampler = WholeFieldSampler if read_all else Sampler
-    p, _, lp = _sample(sampler(dump, pressure), centres, False, "the offset surface's face centres")
+    p_sampler = sampler(dump, pressure)
+    p0 = pressure_reference.constant(dump, p_sampler)
+    p, _, lp = _sample(p_sampler, centres, False, "the offset surface's face centres")
     u_sampler = sampler(dump, velocity)
     u_f, gu, lu = _sample(u_sampler, centres, True, "the offset surface's face centres")
-    p = p[:, 0] * units.pressure
+    p = (p[:, 0] - p0) * units.pressure
     t_p, t_f = traction(p, gu * units.velocity_gradient, mesh.face_normals, viscosity)
     area = mesh.area_faces[:, None]
     f_p, f_f = t_p * area, t_f * area
@@ -234,14 +310,37 @@ def dump_terms(
         "friction_force": f_f.sum(0),
         "face_level": np.minimum(lp, lu),
         "surface_volume": float(mesh.volume),
+        "pressure_reference": p0 * units.pressure,
     }
     if control.enabled:
         n_seg = ds.size
         normal = surf.normal
         dt = 1e-3 * float(np.min(np.diff(ki.t)))
-        u_S = cv.surface_velocity(build, t, dt)
+        u_S, ring_velocity, centre_velocity = cv.surface_motion(build, t, dt)
         u_f = u_f * units.velocity
         flux, flux_m = cv.momentum_flux(surf, u_f, u_S, fluid_density)
+        # the annular faces between skin and surface at the segment edges (closed segment balances)
+        finest_here = float(np.max(dump.dx[-1])) * units.length
+        ann = cv.annulus_quadrature(surf, *cv.annulus_counts(surf, annulus_points_per_cell, finest_here))
+        what = "the annular faces at the segment edges"
+        x_a = ann["points"] / units.length
+        p_a, _, _ = _sample(p_sampler, x_a, False, what)
+        u_a, gu_a, _ = _sample(u_sampler, x_a, True, what)
+        u_a = u_a * units.velocity
+        area = np.linalg.norm(ann["area"], axis=1)
+        unit_n = ann["area"] / np.where(area > 0, area, 1.0)[:, None]
+        ta_p, ta_f = traction((p_a[:, 0] - p0) * units.pressure, gu_a * units.velocity_gradient, unit_n, viscosity)
+        edge_centres = surf.ring_centres[surf.edge_rings]
+        a_force, a_moment = cv.annulus_exchange(
+            ann,
+            (ta_p + ta_f) * area[:, None],
+            u_a,
+            cv.annulus_velocity(ann, ring_velocity, centre_velocity),
+            fluid_density,
+            edge_centres,
+            surf.normal,
+            ds.size,
+        )
         vel = ki.velocity(t)
         x_c = ki.centreline(t)
         station = _station_functions(ki.s, x_c, vel)
@@ -269,6 +368,8 @@ def dump_terms(
         out.update(
             momentum_flux=flux / ds[:, None],
             flux_moment=flux_m / ds,
+            annulus_force=a_force / ds[:, None],
+            annulus_moment=a_moment / ds,
             enclosed_momentum=P_in / ds[:, None],
             enclosed_angular_momentum=L_in / ds,
             enclosed_transport=T_in / ds,
@@ -327,6 +428,8 @@ def ibamr_chunk(
     velocity="U",
     progress=None,
     read_all=False,
+    *,
+    pressure_reference: PressureReference = PressureReference(),
 ) -> xr.Dataset:
     """Per-dump fluid-force terms of a list of dump folders, ordered by time.
 
@@ -375,6 +478,7 @@ def ibamr_chunk(
                 pressure,
                 velocity,
                 read_all,
+                pressure_reference=pressure_reference,
             )
             row.update(patches_read=len(dump.patches_read), patches_total=len(dump.patches), bytes_read=dump.bytes_read)
         rows.append(row)
@@ -384,18 +488,31 @@ def ibamr_chunk(
                 f"{row['patches_read']}/{row['patches_total']} patches"
             )
     rows.sort(key=lambda r: r["time"])
-    return _chunk_dataset(rows, surface, offset, finest, control, units, counts)
+    ds = _chunk_dataset(rows, surface, offset, finest, control, units, counts)
+    if rows:
+        ds.attrs["pressure_reference"] = (
+            f"{pressure_reference.value:.9g} (dump units)"
+            if pressure_reference.kind == "value"
+            else pressure_reference.kind
+        )
+    return ds
 
 
 _SEGMENT_VECTORS = {
     "surface_force": ("N m-1", "traction on the offset surface per unit length (S1-S3)"),
     "momentum_flux": ("N m-1", "momentum flux out through the moving offset surface per unit length"),
+    "annulus_force": (
+        "N m-1",
+        "stress and momentum the shell gets from its neighbours through the annular faces between skin and "
+        "offset surface at the segment edges, per unit length (zero over the whole body)",
+    ),
     "enclosed_momentum": ("kg s-1", "Eulerian momentum inside the offset surface per unit length"),
     "body_momentum": ("kg s-1", "the body's own momentum per unit length (kinematics, morphology)"),
 }
 _SEGMENT_SCALARS = {
     "surface_moment": ("N", "in-plane moment of the offset-surface traction per unit length"),
     "flux_moment": ("N", "in-plane moment of the momentum flux per unit length"),
+    "annulus_moment": ("N", "in-plane moment of annulus_force about the edges' centreline points, per unit length"),
     "enclosed_angular_momentum": (
         "kg m s-1",
         "in-plane angular momentum inside the surface about the centreline, per unit length",
@@ -440,6 +557,7 @@ def _chunk_dataset(rows, surface, offset, finest, control, units, counts) -> xr.
         "finest_level_sampled": ("1", "finest AMR level a face was sampled on"),
         "coarsest_level_sampled": ("1", "coarsest AMR level a face was sampled on"),
         "surface_volume": ("m3", "volume enclosed by the offset surface"),
+        "pressure_reference": ("Pa", "constant subtracted from the dump's pressure (fluid.pressure_reference)"),
     }
     for r in rows:
         r["finest_level_sampled"] = int(r["face_level"].max())
@@ -513,6 +631,8 @@ def fluid_forces(
     velocity="U",
     progress=None,
     read_all=False,
+    *,
+    pressure_reference: PressureReference = PressureReference(),
 ) -> xr.Dataset:
     """``fluid_forces.nc`` of a list of dumps in one call (chunk and gather).
 
@@ -537,5 +657,6 @@ def fluid_forces(
         velocity,
         progress,
         read_all,
+        pressure_reference=pressure_reference,
     )
     return gather_ibamr([chunk])

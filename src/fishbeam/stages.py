@@ -10,7 +10,15 @@ from . import fluid as _fluid
 from . import frames as _frames
 from . import inverse as _inverse
 from . import power as _power
-from .fluidforces import CFDUnits, ControlVolume, SurfaceParameters, finest_cell, ibamr_chunk, trial_dumps
+from .fluidforces import (
+    CFDUnits,
+    ControlVolume,
+    PressureReference,
+    SurfaceParameters,
+    finest_cell,
+    ibamr_chunk,
+    trial_dumps,
+)
 from .io import InputError, attrs
 from .kinematics import check_arc_length, open_kinematics
 from .loads import on_kinematics_grid, overlap
@@ -47,6 +55,8 @@ def fluid_chunk(
     pressure="P",
     velocity="U",
     progress=None,
+    *,
+    pressure_reference: PressureReference = PressureReference(),
 ):
     """Per-dump fluid-force terms of chunk ``chunk`` (0-based) of a trial's dumps in blocks of
     ``dumps_per_chunk`` (``None``: all of them, one chunk).
@@ -70,6 +80,7 @@ def fluid_chunk(
         pressure,
         velocity,
         progress,
+        pressure_reference=pressure_reference,
     )
 
 

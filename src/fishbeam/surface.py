@@ -46,6 +46,9 @@ class BodySurface:
     ring_s : (n_rings,) arc length of each ring (cap rings: 0 or the length) [m]
     ring_segment : (n_rings - 1,) segment of the volume between consecutive rings
     end_points : (2, 3) centres of the flat end faces that close the surface [m]
+    edge_rings : (n_seg + 1,) the ring at each segment edge (its centre is the edge's centreline point)
+    edge_axes : (n_seg + 1, 2, 3) the section's in-plane axes there (lateral, dorsal)
+    edge_semi_axes : (n_seg + 1, 2) the skin section's semi-axes along them [m]
     """
 
     mesh: trimesh.Trimesh
@@ -59,6 +62,9 @@ class BodySurface:
     ring_s: np.ndarray = None
     ring_segment: np.ndarray = None
     end_points: np.ndarray = None
+    edge_rings: np.ndarray = None
+    edge_axes: np.ndarray = None
+    edge_semi_axes: np.ndarray = None
 
     @property
     def segment_centres(self):
@@ -268,4 +274,20 @@ def body_surface(
     v_s = np.concatenate([np.repeat(ring_s, m), [0.0, length]])
     face_s = v_s[mesh.faces].mean(axis=1)
     edges = np.linspace(0.0, length, n_segments + 1)
-    return BodySurface(mesh, seg, face_s, edges, spl, normal, rings, centres, ring_s, ring_segment, ends)
+    at_edges = np.arange(n_segments + 1) * rings_per_segment  # body stations on the segment edges
+    return BodySurface(
+        mesh,
+        seg,
+        face_s,
+        edges,
+        spl,
+        normal,
+        rings,
+        centres,
+        ring_s,
+        ring_segment,
+        ends,
+        edge_rings=at_edges + (cap_rings if offset else 0),
+        edge_axes=np.stack([lat[at_edges], d[at_edges]], axis=1),
+        edge_semi_axes=np.stack([w[at_edges], h[at_edges]], axis=1),
+    )

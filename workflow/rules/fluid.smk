@@ -28,6 +28,7 @@ rule fluid_forces_chunk:
         surface=surface_params(),
         control=control_volume_params,
         variables={"pressure": config["fluid"]["pressure_variable"], "velocity": config["fluid"]["velocity_variable"]},
+        pressure_reference=config["fluid"]["pressure_reference"],
         fluid=lambda w: {k: TRIALS[w.trial][k] for k in ("fluid_density", "viscosity")},
         units=trial_units,
         lib=lib_hash("fluid_forces_chunk.py"),

@@ -135,6 +135,7 @@ properties:
     - points_per_ring
     - pressure_variable
     - velocity_variable
+    - pressure_reference
     - dumps_per_chunk
     - job
     - control_volume
@@ -192,6 +193,16 @@ properties:
       velocity_variable:
         type: string
         description: name of the velocity in the dumps
+      pressure_reference:
+        oneOf:
+        - type: string
+          enum: [far_field, none]
+        - type: number
+        description: >-
+          constant subtracted from the dumps' pressure before the traction (CFD solvers fix it
+          arbitrarily, and through the change of section area it moves force along the body):
+          far_field, the median of P at a lattice on the faces of the coarsest level's box; none;
+          or a value in the dumps' pressure unit
       dumps_per_chunk:
         type: integer
         minimum: 1

@@ -62,7 +62,7 @@ def fluid_chunk_terms(snakemake, chunk, dumps_per_chunk, surface):
     :class:`fishbeam.fluidforces.SurfaceParameters`)."""
     import xarray as xr
 
-    from fishbeam.fluidforces import ControlVolume, SurfaceParameters
+    from fishbeam.fluidforces import ControlVolume, PressureReference, SurfaceParameters
     from fishbeam.stages import fluid_chunk, open_trial
 
     p = snakemake.params
@@ -90,4 +90,5 @@ def fluid_chunk_terms(snakemake, chunk, dumps_per_chunk, surface):
         p.variables["pressure"],
         p.variables["velocity"],
         progress=logging.getLogger("fishbeam").info,
+        pressure_reference=PressureReference.from_config(p.pressure_reference),
     )

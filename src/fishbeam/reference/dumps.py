@@ -106,7 +106,7 @@ def _split_box(lo, hi, parts):
     return boxes
 
 
-def write_visit_dump(folder, time, iteration, xlo, levels, fields: dict, n_clusters=2):
+def write_visit_dump(folder, time, iteration, xlo, levels, fields: dict, n_clusters=2, double=False):
     """Write one dump folder ``visit_dump.NNNNN``.
 
     Parameters
@@ -117,6 +117,7 @@ def write_visit_dump(folder, time, iteration, xlo, levels, fields: dict, n_clust
     levels : list of :class:`Level`
     fields : name -> (function(points (N, dim)) -> values (N, depth), cell_centred: bool)
     n_clusters : number of processor-cluster files (patches assigned round-robin per level)
+    double : patch data as 64-bit floats (IBAMR's double-precision output) instead of 32-bit
     """
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
@@ -149,7 +150,7 @@ def write_visit_dump(folder, time, iteration, xlo, levels, fields: dict, n_clust
                 comps = [name] if depth == 1 else [f"{name}.{k:02d}" for k in range(depth)]
                 evaluated[name] = (depth, cell)
                 for k, comp in enumerate(comps):
-                    data = vals[:, k].astype(">f4")
+                    data = vals[:, k].astype(">f8" if double else ">f4")
                     ds = g.create_dataset(
                         comp,
                         data=data,
@@ -158,7 +159,7 @@ def write_visit_dump(folder, time, iteration, xlo, levels, fields: dict, n_clust
                         compression="gzip",
                         compression_opts=4,
                     )
-                    ds.attrs.create("Type", np.int8(TYPE_FLOAT), dtype=">i1")
+                    ds.attrs.create("Type", np.int8(TYPE_DOUBLE if double else TYPE_FLOAT), dtype=">i1")
                     key = (comp, L, pn)
                     mins[key], maxs[key] = float(data.min()), float(data.max())
     finally:
@@ -228,7 +229,7 @@ def write_visit_dump(folder, time, iteration, xlo, levels, fields: dict, n_clust
     return folder
 
 
-def write_dumps(viz_dir, times_cfd, iterations, xlo, levels_for, fields_for, n_clusters=2):
+def write_dumps(viz_dir, times_cfd, iterations, xlo, levels_for, fields_for, n_clusters=2, double=False):
     """Write a ``viz_*`` folder of dumps plus its ``dumps.visit`` index.
 
     ``levels_for(i)`` and ``fields_for(i)`` give the hierarchy and fields of dump ``i``.
@@ -238,7 +239,7 @@ def write_dumps(viz_dir, times_cfd, iterations, xlo, levels_for, fields_for, n_c
     lines = []
     for i, (t, it) in enumerate(zip(times_cfd, iterations)):
         name = f"visit_dump.{int(it):05d}"
-        write_visit_dump(viz_dir / name, t, it, xlo, levels_for(i), fields_for(i), n_clusters)
+        write_visit_dump(viz_dir / name, t, it, xlo, levels_for(i), fields_for(i), n_clusters, double)
         lines.append(f"{name}/summary.samrai")
     (viz_dir / "dumps.visit").write_text("\n".join(lines) + "\n")
     return viz_dir
