@@ -11,6 +11,7 @@ from fishbeam.fluidforces import CFDUnits, ControlVolume, SurfaceParameters, iba
 from fishbeam.ibamr import list_dumps
 from fishbeam.io import InputError, save_dataset
 from fishbeam.morphology import larva_morphology, make_morphology
+from fishbeam.reference.accelerated_spindle import AcceleratedSpindle
 from fishbeam.reference.accelerating_sphere import AcceleratingSphere
 from fishbeam.surface import body_surface
 
@@ -334,83 +335,15 @@ def test_balance_of_a_known_field_around_the_real_eel_motion(tmp_path):
     assert flux > 10 * np.abs(closure - exact).max()  # the terms themselves are far larger
 
 
-class _UniformlyAccelerated:
-    """A straight spindle (elliptical sections, w != h) carried by a uniformly accelerating flow,
-    ``u = U0 + a t`` everywhere (its interior moving with it, as an immersed boundary's does),
-    ``p = p0 - rho a . x``, with ``a`` along the body as well as across it.
-
-    The force of the fluid on the slice of body between s and s + ds is the lateral skin's
-    traction only: by the divergence theorem over the slice, with ``P(s) = int p dA`` over the
-    section (``p`` linear: ``p(c(s)) A(s)``),
-
-        f(s) = rho A a + P'(s) e_x,   F_i = rho a V_i + (P(s_i+1) - P(s_i)) e_x
-
-    per segment: the section-change term ``p A'`` carries force along the body from segment to
-    segment, depending on the pressure's level; over the whole body it is zero."""
-
-    rho, p0 = 1.0, 3.0
-    a = np.array([0.8, -0.5, 0.0])
-    U0 = np.array([0.1, 0.05, 0.0])
-    length, cell = 1.0, 1.0 / 64
-
-    def __init__(self):
-        self.s = np.linspace(0.0, self.length, 201)
-        shape = np.sqrt(np.clip(self.s * (self.length - self.s), 0, None)) * (1 + 0.6 * self.s)
-        self.width, self.height = 0.22 * shape, 0.15 * shape
-
-    def centre(self, t):
-        return self.U0 * t + 0.5 * self.a * t**2
-
-    def kinematics(self, times):
-        s = self.s
-        cl = np.stack([np.stack([s, 0 * s, 0 * s], -1) + self.centre(t) for t in times])
-        return xr.Dataset(
-            {"centreline": (("time", "s", "component"), cl, {"units": "m"})},
-            coords={"time": ("time", times, {"units": "s"}), "s": ("s", s, {"units": "m"}), "component": list("xyz")},
-        )
-
-    def segment_forces(self, edges, t, p_ref=0.0):
-        from scipy.integrate import quad
-
-        def area(q):
-            return np.pi / 4 * np.interp(q, self.s, self.width) * np.interp(q, self.s, self.height)
-
-        def P(q):
-            x = np.array([q, 0.0, 0.0]) + self.centre(t)
-            return (self.p0 - p_ref - self.rho * self.a @ x) * area(q)
-
-        V = np.array([quad(area, a, b, limit=200)[0] for a, b in zip(edges[:-1], edges[1:])])
-        F = self.rho * V[:, None] * self.a[None]
-        F[:, 0] += np.diff([P(q) for q in edges])
-        return F
-
-    def write(self, folder, times, p_shift=0.0):
-        from fishbeam.reference.dumps import uniform_hierarchy, write_dumps
-
-        xlo, levels = uniform_hierarchy(
-            [-0.75, -0.5, -0.5], [1.75, 0.5, 0.5], [40, 16, 16], [([-0.12, -0.2, -0.15], [1.12, 0.2, 0.15])], ratio=4
-        )
-
-        def fields(i):
-            t = times[i]
-            U = self.U0 + self.a * t
-            return {
-                "P": (lambda x: (self.p0 + p_shift - self.rho * x @ self.a)[:, None], False),
-                "U": (lambda x: np.broadcast_to(U, x.shape).copy(), False),
-            }
-
-        write_dumps(folder, times, np.arange(len(times)) * 10, xlo, lambda i: levels, fields, double=True)
-
-
 @pytest.fixture(scope="module")
 def accelerated(tmp_path_factory):
-    flow = _UniformlyAccelerated()
+    flow = AcceleratedSpindle()
     times = np.array([0.0, 0.05, 0.1])
     root = tmp_path_factory.mktemp("accelerated")
     flow.write(root / "viz", times)
     flow.write(root / "shifted", times, p_shift=250.0)
     kin = flow.kinematics(np.linspace(-0.05, 0.15, 41))
-    morph = make_morphology(flow.s, flow.width, flow.height, flow.rho)
+    morph = flow.morphology()
     frame = AcceleratingSphere().frame(kin.time.values)
     return flow, times, root, kin, morph, frame
 
@@ -473,3 +406,26 @@ def test_a_constant_added_to_the_pressure_changes_nothing(accelerated):
         scale = max(float(np.abs(var.values).max()), 1e-300)
         np.testing.assert_allclose(shifted[name].values, var.values, rtol=0, atol=1e-9 * scale, err_msg=name)
     np.testing.assert_allclose(shifted.pressure_reference.values - ff.pressure_reference.values, 250.0, rtol=1e-12)
+
+
+def test_flow_route_gives_the_internal_forces_of_a_body_carried_by_the_flow(accelerated):
+    """The flow route (fishbeam.flowroute) on the same flow: the body needs no force to follow
+    it (f = rho Du/Dt + grad p - mu lap u vanishes at every grid point, to round-off), and what it
+    transmits across each section is the pressure there: N = p A, Q = 0, and M the couple of the
+    pressure's variation across the section, all exact."""
+    from fishbeam.flowroute import flow_internal_forces
+
+    flow, times, root, kin, morph, frame = accelerated
+    stations = np.linspace(0.0, flow.length, 21)
+    fl = flow_internal_forces(
+        list_dumps(root / "viz"), kin, frame, morph, CFDUnits(nondimensional=True), flow.rho, 1e-6, stations
+    )
+    assert fl.sizes["time"] == 3 and fl.region_points.values.min() > 1000
+    for k, t in enumerate(fl.time.values):
+        p_ref = flow.p0 - flow.rho * flow.a @ [0.5, 0.0, 0.0]  # the far field, as in the fluid stage
+        N, Q, M = flow.internal_forces(stations, t, p_ref)
+        peak = np.abs(N).max()
+        np.testing.assert_allclose(fl.normal_force.values[k], N, rtol=0, atol=1e-9 * peak)
+        np.testing.assert_allclose(fl.shear_force.values[k], Q, rtol=0, atol=1e-9 * peak)
+        np.testing.assert_allclose(fl.bending_moment.values[k], M, rtol=0, atol=1e-9 * np.abs(M).max())
+        assert np.abs(fl.net_body_force.values[k]).max() < 1e-9 * peak

@@ -548,6 +548,21 @@ def body_momentum(centreline, velocity, s, rho_A, rho_I, normal, edges):
     return P, L, T
 
 
+def three_point(t, i):
+    """Weights of the second-order derivative at ``t[i]`` from three neighbouring times: central
+    inside, one-sided at the ends (``len(t) >= 3``). Returns (i0, weights (3,)) for ``t[i0 : i0 + 3]``."""
+    t = np.asarray(t, float)
+    i0 = min(max(i - 1, 0), t.size - 3)
+    x = t[i0 : i0 + 3]
+    c = np.empty(3)
+    for a in range(3):
+        others = [b for b in range(3) if b != a]
+        c[a] = sum(np.prod([t[i] - x[o] for o in others if o != q]) for q in others) / np.prod(
+            [x[a] - x[o] for o in others]
+        )
+    return i0, c
+
+
 def time_rate(values, t):
     """Time derivative of per-dump values across dumps, second order where neighbours allow.
 
@@ -577,21 +592,10 @@ def time_rate(values, t):
         d = (v[1] - v[0]) / (t[1] - t[0])
         return np.stack([d, d]), ["forward2", "backward2"]
 
-    def three(i0, at):
-        """Derivative at t[at] of the parabola through dumps i0, i0 + 1, i0 + 2."""
-        x = t[i0 : i0 + 3]
-        c = np.empty(3)
-        for a in range(3):
-            others = [b for b in range(3) if b != a]
-            c[a] = sum(np.prod([t[at] - x[o] for o in others if o != q]) for q in others) / np.prod(
-                [x[a] - x[o] for o in others]
-            )
-        return np.tensordot(c, v[i0 : i0 + 3], axes=1)
-
     out = np.empty_like(v)
     schemes = []
     for i in range(nt):
-        i0 = min(max(i - 1, 0), nt - 3)
-        out[i] = three(i0, i)
+        i0, c = three_point(t, i)
+        out[i] = np.tensordot(c, v[i0 : i0 + 3], axes=1)
         schemes.append("forward3" if i == 0 else "backward3" if i == nt - 1 else "central3")
     return out, schemes

@@ -109,8 +109,9 @@ class PressureReference:
     segment to segment along the body axis (N and the power per unit length change; the totals, Q
     and M do not). ``kind``:
 
-    * ``"far_field"``: the median of the pressure at a lattice of ``FAR_FIELD_POINTS`` per side on
-      the six faces of the coarsest level's box, ``FAR_FIELD_INSET`` coarsest cells inside it;
+    * ``"far_field"``: the median of the pressure at the coarsest grid points nearest a lattice of
+      ``FAR_FIELD_POINTS`` per side on the six faces of the coarsest level's box,
+      ``FAR_FIELD_INSET`` coarsest cells inside it (:meth:`far_field_values`);
     * ``"value"``: ``value`` in the dump's pressure unit;
     * ``"none"``: the dump's pressure as it is.
 
@@ -121,7 +122,7 @@ class PressureReference:
     value: float = 0.0
 
     KINDS = ("far_field", "value", "none")
-    FAR_FIELD_POINTS = 5
+    FAR_FIELD_POINTS = 3
     FAR_FIELD_INSET = 2.0
 
     @classmethod
@@ -137,11 +138,14 @@ class PressureReference:
         if not np.isfinite(self.value):
             raise InputError(f"pressure reference value must be a finite number, got {self.value!r}")
 
-    def far_field_points(self, dump: VisItDump) -> np.ndarray:
-        """The far-field lattice of ``dump`` (dump units): on the faces of the coarsest level's box."""
+    def far_field_values(self, dump: VisItDump, variable: str) -> np.ndarray:
+        """The pressure (dump units) at the coarsest-level grid points nearest a lattice of
+        ``FAR_FIELD_POINTS`` per side on the six faces of that level's box, ``FAR_FIELD_INSET``
+        coarsest cells inside it; only the stored chunks holding those values are read."""
         coarse = dump.patches_at(0)
-        lo = np.min([p.xlo for p in coarse], axis=0) + self.FAR_FIELD_INSET * dump.dx[0]
-        hi = np.max([p.xup for p in coarse], axis=0) - self.FAR_FIELD_INSET * dump.dx[0]
+        var = dump.variable(variable)
+        lo = np.min([p.lower for p in coarse], axis=0) + self.FAR_FIELD_INSET
+        hi = np.max([p.upper for p in coarse], axis=0) + (0 if var.cell_centred else 1) - self.FAR_FIELD_INSET
         u = np.linspace(0.0, 1.0, self.FAR_FIELD_POINTS)
         faces = []
         for a in range(dump.dim):
@@ -152,23 +156,25 @@ class PressureReference:
                 pts[:, a] = side
                 pts[:, others] = lo[others] + grid * (hi - lo)[others]
                 faces.append(pts)
-        pts = np.concatenate(faces)
-        # the coarsest level need not fill its box: keep the points some coarsest patch holds
-        inside = np.zeros(len(pts), bool)
-        for p in coarse:
-            inside |= np.all((pts >= np.array(p.xlo)) & (pts <= np.array(p.xup)), axis=1)
-        if not inside.any():
+        index = np.unique(np.rint(np.concatenate(faces)).astype(int), axis=0)  # faces share edges
+        values, found = [], np.zeros(len(index), bool)
+        extra = 0 if var.cell_centred else 1
+        for p in coarse:  # the coarsest level need not fill its box: each point from a patch that holds it
+            inside = ~found & np.all((index >= np.array(p.lower)) & (index <= np.array(p.upper) + extra), axis=1)
+            if inside.any():
+                values.append(dump.read_values(p, variable, index[inside])[:, 0])
+                found |= inside
+        if not values:
             raise InputError(f"{dump.path}: no far-field point of the pressure reference lies in a coarsest patch")
-        return pts[inside]
+        return np.concatenate(values)
 
-    def constant(self, dump: VisItDump, sampler) -> float:
-        """The constant for ``dump`` in the dump's pressure unit (``sampler`` samples its pressure)."""
+    def constant(self, dump: VisItDump, variable: str) -> float:
+        """The constant for ``dump`` in the dump's pressure unit (``variable``: the pressure's name)."""
         if self.kind == "none":
             return 0.0
         if self.kind == "value":
             return float(self.value)
-        p, _, _ = sampler.sample(self.far_field_points(dump))
-        return float(np.median(p[:, 0]))
+        return float(np.median(self.far_field_values(dump, variable)))
 
 
 @dataclass(frozen=True)
@@ -290,7 +296,7 @@ def dump_terms(
     centres = mesh.triangles_center / units.length
     sampler = WholeFieldSampler if read_all else Sampler
     p_sampler = sampler(dump, pressure)
-    p0 = pressure_reference.constant(dump, p_sampler)
+    p0 = pressure_reference.constant(dump, pressure)
     p, _, lp = _sample(p_sampler, centres, False, "the offset surface's face centres")
     u_sampler = sampler(dump, velocity)
     u_f, gu, lu = _sample(u_sampler, centres, True, "the offset surface's face centres")

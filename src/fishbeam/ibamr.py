@@ -189,6 +189,33 @@ class VisItDump:
         self.patches_read.add(patch.index)
         return out
 
+    def read_values(self, patch: Patch, variable: str, index) -> np.ndarray:
+        """Values (n, depth) of a variable at grid indices ``index`` (n, dim) of one patch (the
+        level's indices, inside the patch's data box): only the stored chunks that hold them are
+        read and decompressed, not the patch."""
+        var = self.variable(variable)
+        shape = np.array(self.data_shape(patch, variable))
+        local = np.asarray(index, int) - np.array(patch.lower)
+        if np.any(local < 0) or np.any(local >= shape):
+            raise ValueError(f"grid indices outside patch {patch.index}'s data box")
+        flat = np.ravel_multi_index(tuple(local.T), tuple(shape), order="F")
+        order = np.argsort(flat)
+        unique, back = np.unique(flat[order], return_inverse=True)
+        f = self._file(patch.cluster)
+        group = f"processor.{patch.processor:05d}/level.{patch.level:05d}/patch.{patch.number:05d}"
+        out = np.empty((flat.size, var.depth))
+        for k, comp in enumerate(var.components):
+            key = f"{group}/{comp}"
+            try:
+                vals = f[key][unique]
+            except KeyError as exc:
+                raise InputError(f"{f.filename}: dataset '{key}' is missing") from exc
+            except OSError as exc:
+                raise InputError(f"{f.filename}: dataset '{key}' cannot be read (truncated file?): {exc}") from exc
+            out[order, k] = vals[back]
+            self.bytes_read += vals.nbytes
+        return out
+
     def check_files(self):
         """Open every processor-cluster file the summary lists (an InputError names the first
         that is missing or cannot be read)."""

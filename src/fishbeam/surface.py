@@ -185,6 +185,27 @@ def _cap(rim, rim_normal, centre, t_end, radial, offset, n_cap):
     return verts, centres
 
 
+def section_frames(centreline, normal, s, section_axis=None):
+    """The body's sections at arc lengths ``s``: centreline points, unit tangents and the sections'
+    in-plane axes (lateral, dorsal), each (n, 3).
+
+    ``centreline`` is a spline of the centreline in s (``scipy.interpolate.BSpline``, world frame
+    [m]) and ``normal`` the deformation plane's unit normal. A section is perpendicular to the
+    centreline (its dorsal axis the plane normal made perpendicular to the tangent), or, with
+    ``section_axis``, sliced along that world direction (its in-plane part; IBAMR's eel).
+    """
+    c = centreline(s)
+    t = _unit(centreline.derivative()(s))
+    d = _unit(normal[None] - (t @ normal)[:, None] * t)  # dorsal axis perpendicular to the tangent
+    lat = np.cross(d, t)  # lateral axis: in the plane, perpendicular to the tangent
+    if section_axis is not None:
+        ax = np.asarray(section_axis, float)
+        ax = _unit(ax - (ax @ normal) * normal)
+        lat = np.where((lat @ ax)[:, None] < 0, -ax, ax)[:, :] * np.ones_like(lat)
+        d = np.broadcast_to(normal, lat.shape).copy()
+    return c, t, lat, d
+
+
 def body_surface(
     centreline,
     s,
@@ -219,15 +240,7 @@ def body_surface(
     normal = np.asarray(normal, float) / np.linalg.norm(normal)
     n_body = n_segments * rings_per_segment + 1
     sr = np.linspace(0.0, length, n_body)
-    c = spl(sr)
-    t = _unit(dspl(sr))
-    d = _unit(normal[None] - (t @ normal)[:, None] * t)  # dorsal axis perpendicular to the tangent
-    lat = np.cross(d, t)  # lateral axis: in the plane, perpendicular to the tangent
-    if section_axis is not None:
-        ax = np.asarray(section_axis, float)
-        ax = _unit(ax - (ax @ normal) * normal)
-        lat = np.where((lat @ ax)[:, None] < 0, -ax, ax)[:, :] * np.ones_like(lat)
-        d = np.broadcast_to(normal, lat.shape).copy()
+    c, t, lat, d = section_frames(spl, normal, sr, section_axis)
     w = np.interp(sr, s, width) / 2
     h = np.interp(sr, s, height) / 2
     m = points_per_ring
