@@ -102,11 +102,16 @@ validation:
   ibamr_eel3d:
     trial: eel3d              # the manifest's trial of IBAMR's run
     run: data/ibamr-eel3d     # the run's folder (input file, Eel3d/ tables, viz_eel3d/)
-    offsets: [1.5, 2.0, 3.0]  # surface offsets compared with IBAMR's own force, finest cells
+    offsets: [2.0, 3.0, 4.0]  # offsets compared with IBAMR's own force, finest cells (among fluid.offset and uncertainty.offsets)
     window: [0.04, 0.2]       # dumps compared (the step-0 dump is the fluid at rest)
     bars:                     # largest |F - F_IBAMR| / max |F_IBAMR| accepted per offset
       2.0: 0.4
       3.0: 0.35
+    flow_route_band_cells: 2.5  # the flow route's reach outside the skin, finest cells (docs/method.md)
+    internal_bars:            # the inverse's N, Q, M against the flow route, per dump (fraction of its peak)
+      M_max: 0.05
+      M_rms: 0.03
+      Q_max: 0.05
 
 # the bundled default trial (results/bundled/larva), written by the workflow itself
 bundled:

@@ -28,6 +28,7 @@ def test_dry_run_plans_the_whole_dag(tmp_path):
         "larva_comparison",
         "eel3d_inputs",
         "ibamr_eel3d",
+        "ibamr_eel3d_internal",
         "all",
     } <= rules
 
@@ -80,6 +81,14 @@ def test_full_default_run_within_time_and_bars(ran):
     assert by_offset[3.0]["max_corrected_error_over_peak"] <= 0.35  # the trial's configured offset
     assert eel["passed"] == {"2.0": True, "3.0": True}
     assert min(by_offset[3.0]["raw_over_ibamr_magnitude"]) > 1.4  # the raw traction is far off: the point
+    # the second route: N, Q, M straight from the flow, against the inverse at every dump
+    inner = json.loads((res / "validation/ibamr_eel3d_internal.json").read_text())
+    assert [round(d["time"], 6) for d in inner["dumps"]] == [0.04, 0.08, 0.12, 0.16, 0.2]
+    assert inner["largest_inverse_M_max_over_peak"] <= 0.05 and inner["largest_inverse_M_rms_over_peak"] <= 0.03
+    assert inner["largest_inverse_Q_max_over_peak"] <= 0.05
+    assert inner["passed"] == {"M_max": True, "M_rms": True, "Q_max": True}
+    # what the correction does: the inverse on the raw traction is far from the flow's M
+    assert inner["largest_inverse_raw_traction_M_max_over_peak"] > 2 * inner["largest_inverse_M_max_over_peak"]
     import xarray as xr
 
     for trial in ("larva", "larva-truth", "larva-rft", "larva-ebt", "eel3d"):
@@ -95,6 +104,9 @@ def test_full_default_run_within_time_and_bars(ran):
     with xr.open_dataset(res / "eel3d/fluid_forces.nc") as ff:
         assert ff.attrs["unit_system"].startswith("nondimensional") and ff.attrs["control_volume"] == 1
         assert {"total_surface_traction", "momentum_flux", "momentum_rate", "body_momentum"} <= set(ff.data_vars)
+        assert {"annulus_force", "annulus_moment", "pressure_reference", "interior_velocity_misfit"} <= set(ff.data_vars)
+        assert ff.attrs["pressure_reference"] == "far_field"
+        assert float(ff.interior_velocity_misfit.max()) < 0.5  # IBAMR's interior moves with the eel
         # IBAMR's step-0 dump is the fluid at rest while the eel already moves: no force time, no stencil
         assert ff.time.values[0] > 0 and ff.attrs["dumps_excluded"].startswith("t = 0:")
         assert str(ff.rate_scheme.values[0]) == "forward3"
@@ -106,6 +118,7 @@ def test_full_default_run_within_time_and_bars(ran):
         "larva_comparison",
         "reduced_comparison",
         "ibamr_eel3d",
+        "ibamr_eel3d_internal",
     ):
         assert (res / "validation" / f"{name}.png").exists() and (res / "validation" / f"{name}.pdf").exists()
 
@@ -128,6 +141,7 @@ def test_parameter_edit_reruns_only_its_dependents(ran):
             "uncertainty_figure",
             "larva_comparison",
             "reduced_comparison",
+            "ibamr_eel3d_internal",
             "all",
         }
         cfg.write_text(text.replace("smoothing: 0.0 ", "smoothing: 0.5 "))
@@ -145,6 +159,7 @@ def test_parameter_edit_reruns_only_its_dependents(ran):
             "larva_comparison",
             "reduced_comparison",
             "ibamr_eel3d",
+            "ibamr_eel3d_internal",
             "all",
         }
         cfg.write_text(text.replace("normal_drag: 1.0 ", "normal_drag: 1.2 "))  # only the rft/ebt trials use it

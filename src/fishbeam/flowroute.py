@@ -33,7 +33,8 @@ whole region. ``f`` is evaluated at the finest level's grid points in the region
 that moves with the body (its body coordinates kept: arc length and position in the section)
 across the neighbouring dumps (:func:`fishbeam.controlvolume.three_point`), plus
 ``((u - u_b) . grad) u`` for the part of the fluid that does not move with it. Each grid point
-stands for one cell's volume and is attributed to the section plane it lies in front of.
+stands for its cell's volume, attributed to a section by the part of the cell in front of it
+(linear across the cell's extent along the section's normal).
 """
 
 from __future__ import annotations
@@ -303,13 +304,18 @@ def _one_dump(ctx: _Run, j):
     # cumulative from the snout, and the stress across each section
     c_st, t_st, lat_st, dor_st, n_st = geom.frames(stations)
     z = geom.normal
-    order = np.argsort(s_p_clip)
-    cum_f = np.concatenate([np.zeros((1, 3)), np.cumsum(fdV[order], axis=0)])
-    cum_m = np.concatenate([np.zeros((1, 3)), np.cumsum(np.cross(x[order], fdV[order]), axis=0)])
-    n_before = np.searchsorted(s_p_clip[order], stations, side="right")
-    F = cum_f[n_before]
+    # each grid point stands for its cell: the part of the cell in front of the section counts (the
+    # cell's extent along the section's normal, linear across it), not a step as points cross it
+    _, _, _, _, n_p = geom.frames(s_p_clip)
+    width = np.abs(n_p) @ (h * units.length)
+    xf = np.cross(x, fdV)
+    F, Mv = np.zeros((stations.size, 3)), np.zeros((stations.size, 3))
+    for i, s_i in enumerate(stations):
+        # (past the tail everything is in front of the last section: the whole body's balance)
+        part = np.clip((s_i - s_p) / width + 0.5, 0.0, 1.0) if s_i < geom.length else np.ones_like(s_p)
+        F[i], Mv[i] = part @ fdV, part @ xf
     # moments about c(s): sum (x - c) x f = sum x x f - c x sum f
-    Mv = cum_m[n_before] - np.cross(c_st, F)
+    Mv -= np.cross(c_st, F)
     r, phi, wq = _section_rule()
     for i, s in enumerate(stations):
         # the body's own section: the band's fluid is not part of the body (its stress across the

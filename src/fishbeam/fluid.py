@@ -17,6 +17,8 @@ Sources (manifest column ``fluid_source``):
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import xarray as xr
 
@@ -136,7 +138,10 @@ def concat_chunks(chunks) -> xr.Dataset:
     return ds
 
 
-def gather_ibamr(chunks) -> xr.Dataset:
+INTERIOR_MISFIT = 0.5  # interior-velocity misfit beyond which the control volume is said not to apply
+
+
+def gather_ibamr(chunks, interior_misfit=INTERIOR_MISFIT) -> xr.Dataset:
     """``fluid_forces.nc`` of an ``ibamr`` trial from its chunks.
 
     With the control volume (the chunks say whether it was on): the force on the body per unit
@@ -161,6 +166,16 @@ def gather_ibamr(chunks) -> xr.Dataset:
                 f"the dump(s) at t = {', '.join(excluded)} hold the fluid at rest while the body moves (an "
                 "impulsive start) and are left out; the control volume needs at least 2 other dumps to "
                 f"differentiate across, got {ds.sizes['time']}"
+            )
+    if "interior_velocity_misfit" in ds:
+        worst = float(np.nanmax(ds.interior_velocity_misfit.values, initial=0.0))
+        if control and worst > interior_misfit:
+            warnings.warn(
+                f"the fluid inside the body does not move with it (interior-velocity misfit up to {worst:.2f} "
+                f"of the body's speed, beyond {interior_misfit}): the moving control volume assumes an "
+                "immersed-boundary interior that does, and its correction does not apply to this flow "
+                "(set the trial's control_volume to false)",
+                stacklevel=2,
             )
     t, s = ds.time.values, ds.s.values
     ds_seg = np.full(s.size, 2 * s[0])  # segments are uniform from s = 0: twice the first centre

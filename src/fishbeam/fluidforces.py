@@ -301,6 +301,7 @@ def dump_terms(
     u_sampler = sampler(dump, velocity)
     u_f, gu, lu = _sample(u_sampler, centres, True, "the offset surface's face centres")
     p = (p[:, 0] - p0) * units.pressure
+    misfit = interior_velocity_misfit(u_sampler, ki, t, units)
     t_p, t_f = traction(p, gu * units.velocity_gradient, mesh.face_normals, viscosity)
     area = mesh.area_faces[:, None]
     f_p, f_f = t_p * area, t_f * area
@@ -317,6 +318,7 @@ def dump_terms(
         "face_level": np.minimum(lp, lu),
         "surface_volume": float(mesh.volume),
         "pressure_reference": p0 * units.pressure,
+        "interior_velocity_misfit": misfit,
     }
     if control.enabled:
         n_seg = ds.size
@@ -389,6 +391,22 @@ def dump_terms(
             impulsive_start=int(at_rest and moving),
         )
     return out
+
+
+def interior_velocity_misfit(sampler, ki: KinematicsInterpolator, t, units: CFDUnits) -> float:
+    """How far the fluid inside the body is from moving with it: the rms of ``u - v`` over the rms
+    of ``v`` on the centreline (``v`` its velocity from the kinematics; three stations kept clear of
+    each end, where the body is thinner than the grid). The moving control volume and the flow
+    route assume an immersed-boundary interior that moves with the body (misfit well below 1);
+    a flow whose interior does not (a singularity solution, a body-fitted solver's empty interior)
+    gives about 1 or more. NaN for a body at rest."""
+    x = ki.centreline(t)[3:-3]
+    v = ki.velocity(t)[3:-3]
+    u, _, _ = _sample(sampler, x / units.length, False, "the centreline (interior-velocity check)")
+    scale = np.sqrt(np.mean(np.sum(v**2, axis=1)))
+    if not scale > 0:
+        return float("nan")
+    return float(np.sqrt(np.mean(np.sum((u * units.velocity - v) ** 2, axis=1))) / scale)
 
 
 def _sample(sampler, points, gradient, what):
@@ -564,6 +582,10 @@ def _chunk_dataset(rows, surface, offset, finest, control, units, counts) -> xr.
         "coarsest_level_sampled": ("1", "coarsest AMR level a face was sampled on"),
         "surface_volume": ("m3", "volume enclosed by the offset surface"),
         "pressure_reference": ("Pa", "constant subtracted from the dump's pressure (fluid.pressure_reference)"),
+        "interior_velocity_misfit": (
+            "1",
+            "rms of (fluid velocity - body velocity) over rms body velocity on the centreline (inside the body)",
+        ),
     }
     for r in rows:
         r["finest_level_sampled"] = int(r["face_level"].max())

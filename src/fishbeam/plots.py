@@ -277,6 +277,49 @@ def model_comparison_figure(datasets, period, length):
     return fig
 
 
+def eel3d_internal_figure(summary):
+    """N, Q and M along IBAMR's eel at every dump: from the flow (solid), from the inverse on the
+    corrected fluid forces (dashed) and on the raw traction (dotted); bottom row: the lateral fluid
+    force per bin implied by the flow against fishbeam's, corrected and raw."""
+    pr = summary["profiles"]
+    s = np.array(pr["s"])
+    times = pr["times"]
+    fig, axs = plt.subplots(4, 1, figsize=(7, 11), sharex=False)
+    colours = plt.cm.viridis(np.linspace(0, 0.9, len(times)))
+    labels = {"N": "N", "Q": "Q", "M": "M"}
+    for ax, q in zip(axs[:3], ("N", "Q", "M")):
+        for k, c in enumerate(colours):
+            ax.plot(s, np.array(pr["flow"][q][k]), color=c, lw=1.6, label=f"t = {times[k]:.2f}" if q == "N" else None)
+            ax.plot(s, np.array(pr["inverse"][q][k]), color=c, lw=1.2, ls="--")
+            ax.plot(s, np.array(pr["inverse_raw_traction"][q][k]), color=c, lw=0.8, ls=":")
+        key = f"largest_inverse_{q}_max_over_peak"
+        ax.set_ylabel(labels[q])
+        ax.set_title(
+            f"{q}: flow (solid), inverse (dashed, largest difference {summary[key]:.3f} of the dump's peak), "
+            f"raw traction (dotted, {summary['largest_inverse_raw_traction_' + q + '_max_over_peak']:.3f})",
+            fontsize=8,
+        )
+    axs[0].legend(fontsize=7, ncol=3)
+    axs[2].set_xlabel("s")
+    edges = np.array(pr["bin_edges"])
+    mid = 0.5 * (edges[1:] + edges[:-1])
+    for k, c in enumerate(colours):
+        d = summary["dumps"][k]
+        axs[3].plot(mid, np.array(d["bin_force_implied"])[:, 1], color=c, lw=1.6)
+        axs[3].plot(mid, np.array(d["bin_force_corrected"])[:, 1], color=c, lw=1.2, ls="--", marker="o", ms=3)
+        axs[3].plot(mid, np.array(d["bin_force_raw"])[:, 1], color=c, lw=0.8, ls=":")
+    axs[3].set_xlabel("s (bin centres)")
+    axs[3].set_ylabel("lateral fluid force per bin")
+    axs[3].set_title(
+        f"implied by the flow (solid), fishbeam corrected (dashed, largest difference "
+        f"{summary['largest_bin_corrected_max_over_peak']:.3f} of peak), raw (dotted, "
+        f"{summary['largest_bin_raw_max_over_peak']:.3f})",
+        fontsize=8,
+    )
+    fig.tight_layout()
+    return fig
+
+
 def ibamr_force_figure(summary):
     """Net fluid force on IBAMR's eel: IBAMR's own force, the raw offset-surface traction and the
     control-volume force, x and y, at every dump, one column per offset."""

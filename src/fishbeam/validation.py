@@ -12,7 +12,6 @@ import xarray as xr
 
 from .amr import Sampler
 from .eel3d import read_table
-from .fluid import gather_ibamr
 from .fluidforces import CFDUnits, ControlVolume, SurfaceParameters, finest_cell, fluid_forces, ibamr_chunk
 from .forward import simulate
 from .frames import head_frame, world_to_head
@@ -315,7 +314,7 @@ def ibamr_eel3d_study(
     fluid_density,
     viscosity,
     drag_table,
-    offsets,
+    forces,
     surface_kw,
     control_kw,
     window=(0.04, 0.2),
@@ -323,30 +322,25 @@ def ibamr_eel3d_study(
 ):
     """Net fluid force on IBAMR's eel against IBAMR's own momentum-balance force.
 
-    For every offset (finest cells): the raw offset-surface traction (the method's S1-S3) and the
-    control-volume force on the body, at every dump, against IBAMR's "inertia force" (x, y), the
-    rate of the free body's momentum; errors as |F - F_IBAMR| / max |F_IBAMR| over ``window``.
+    ``forces``: offset (finest cells) -> the trial's ``fluid_forces.nc`` at that offset (the
+    trial's own and the offset stage's: nothing is extracted twice). For every offset: the raw
+    offset-surface traction (the method's S1-S3) and the control-volume force on the body, at
+    every dump, against IBAMR's "inertia force" (x, y), the rate of the free body's momentum;
+    errors as |F - F_IBAMR| / max |F_IBAMR| over ``window``. Then the enclosed-momentum
+    quadrature's convergence on one dump at the largest offset (half, once and twice the
+    configured points per cell).
     """
 
     units = CFDUnits(nondimensional=True)
     finest = finest_cell(dump_paths, units)
     table = np.asarray(drag_table)
     out = {"offsets": [], "window": list(window), "finest_cell": finest}
+    offsets = sorted(forces)
     for cells in offsets:
-        ch = ibamr_chunk(
-            dump_paths,
-            kin,
-            frame,
-            morph,
-            units,
-            fluid_density,
-            viscosity,
-            SurfaceParameters(cells, "cells", **surface_kw),
-            ControlVolume(**control_kw),
-            finest,
-            progress=progress,
-        )
-        ff = gather_ibamr([ch])
+        ff = forces[cells]
+        got = float(ff.attrs["surface_offset_in_finest_cells"])
+        if abs(got - cells) > 1e-9:
+            raise ValueError(f"the fluid forces given for {cells} cells were extracted at {got} cells")
         t = ff.time.values
         idx = [int(np.argmin(np.abs(table[:, 0] - ti))) for ti in t]
         ref = table[idx, 1:3]
@@ -405,3 +399,118 @@ def ibamr_eel3d_study(
         "rules": rows,
     }
     return out
+
+
+def ibamr_eel3d_internal_study(
+    dump_paths,
+    kin,
+    frame,
+    morph,
+    fluid,
+    internal,
+    internal_raw,
+    fluid_density,
+    viscosity,
+    units,
+    window=(0.04, 0.2),
+    bins=10,
+    band_cells=2.5,
+    pressure_reference=None,
+    progress=None,
+):
+    """N, Q and M on IBAMR's eel from the inverse against the flow route (:mod:`fishbeam.flowroute`).
+
+    ``internal`` is the trial's ``internal_forces.nc`` (the inverse on the corrected fluid forces
+    ``fluid``), ``internal_raw`` the inverse on the raw offset-surface traction. At every dump in
+    ``window``: the differences along s as fractions of that dump's peak |N|, |Q|, |M| from the
+    flow (largest and rms), the flow route's closure at the tail (F and C there are the
+    structure's net force and moment on the fluid, zero in IBAMR's own constraint-force output),
+    and the fluid force per ``1 / bins`` of the length implied by the flow (the body's momentum
+    rate minus the change of the transmitted force) against fishbeam's, corrected and raw.
+    """
+    from .flowroute import flow_internal_forces
+
+    length = float(internal.s.values[-1])
+    edges = np.linspace(0.0, length, bins + 1)
+    stations = np.union1d(internal.s.values, edges)
+    flow = flow_internal_forces(
+        dump_paths,
+        kin,
+        frame,
+        morph,
+        units,
+        fluid_density,
+        viscosity,
+        stations,
+        band_cells=band_cells,
+        pressure_reference=pressure_reference,
+        progress=progress,
+    )
+    t = flow.time.values
+    keep = (t >= window[0] - 1e-9) & (t <= window[1] + 1e-9)
+    flow = flow.isel(time=np.flatnonzero(keep))
+    ki = KinematicsInterpolator(kin)
+    rho_A = np.interp(stations, morph.s.values, (morph.density * morph.area).values)
+    seg_edges = np.linspace(0.0, length, fluid.sizes["s"] + 1)
+    rows = []
+    names = {"normal_force": "N", "shear_force": "Q", "bending_moment": "M"}
+    for k, tk in enumerate(flow.time.values):
+        row = {"time": float(tk)}
+        for route, ds in (("inverse", internal), ("inverse_raw_traction", internal_raw)):
+            at = ds.interp(time=tk).interp(s=stations)
+            for var, short in names.items():
+                ref = flow[var].values[k]
+                peak = float(np.abs(ref).max())
+                d = at[var].values - ref
+                row[f"{route}_{short}_max_over_peak"] = float(np.abs(d).max() / peak)
+                row[f"{route}_{short}_rms_over_peak"] = float(np.sqrt(np.mean(d**2)) / peak)
+        for var, short in names.items():
+            v = flow[var].values[k]
+            row[f"flow_{short}_peak"] = float(np.abs(v).max())
+            row[f"flow_{short}_at_tail_over_peak"] = float(abs(v[-1]) / np.abs(v).max())
+        # fluid force per bin: implied by the flow, and fishbeam's (world x, y)
+        eps = 1e-4 * float(np.min(np.diff(ki.t)))
+        acc = (ki.velocity(tk + eps) - ki.velocity(tk - eps)) / (2 * eps)
+        acc = np.stack([np.interp(stations, ki.s, acc[:, c]) for c in range(3)], 1)
+        F = flow.transmitted_force.values[k]
+        implied, corrected, raw = [], [], []
+        for a, b in zip(edges[:-1], edges[1:]):
+            inside = (stations >= a - 1e-12) & (stations <= b + 1e-12)
+            inertia = np.trapezoid(rho_A[inside, None] * acc[inside], stations[inside], axis=0)
+            ia, ib = int(np.argmin(np.abs(stations - a))), int(np.argmin(np.abs(stations - b)))
+            implied.append((inertia - (F[ib] - F[ia]))[:2])
+            segs = (seg_edges[:-1] >= a - 1e-12) & (seg_edges[1:] <= b + 1e-12)
+            width = np.diff(seg_edges)[segs, None]
+            ff = fluid.interp(time=tk)
+            corrected.append((ff.force_world.values[segs] * width).sum(0)[:2])
+            raw.append((ff.surface_force.values[segs] * width).sum(0)[:2])
+        implied, corrected, raw = np.array(implied), np.array(corrected), np.array(raw)
+        peak = float(np.abs(implied).max())
+        row["bin_force_implied"] = implied.tolist()
+        row["bin_force_corrected"] = corrected.tolist()
+        row["bin_force_raw"] = raw.tolist()
+        row["bin_corrected_max_over_peak"] = float(np.abs(corrected - implied).max() / peak)
+        row["bin_raw_max_over_peak"] = float(np.abs(raw - implied).max() / peak)
+        rows.append(row)
+    summary = {"window": list(window), "band_cells": band_cells, "bins": bins, "dumps": rows}
+    for key in rows[0]:
+        if key.endswith("_over_peak"):
+            summary[f"largest_{key}"] = max(r[key] for r in rows)
+    profiles = {
+        "s": stations.tolist(),
+        "times": flow.time.values.tolist(),
+        "flow": {short: flow[var].values.tolist() for var, short in names.items()},
+        "inverse": {
+            short: internal[var].interp(time=flow.time.values).interp(s=stations).values.tolist()
+            for var, short in names.items()
+        },
+        "inverse_raw_traction": {
+            short: internal_raw[var].interp(time=flow.time.values).interp(s=stations).values.tolist()
+            for var, short in names.items()
+        },
+        "bin_edges": edges.tolist(),
+    }
+    summary["profiles"] = profiles
+    summary["net_body_force"] = flow.net_body_force.values.tolist()
+    summary["region_points"] = flow.region_points.values.tolist()
+    return flow, summary

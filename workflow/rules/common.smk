@@ -329,7 +329,7 @@ def validation_targets():
         if set(trials.values()) <= set(TRIALS):
             out += [f"results/validation/{name}.json", f"results/validation/{name}.png"]
     if config["validation"]["ibamr_eel3d"]["trial"] in TRIALS:
-        out += ["results/validation/ibamr_eel3d.json", "results/validation/ibamr_eel3d.png"]
+        out += [f"results/validation/ibamr_eel3d{x}.{e}" for x in ("", "_internal") for e in ("json", "png")]
     return out
 
 
@@ -403,6 +403,21 @@ def validation_verdicts(folder="results/validation"):
                 ),
             )
         )
+    if (folder / "ibamr_eel3d_internal.json").exists():
+        e = json.loads((folder / "ibamr_eel3d_internal.json").read_text())
+        out.append(
+            (
+                "ibamr_eel3d_internal",
+                all(e["passed"].values()),
+                "inverse against the flow route, worst dump: "
+                + ", ".join(
+                    f"{k.replace('_', ' ')} {e['largest_inverse_' + k + '_over_peak']:.3f} (bar {e['bars'][k]:g})"
+                    for k in ("M_max", "M_rms", "Q_max")
+                )
+                + f"; N max {e['largest_inverse_N_max_over_peak']:.2f} (reported); on the raw traction M max "
+                f"{e['largest_inverse_raw_traction_M_max_over_peak']:.2f}",
+            )
+        )
     return out
 
 
@@ -431,6 +446,26 @@ EEL = config["validation"]["ibamr_eel3d"]
 
 def offset_label(value):
     return f"{float(value):g}"
+
+
+def eel3d_offset_files(w):
+    """The eel trial's fluid forces at each offset the ibamr_eel3d target compares: the trial's own
+    at fluid.offset, the offset stage's at the others (so nothing is extracted twice)."""
+    nominal = float(config["fluid"]["offset"])
+    known = [nominal] + [float(o) for o in config["uncertainty"]["offsets"]]
+    if config["fluid"]["offset_unit"] != "cells" or not {float(o) for o in EEL["offsets"]} <= set(known):
+        raise ValueError(
+            f"config: validation.ibamr_eel3d.offsets {EEL['offsets']} must be among fluid.offset and "
+            f"uncertainty.offsets ({known}), in cells: the target compares what those stages extracted"
+        )
+    return [
+        (
+            rules.fluid_forces.output[0].format(trial=EEL["trial"])
+            if float(o) == nominal
+            else f"results/{EEL['trial']}/uncertainty/fluid_forces_offset{offset_label(o)}.nc"
+        )
+        for o in EEL["offsets"]
+    ]
 
 
 def uncertainty_offsets(w):

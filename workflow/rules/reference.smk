@@ -136,6 +136,7 @@ rule ibamr_eel3d:
         morphology=rules.eel3d_inputs.output.morphology,
         frame=rules.fictitious_forces.output[0].format(trial=EEL["trial"]),
         fluid=rules.fluid_forces.output[0].format(trial=EEL["trial"]),
+        offsets=eel3d_offset_files,
         power=rules.power.output[0].format(trial=EEL["trial"]),
         drag=f"{EEL['run']}/Eel3d/Eel3d_Drag_force_struct_no_0",
         ibamr_power=f"{EEL['run']}/Eel3d/Eel3d_Power_spent_struct_no_0",
@@ -165,3 +166,40 @@ rule ibamr_eel3d:
         lib=lib_hash("ibamr_eel3d.py"),
     script:
         "../scripts/ibamr_eel3d.py"
+
+
+rule ibamr_eel3d_internal:
+    input:
+        dumps=dump_files(f"{EEL['run']}/viz_eel3d"),
+        kinematics=rules.eel3d_inputs.output.kinematics,
+        morphology=rules.eel3d_inputs.output.morphology,
+        frame=rules.fictitious_forces.output[0].format(trial=EEL["trial"]),
+        fluid=rules.fluid_forces.output[0].format(trial=EEL["trial"]),
+        internal=rules.internal_forces.output[0].format(trial=EEL["trial"]),
+    output:
+        json="results/validation/ibamr_eel3d_internal.json",
+        flow="results/validation/ibamr_eel3d_flow_route.nc",
+        png=report(
+            "results/validation/ibamr_eel3d_internal.png",
+            caption="../report/ibamr_eel3d_internal.rst",
+            category="Validation",
+        ),
+        pdf="results/validation/ibamr_eel3d_internal.pdf",
+    log:
+        "logs/validation/ibamr_eel3d_internal.log",
+    benchmark:
+        "logs/validation/benchmarks/ibamr_eel3d_internal.tsv"
+    conda:
+        "../envs/fishbeam.yaml"
+    resources:
+        mem_mb=2000,
+        runtime=20,
+    params:
+        dumps=lambda w, input: os.path.commonpath(input.dumps),
+        cfg=config["validation"]["ibamr_eel3d"],
+        inverse=config["inverse"],
+        pressure_reference=config["fluid"]["pressure_reference"],
+        fluid=lambda w: {k: TRIALS[EEL["trial"]][k] for k in ("fluid_density", "viscosity")},
+        lib=lib_hash("ibamr_eel3d_internal.py"),
+    script:
+        "../scripts/ibamr_eel3d_internal.py"

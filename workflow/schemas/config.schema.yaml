@@ -399,6 +399,8 @@ properties:
         - offsets
         - window
         - bars
+        - flow_route_band_cells
+        - internal_bars
         properties:
           trial:
             type: string
@@ -426,6 +428,27 @@ properties:
               type: number
               exclusiveMinimum: 0
             description: largest |F - F_IBAMR| / max |F_IBAMR| accepted per offset
+          flow_route_band_cells:
+            type: number
+            exclusiveMinimum: 0
+            description: >-
+              how far outside the skin the flow route integrates the immersed boundary's force
+              density, finest cells (the kernel's reach)
+          internal_bars:
+            type: object
+            additionalProperties: false
+            required: [M_max, M_rms, Q_max]
+            properties:
+              M_max:
+                type: number
+                description: largest |M_inverse - M_flow| over s, as a fraction of the dump's peak |M_flow|
+              M_rms:
+                type: number
+                description: rms over s of the same
+              Q_max:
+                type: number
+                description: largest |Q_inverse - Q_flow| over s, as a fraction of the dump's peak |Q_flow|
+            description: bars of the inverse against the flow route, at every dump of the window
         description: IBAMR's own eel3d run against its own force
       cantilever:
         type: object

@@ -21,6 +21,10 @@ with xr.open_dataset(i.frame) as fr, xr.open_dataset(i.fluid) as fl, xr.open_dat
 dumps = list_dumps(p.dumps)
 drag = ibamr_force_table(i.drag)
 cfg = p.cfg
+forces = {}
+for cells, path in zip(cfg["offsets"], i.offsets):
+    with xr.open_dataset(path) as ds:
+        forces[float(cells)] = ds.load()
 summary = ibamr_eel3d_study(
     dumps,
     kin,
@@ -29,7 +33,7 @@ summary = ibamr_eel3d_study(
     p.fluid["fluid_density"],
     p.fluid["viscosity"],
     drag,
-    cfg["offsets"],
+    forces,
     p.surface,
     p.control,
     tuple(cfg["window"]),
