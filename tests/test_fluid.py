@@ -315,3 +315,28 @@ def test_offset_below_one_and_a_half_cells_warns(stokeslet_dumps):
             SurfaceParameters(offset=2e-5, offset_unit="m"),
         )
     assert ff.attrs["surface_offset_in_finest_cells"] == pytest.approx(2e-5 / (b.max_width / 16))
+
+
+def test_interior_velocity_is_reported_and_a_stokeslet_interior_warns_with_the_control_volume(tmp_path):
+    """The bundled larva's flow (regularised Stokeslets) does not move with the body inside it:
+    every dump reports a misfit far above the immersed-boundary eel's (0.04-0.08 measured), and
+    with the control volume switched on the gather says that the correction does not apply."""
+    from fishbeam.fluid import INTERIOR_MISFIT, gather_ibamr
+    from fishbeam.fluidforces import ControlVolume, ibamr_chunk
+    from fishbeam.frames import orientation_dataset
+    from fishbeam.ibamr import list_dumps
+    from fishbeam.reference.larva import LarvaTrial
+
+    larva = LarvaTrial(cycles=0.15, cells_across=4.0, n_stokeslets=40)
+    larva.write_dumps(tmp_path / "viz")
+    dumps = list_dumps(tmp_path / "viz")
+    kin = larva.kinematics()
+    units = CFDUnits(larva.cfd_length_unit, larva.cfd_time_unit, larva.cfd_mass_unit)
+    args = (dumps, kin, orientation_dataset(kin), larva.morphology(), units, 1000.0, larva.viscosity)
+    surface = SurfaceParameters(2.0, "cells", 20, 4, 24)
+    off = ibamr_chunk(*args, surface, ControlVolume(False))
+    assert off.sizes["time"] >= 3 and np.all(off.interior_velocity_misfit.values > 2 * INTERIOR_MISFIT)
+    gather_ibamr([off])  # the correction off: nothing to warn about
+    on = ibamr_chunk(*args, surface, ControlVolume(True, 0.5))
+    with pytest.warns(UserWarning, match="does not move with it"):
+        gather_ibamr([on])

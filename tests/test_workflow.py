@@ -104,7 +104,8 @@ def test_full_default_run_within_time_and_bars(ran):
     with xr.open_dataset(res / "eel3d/fluid_forces.nc") as ff:
         assert ff.attrs["unit_system"].startswith("nondimensional") and ff.attrs["control_volume"] == 1
         assert {"total_surface_traction", "momentum_flux", "momentum_rate", "body_momentum"} <= set(ff.data_vars)
-        assert {"annulus_force", "annulus_moment", "pressure_reference", "interior_velocity_misfit"} <= set(ff.data_vars)
+        added = {"annulus_force", "annulus_moment", "pressure_reference", "interior_velocity_misfit"}
+        assert added <= set(ff.data_vars)
         assert ff.attrs["pressure_reference"] == "far_field"
         assert float(ff.interior_velocity_misfit.max()) < 0.5  # IBAMR's interior moves with the eel
         # IBAMR's step-0 dump is the fluid at rest while the eel already moves: no force time, no stencil
