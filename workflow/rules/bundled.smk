@@ -15,7 +15,6 @@ checkpoint bundled_larva:
         "logs/bundled/benchmarks/larva.tsv"
     conda:
         "../envs/fishbeam.yaml"
-    threads: 2
     resources:
         mem_mb=2000,
         runtime=30,

@@ -16,5 +16,5 @@ save_dataset(trial.morphology(), out.morphology, "bundled_larva", cfg)
 save_dataset(trial.true_fluid_forces(), out.truth, "bundled_larva", cfg)
 tmp = out.dumps + ".part"
 shutil.rmtree(tmp, ignore_errors=True)
-trial.write_dumps(tmp, progress=log.info, workers=snakemake.threads)
+trial.write_dumps(tmp, progress=log.info)
 shutil.move(tmp, out.dumps)

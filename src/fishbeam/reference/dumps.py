@@ -229,39 +229,17 @@ def write_visit_dump(folder, time, iteration, xlo, levels, fields: dict, n_clust
     return folder
 
 
-_JOB = None  # what forked workers of write_dumps share (closures cannot be pickled)
-
-
-def _write_one(i):
-    viz_dir, times_cfd, iterations, xlo, levels_for, fields_for, n_clusters, double = _JOB
-    name = f"visit_dump.{int(iterations[i]):05d}"
-    write_visit_dump(viz_dir / name, times_cfd[i], iterations[i], xlo, levels_for(i), fields_for(i), n_clusters, double)
-    return name
-
-
-def write_dumps(viz_dir, times_cfd, iterations, xlo, levels_for, fields_for, n_clusters=2, double=False, workers=1):
+def write_dumps(viz_dir, times_cfd, iterations, xlo, levels_for, fields_for, n_clusters=2, double=False):
     """Write a ``viz_*`` folder of dumps plus its ``dumps.visit`` index.
 
-    ``levels_for(i)`` and ``fields_for(i)`` give the hierarchy and fields of dump ``i``. With
-    ``workers`` > 1 the dumps are written by that many forked processes (each dump's files are
-    the same either way).
+    ``levels_for(i)`` and ``fields_for(i)`` give the hierarchy and fields of dump ``i``.
     """
-    global _JOB
     viz_dir = Path(viz_dir)
     viz_dir.mkdir(parents=True, exist_ok=True)
-    _JOB = (viz_dir, list(times_cfd), list(iterations), xlo, levels_for, fields_for, n_clusters, double)
-    try:
-        n = len(_JOB[1])
-        if workers > 1 and n > 1:
-            import multiprocessing
-            from concurrent.futures import ProcessPoolExecutor
-
-            with ProcessPoolExecutor(min(workers, n), mp_context=multiprocessing.get_context("fork")) as pool:
-                names = list(pool.map(_write_one, range(n)))
-        else:
-            names = [_write_one(i) for i in range(n)]
-    finally:
-        _JOB = None
-    lines = [f"{name}/summary.samrai" for name in names]
+    lines = []
+    for i, (t, it) in enumerate(zip(times_cfd, iterations)):
+        name = f"visit_dump.{int(it):05d}"
+        write_visit_dump(viz_dir / name, t, it, xlo, levels_for(i), fields_for(i), n_clusters, double)
+        lines.append(f"{name}/summary.samrai")
     (viz_dir / "dumps.visit").write_text("\n".join(lines) + "\n")
     return viz_dir

@@ -166,9 +166,8 @@ class LarvaTrial:
         xlo = centre - n0 * dx0 / 2
         return uniform_hierarchy(xlo, xlo + n0 * dx0, n0, [(mid_lo, mid_hi), (lo, hi)], ratio=ratio, split=2)
 
-    def write_dumps(self, viz_dir, progress=None, workers=1):
-        """IBAMR-format VisIt dumps (in the trial's CFD units) at :meth:`dump_times`, written by
-        ``workers`` processes."""
+    def write_dumps(self, viz_dir, progress=None):
+        """IBAMR-format VisIt dumps (in the trial's CFD units) at :meth:`dump_times`."""
         xlo, levels = self.hierarchy()
         L, T, Mu = self.cfd_length_unit, self.cfd_time_unit, self.cfd_mass_unit
         p_unit, v_unit = Mu / (L * T**2), L / T
@@ -192,4 +191,4 @@ class LarvaTrial:
             return {"P": (lambda x: both(x)[0][:, None] / p_unit, False), "U": (lambda x: both(x)[1] / v_unit, False)}
 
         iterations = np.arange(times.size) * 100
-        return write_dumps(viz_dir, times / T, iterations, xlo / L, lambda i: levels, fields_for, workers=workers)
+        return write_dumps(viz_dir, times / T, iterations, xlo / L, lambda i: levels, fields_for)
