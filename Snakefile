@@ -9,6 +9,12 @@ min_version("8.0")
 configfile: "config/config.yaml"
 
 
+# every rule is one thread: keep numpy's BLAS to one too, so that jobs side by side do not
+# oversubscribe the cores they were given (a user's own setting wins)
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    __import__("os").environ.setdefault(_var, "1")
+
+
 include: "workflow/rules/common.smk"
 
 
