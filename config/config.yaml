@@ -109,9 +109,9 @@ validation:
       3.0: 0.35
     flow_route_band_cells: 2.5  # the flow route's reach outside the skin, finest cells (docs/method.md)
     internal_bars:            # the inverse's N, Q, M against the flow route, per dump (fraction of its peak)
-      M_max: 0.05
-      M_rms: 0.03
-      Q_max: 0.05
+      m_max: 0.05             # largest |M_inverse - M_flow| over s
+      m_rms: 0.03             # its rms over s
+      q_max: 0.05             # largest |Q_inverse - Q_flow| over s
 
 # the bundled default trial (results/bundled/larva), written by the workflow itself
 bundled:

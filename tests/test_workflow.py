@@ -86,7 +86,7 @@ def test_full_default_run_within_time_and_bars(ran):
     assert [round(d["time"], 6) for d in inner["dumps"]] == [0.04, 0.08, 0.12, 0.16, 0.2]
     assert inner["largest_inverse_M_max_over_peak"] <= 0.05 and inner["largest_inverse_M_rms_over_peak"] <= 0.03
     assert inner["largest_inverse_Q_max_over_peak"] <= 0.05
-    assert inner["passed"] == {"M_max": True, "M_rms": True, "Q_max": True}
+    assert inner["passed"] == {"m_max": True, "m_rms": True, "q_max": True}
     # what the correction does: the inverse on the raw traction is far from the flow's M
     assert inner["largest_inverse_raw_traction_M_max_over_peak"] > 2 * inner["largest_inverse_M_max_over_peak"]
     import xarray as xr

@@ -123,7 +123,12 @@ def _region_nodes(dump: VisItDump, geometry: BodyGeometry, half_width, half_heig
         ends = np.maximum(-s, s - geometry.length).clip(0.0)  # distance beyond an end, along the axis
         keep = ((a / w) ** 2 + (b / h) ** 2 <= 1.0) & (ends <= band)
         found.append(idx[keep])
-    idx = np.unique(np.concatenate(found), axis=0)  # node data: patches share their faces
+    idx = np.unique(np.concatenate(found), axis=0) if found else np.empty((0, dump.dim), int)
+    if idx.shape[0] == 0:
+        raise InputError(
+            f"{dump.path}: no grid point of the finest level lies within {band:.3g} m of the body at t = "
+            f"{geometry.t:.6g} s (the flow route needs the body on the finest level; wrong units or kinematics?)"
+        )
     x = (dump.xlo + (idx + shift) * dx) * units.length
     return idx, x
 

@@ -411,7 +411,7 @@ def validation_verdicts(folder="results/validation"):
                 all(e["passed"].values()),
                 "inverse against the flow route, worst dump: "
                 + ", ".join(
-                    f"{k.replace('_', ' ')} {e['largest_inverse_' + k + '_over_peak']:.3f} (bar {e['bars'][k]:g})"
+                    f"{k.replace('_', ' ')} {e['largest_inverse_' + k + '_over_peak']:.3f} (bar {e['bars'][k.lower()]:g})"
                     for k in ("M_max", "M_rms", "Q_max")
                 )
                 + f"; N max {e['largest_inverse_N_max_over_peak']:.2f} (reported); on the raw traction M max "

@@ -437,15 +437,15 @@ properties:
           internal_bars:
             type: object
             additionalProperties: false
-            required: [M_max, M_rms, Q_max]
+            required: [m_max, m_rms, q_max]
             properties:
-              M_max:
+              m_max:
                 type: number
                 description: largest |M_inverse - M_flow| over s, as a fraction of the dump's peak |M_flow|
-              M_rms:
+              m_rms:
                 type: number
                 description: rms over s of the same
-              Q_max:
+              q_max:
                 type: number
                 description: largest |Q_inverse - Q_flow| over s, as a fraction of the dump's peak |Q_flow|
             description: bars of the inverse against the flow route, at every dump of the window

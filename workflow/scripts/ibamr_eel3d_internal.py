@@ -44,9 +44,8 @@ flow, summary = ibamr_eel3d_internal_study(
 bars = p.cfg["internal_bars"]
 summary["bars"] = bars
 summary["passed"] = {
-    "M_max": summary["largest_inverse_M_max_over_peak"] <= bars["M_max"],
-    "M_rms": summary["largest_inverse_M_rms_over_peak"] <= bars["M_rms"],
-    "Q_max": summary["largest_inverse_Q_max_over_peak"] <= bars["Q_max"],
+    key: summary[f"largest_inverse_{key[0].upper()}{key[1:]}_over_peak"] <= bars[key]
+    for key in ("m_max", "m_rms", "q_max")
 }
 for key in ("M_max", "M_rms", "Q_max", "N_max"):
     short, kind = key.split("_")
