@@ -12,6 +12,7 @@ import xarray as xr
 
 from .amr import Sampler
 from .eel3d import read_table
+from .fluid import gather_ibamr
 from .fluidforces import CFDUnits, ControlVolume, SurfaceParameters, finest_cell, fluid_forces, ibamr_chunk
 from .forward import simulate
 from .frames import head_frame, world_to_head
@@ -304,6 +305,32 @@ def interior_velocity_check(dump_paths, kin, shift=3.0):
                 }
             rows.append(row)
     return rows
+
+
+def eel3d_forces(
+    dump_paths, kin, frame, morph, fluid_density, viscosity, offsets, surface_kw, control_kw, progress=None
+):
+    """``fluid_forces.nc`` of IBAMR's eel at each of ``offsets`` (finest cells): for the offsets the
+    trial's own stages did not extract."""
+    units = CFDUnits(nondimensional=True)
+    finest = finest_cell(dump_paths, units)
+    out = {}
+    for cells in offsets:
+        ch = ibamr_chunk(
+            dump_paths,
+            kin,
+            frame,
+            morph,
+            units,
+            fluid_density,
+            viscosity,
+            SurfaceParameters(cells, "cells", **surface_kw),
+            ControlVolume(**control_kw),
+            finest,
+            progress=progress,
+        )
+        out[float(cells)] = gather_ibamr([ch])
+    return out
 
 
 def ibamr_eel3d_study(

@@ -405,19 +405,16 @@ def validation_verdicts(folder="results/validation"):
         )
     if (folder / "ibamr_eel3d_internal.json").exists():
         e = json.loads((folder / "ibamr_eel3d_internal.json").read_text())
-        out.append(
-            (
-                "ibamr_eel3d_internal",
-                all(e["passed"].values()),
-                "inverse against the flow route, worst dump: "
-                + ", ".join(
-                    f"{k.replace('_', ' ')} {e['largest_inverse_' + k + '_over_peak']:.3f} (bar {e['bars'][k.lower()]:g})"
-                    for k in ("M_max", "M_rms", "Q_max")
-                )
-                + f"; N max {e['largest_inverse_N_max_over_peak']:.2f} (reported); on the raw traction M max "
-                f"{e['largest_inverse_raw_traction_M_max_over_peak']:.2f}",
-            )
+        bars = ", ".join(
+            f"{k.replace('_', ' ')} {e[f'largest_inverse_{k}_over_peak']:.3f} (bar {e['bars'][k.lower()]:g})"
+            for k in ("M_max", "M_rms", "Q_max")
         )
+        text = (
+            f"inverse against the flow route, worst dump: {bars}; N max "
+            f"{e['largest_inverse_N_max_over_peak']:.2f} (reported); on the raw traction M max "
+            f"{e['largest_inverse_raw_traction_M_max_over_peak']:.2f}"
+        )
+        out.append(("ibamr_eel3d_internal", all(e["passed"].values()), text))
     return out
 
 
@@ -448,24 +445,21 @@ def offset_label(value):
     return f"{float(value):g}"
 
 
-def eel3d_offset_files(w):
-    """The eel trial's fluid forces at each offset the ibamr_eel3d target compares: the trial's own
-    at fluid.offset, the offset stage's at the others (so nothing is extracted twice)."""
+def eel3d_offset_sources(w=None):
+    """The eel trial's fluid forces the ibamr_eel3d target can reuse, offset (cells) -> file: the
+    trial's own at fluid.offset, the offset stage's at uncertainty.offsets (offsets in cells only).
+    The target extracts the other offsets it compares itself."""
+    if config["fluid"]["offset_unit"] != "cells":
+        return {}
     nominal = float(config["fluid"]["offset"])
-    known = [nominal] + [float(o) for o in config["uncertainty"]["offsets"]]
-    if config["fluid"]["offset_unit"] != "cells" or not {float(o) for o in EEL["offsets"]} <= set(known):
-        raise ValueError(
-            f"config: validation.ibamr_eel3d.offsets {EEL['offsets']} must be among fluid.offset and "
-            f"uncertainty.offsets ({known}), in cells: the target compares what those stages extracted"
-        )
-    return [
-        (
-            rules.fluid_forces.output[0].format(trial=EEL["trial"])
-            if float(o) == nominal
-            else f"results/{EEL['trial']}/uncertainty/fluid_forces_offset{offset_label(o)}.nc"
-        )
-        for o in EEL["offsets"]
-    ]
+    stages = {nominal: rules.fluid_forces.output[0].format(trial=EEL["trial"])}
+    for o in config["uncertainty"]["offsets"]:
+        stages.setdefault(float(o), f"results/{EEL['trial']}/uncertainty/fluid_forces_offset{offset_label(o)}.nc")
+    return {o: stages[float(o)] for o in map(float, EEL["offsets"]) if float(o) in stages}
+
+
+def eel3d_offset_files(w):
+    return list(eel3d_offset_sources().values())
 
 
 def uncertainty_offsets(w):

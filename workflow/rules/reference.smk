@@ -160,6 +160,7 @@ rule ibamr_eel3d:
     params:
         dumps=lambda w, input: os.path.commonpath(input.dumps),
         cfg=config["validation"]["ibamr_eel3d"],
+        reused=lambda w: [str(o) for o in eel3d_offset_sources()],
         surface={k: v for k, v in surface_params().items() if k not in ("offset", "offset_unit")},
         control=lambda w: control_volume_params(type("W", (), {"trial": EEL["trial"]})),
         fluid=lambda w: {k: TRIALS[EEL["trial"]][k] for k in ("fluid_density", "viscosity")},

@@ -11,7 +11,7 @@ from fishbeam.ibamr import list_dumps
 from fishbeam.io import write_json
 from fishbeam.kinematics import open_kinematics
 from fishbeam.morphology import open_morphology
-from fishbeam.validation import ibamr_eel3d_study, ibamr_force_table, interior_velocity_check
+from fishbeam.validation import eel3d_forces, ibamr_eel3d_study, ibamr_force_table, interior_velocity_check
 
 log = setup_logging(snakemake)
 i, p = snakemake.input, snakemake.params
@@ -21,10 +21,13 @@ with xr.open_dataset(i.frame) as fr, xr.open_dataset(i.fluid) as fl, xr.open_dat
 dumps = list_dumps(p.dumps)
 drag = ibamr_force_table(i.drag)
 cfg = p.cfg
-forces = {}
-for cells, path in zip(cfg["offsets"], i.offsets):
+forces = {}  # what the trial's own stages extracted, then the other offsets compared
+for cells, path in zip(p.reused, i.offsets):
     with xr.open_dataset(path) as ds:
         forces[float(cells)] = ds.load()
+missing = [float(c) for c in cfg["offsets"] if float(c) not in forces]
+rho, mu = p.fluid["fluid_density"], p.fluid["viscosity"]
+forces.update(eel3d_forces(dumps, kin, frame, morph, rho, mu, missing, p.surface, p.control, log.info))
 summary = ibamr_eel3d_study(
     dumps,
     kin,
