@@ -1,6 +1,7 @@
 """Reading IBAMR dumps, AMR sampling and fluid-force extraction against exact answers."""
 
 import shutil
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -336,7 +337,9 @@ def test_interior_velocity_is_reported_and_a_stokeslet_interior_warns_with_the_c
     surface = SurfaceParameters(2.0, "cells", 20, 4, 24)
     off = ibamr_chunk(*args, surface, ControlVolume(False))
     assert off.sizes["time"] >= 3 and np.all(off.interior_velocity_misfit.values > 2 * INTERIOR_MISFIT)
-    gather_ibamr([off])  # the correction off: nothing to warn about
+    with warnings.catch_warnings():  # the correction off: nothing to warn about
+        warnings.simplefilter("error", UserWarning)
+        gather_ibamr([off])
     on = ibamr_chunk(*args, surface, ControlVolume(True, 0.5))
     with pytest.warns(UserWarning, match="does not move with it"):
         gather_ibamr([on])

@@ -487,15 +487,9 @@ def annulus_exchange(quad, traction_area, velocity, face_velocity, rho, centres,
 
 
 def surface_velocity(build, t, dt):
-    """Velocity of every face centre of a surface that moves with the body [m s-1].
-
-    ``build(t)`` returns the surface at time ``t`` (same topology at every time); the velocity
-    is the central difference over ``t +- dt`` of its face centres, which follows the mesh's
-    own motion (translation, rotation and deformation of the sections) to O(dt^2).
-    """
-    ahead = build(t + dt).mesh.triangles_center
-    behind = build(t - dt).mesh.triangles_center
-    return (ahead - behind) / (2 * dt)
+    """Velocity of every face centre of a surface that moves with the body [m s-1]: the first of
+    :func:`surface_motion`'s velocities."""
+    return surface_motion(build, t, dt)[0]
 
 
 def segment_integrals(values, s, edges):

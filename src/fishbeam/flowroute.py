@@ -105,8 +105,8 @@ class BodyGeometry:
 
 
 def _region_nodes(dump: VisItDump, geometry: BodyGeometry, half_width, half_height, band, units):
-    """The finest level's grid points within ``band`` [m] of the skin: integer indices, world
-    positions [m] and body coordinates."""
+    """World positions [m] (n, 3) of the finest level's grid points within ``band`` [m] of the skin,
+    each once (node data: patches share their faces)."""
     L = dump.n_levels - 1
     var = dump.variable("U")
     extra = 0 if var.cell_centred else 1
@@ -129,8 +129,7 @@ def _region_nodes(dump: VisItDump, geometry: BodyGeometry, half_width, half_heig
             f"{dump.path}: no grid point of the finest level lies within {band:.3g} m of the body at t = "
             f"{geometry.t:.6g} s (the flow route needs the body on the finest level; wrong units or kinematics?)"
         )
-    x = (dump.xlo + (idx + shift) * dx) * units.length
-    return idx, x
+    return (dump.xlo + (idx + shift) * dx) * units.length
 
 
 def _section_rule(n_radial=8, n_angular=48):
@@ -269,7 +268,7 @@ def _one_dump(ctx: _Run, j):
     dump, geom = dumps[k], geoms[k]
     finest = float(np.max(dump.dx[-1])) * units.length
     band = band_cells * finest
-    idx, x = _region_nodes(dump, geom, hw[k], hh[k], band, units)
+    x = _region_nodes(dump, geom, hw[k], hh[k], band, units)
     s_p, a_p, b_p = geom.locate(x)
     s_p_clip = np.clip(s_p, 0.0, geom.length)
     x_cfd = x / units.length

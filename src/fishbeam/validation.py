@@ -12,7 +12,6 @@ import xarray as xr
 
 from .amr import Sampler
 from .eel3d import read_table
-from .fluid import gather_ibamr
 from .fluidforces import CFDUnits, ControlVolume, SurfaceParameters, finest_cell, fluid_forces, ibamr_chunk
 from .forward import simulate
 from .frames import head_frame, world_to_head
@@ -312,25 +311,21 @@ def eel3d_forces(
 ):
     """``fluid_forces.nc`` of IBAMR's eel at each of ``offsets`` (finest cells): for the offsets the
     trial's own stages did not extract."""
-    units = CFDUnits(nondimensional=True)
-    finest = finest_cell(dump_paths, units)
-    out = {}
-    for cells in offsets:
-        ch = ibamr_chunk(
+    return {
+        float(cells): fluid_forces(
             dump_paths,
             kin,
-            frame,
             morph,
-            units,
-            fluid_density,
+            CFDUnits(nondimensional=True),
             viscosity,
             SurfaceParameters(cells, "cells", **surface_kw),
+            frame,
+            fluid_density,
             ControlVolume(**control_kw),
-            finest,
             progress=progress,
         )
-        out[float(cells)] = gather_ibamr([ch])
-    return out
+        for cells in offsets
+    }
 
 
 def ibamr_eel3d_study(
