@@ -6,18 +6,21 @@ hierarchies around the bundled larva (3.8 mm, its kinematics and morphology) as 
 of the method have them: 4 levels, ratio 2, finest cell l/250 (15.2 um, the method's 15.1 um),
 every level cut into patches of at most 32^3 (h1, about 600 patches) or 22^3 cells (h2, about
 2000), over 8 or 16 processor-cluster files, with the variables IBAMR writes (U, P, Omega node;
-F, Div U cell), 1-D big-endian float32, chunked, shuffle + deflate. Then, per hierarchy, dump
-and setting, one fresh process runs the fluid stage on that one dump (what ``ibamr_chunk`` does
-per dump; its once-per-chunk set-up, the quadrature rule included, is not timed) and reports
-wall and CPU seconds, its peak resident memory (``ru_maxrss``: the whole process,
-Python and libraries included), the patches and bytes read, and the raw read of the touched P
-and U patches with h5py (decompression included) in the same process after the stage.
+F, Div U cell), 1-D big-endian float32, chunked, shuffle + deflate. Then, per hierarchy and
+setting, one fresh process runs the fluid stage on every dump in turn, as a chunk job does (what
+``ibamr_chunk`` does per dump; its once-per-chunk set-up, the quadrature rule included, is not
+timed), and reports per dump wall and CPU seconds, the process's peak resident memory so far
+(``ru_maxrss``: Python and libraries included; a chunk's peak must not grow with its dumps), the
+patches and bytes read, and the raw read of the touched P and U patches with h5py
+(decompression included) in the same process after the stage. The per-dump cost quoted is the
+median over the dumps after each process's first (the first also pays the process's one-off
+costs, printed on its own).
 
 On h1 the method's own whole-field algorithm (every patch read, gradient fields formed on whole
 levels, :class:`fishbeam.amr.WholeFieldSampler`) runs once on one dump, without the correction,
 for comparison. Last line: ``ratio <stage with the correction / raw read of the touched
 patches>`` on h1.
-Run: .venv/bin/python benchmarks/fluid_scale.py [--dumps 3]   (about 5 minutes here)
+Run: .venv/bin/python benchmarks/fluid_scale.py [--dumps 4]   (about 5 minutes here)
 """
 
 import argparse
@@ -67,8 +70,10 @@ def _write_hierarchy(folder, name, n_dumps):
     )
 
 
-def run_one(folder, hierarchy, dump, control, read_all=False):
-    """The child: the fluid stage on one dump, then the raw read of what it touched (prints JSON)."""
+def run_one(folder, hierarchy, dumps_wanted, control, read_all=False):
+    """The child: the fluid stage on ``dumps_wanted`` one after another in this process (as a
+    chunk runs them), each followed by the raw read of what it touched (prints JSON, one row
+    per dump)."""
     import h5py
     import xarray as xr
 
@@ -98,43 +103,45 @@ def run_one(folder, hierarchy, dump, control, read_all=False):
     morph = on_grid(morph, ki.s)
     offset = surface.offset_m(finest)
     counts = cvol.counts(morph, surface, offset, finest)
-    # ... and per dump, on a dump this process keeps open (timed)
-    w0, c0 = time.perf_counter(), time.process_time()
-    with VisItDump.open(dumps[dump]) as d:
-        dump_terms(
-            d,
-            ki,
-            FrameInterpolator(frame),
-            morph,
-            units,
-            1000.0,
-            0.8301e-3,
-            surface,
-            offset,
-            cvol,
-            counts,
-            read_all=read_all,
-        )
-        wall, cpu = time.perf_counter() - w0, time.process_time() - c0
-        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # MiB (Linux reports kB)
-        touched = [d.patches[i] for i in sorted(d.patches_read)]
-        n_patches, bytes_read = len(d.patches), d.bytes_read
-    files = {}
-    r0 = time.perf_counter()
-    nbytes = 0
-    for p in touched:
-        if p.cluster not in files:
-            files[p.cluster] = h5py.File(dumps[dump] / f"processor_cluster.{p.cluster:05d}.samrai", "r")
-        g = files[p.cluster][f"processor.{p.processor:05d}/level.{p.level:05d}/patch.{p.number:05d}"]
-        for comp in ("P", "U.00", "U.01", "U.02"):
-            nbytes += g[comp][()].nbytes
-    raw = time.perf_counter() - r0
-    for f in files.values():
-        f.close()
     points = quadrature_points(counts, surface.points_per_ring) if control else 0
-    print(
-        json.dumps(
+    rows = []
+    for dump in dumps_wanted:
+        # ... and per dump, on a dump this process keeps open (timed)
+        w0, c0 = time.perf_counter(), time.process_time()
+        with VisItDump.open(dumps[dump]) as d:
+            dump_terms(
+                d,
+                ki,
+                FrameInterpolator(frame),
+                morph,
+                units,
+                1000.0,
+                0.8301e-3,
+                surface,
+                offset,
+                cvol,
+                counts,
+                read_all=read_all,
+            )
+            wall, cpu = time.perf_counter() - w0, time.process_time() - c0
+            peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # MiB (Linux reports kB)
+            touched = [d.patches[i] for i in sorted(d.patches_read)]
+            n_patches, bytes_read = len(d.patches), d.bytes_read
+        files = {}
+        r0 = time.perf_counter()
+        nbytes = 0
+        for p in touched:
+            if p.cluster not in files:
+                files[p.cluster] = h5py.File(dumps[dump] / f"processor_cluster.{p.cluster:05d}.samrai", "r")
+            g = files[p.cluster][f"processor.{p.processor:05d}/level.{p.level:05d}/patch.{p.number:05d}"]
+            for comp in ("P", "U.00", "U.01", "U.02"):
+                nbytes += g[comp][()].nbytes
+        raw = time.perf_counter() - r0
+        for f in files.values():
+            f.close()
+        rows.append(
             {
+                "dump": dump,
                 "wall": wall,
                 "cpu": cpu,
                 "peak_mib": peak,
@@ -146,26 +153,26 @@ def run_one(folder, hierarchy, dump, control, read_all=False):
                 "quadrature_points": points,
             }
         )
-    )
+    print(json.dumps(rows))
 
 
-def _child(folder, name, dump, control, read_all=False):
-    """One dump in a fresh process (so that its peak memory is its own)."""
-    args = [str(folder), name, str(dump), "1" if control else "0", "1" if read_all else "0"]
+def _child(folder, name, dumps, control, read_all=False):
+    """Dumps one after another in a fresh process (so that its peak memory is its own)."""
+    args = [str(folder), name, ",".join(map(str, dumps)), "1" if control else "0", "1" if read_all else "0"]
     out = subprocess.run([sys.executable, __file__, "--child", *args], check=True, capture_output=True, text=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--dumps", type=int, default=3)
+    ap.add_argument("--dumps", type=int, default=4)
     ap.add_argument(
-        "--child", nargs=5, metavar=("FOLDER", "HIERARCHY", "DUMP", "CONTROL", "ALL"), help=argparse.SUPPRESS
+        "--child", nargs=5, metavar=("FOLDER", "HIERARCHY", "DUMPS", "CONTROL", "ALL"), help=argparse.SUPPRESS
     )
     args = ap.parse_args()
     if args.child:
-        folder, hierarchy, dump, control, read_all = args.child
-        run_one(Path(folder), hierarchy, int(dump), control == "1", read_all == "1")
+        folder, hierarchy, dumps, control, read_all = args.child
+        run_one(Path(folder), hierarchy, [int(k) for k in dumps.split(",")], control == "1", read_all == "1")
         return
     folder = Path(tempfile.mkdtemp(prefix="fishbeam-scale-"))
     try:
@@ -173,12 +180,11 @@ def main():
         results = {}
         for name in HIERARCHIES:
             for control in (False, True):
-                rows = []
-                for k in range(args.dumps):
-                    r = _child(folder, name, k, control)
-                    rows.append(r)
+                rows = _child(folder, name, list(range(args.dumps)), control)
+                for k, r in enumerate(rows):
                     print(
-                        f"{name} {'with' if control else 'without'} correction, dump {k}: "
+                        f"{name} {'with' if control else 'without'} correction, dump {r['dump']}"
+                        f"{' (first of the process)' if k == 0 else ''}: "
                         f"{r['wall']:.2f} s wall, {r['cpu']:.2f} s CPU, peak {r['peak_mib']:.0f} MiB, "
                         f"{r['patches_read']}/{r['patches_total']} patches read "
                         f"({r['bytes_read'] / 1e6:.0f} MB as float64), "
@@ -189,21 +195,25 @@ def main():
                     )
                 results[name, control] = rows
         # the method's own algorithm on one dump: every patch read, gradient fields on whole levels
-        base = _child(folder, "h1", 1, False, read_all=True)
+        (base,) = _child(folder, "h1", [1], False, read_all=True)
         print(
             f"h1 whole-field algorithm (the method's), without correction, dump 1: {base['wall']:.2f} s wall, "
             f"peak {base['peak_mib']:.0f} MiB, {base['patches_read']}/{base['patches_total']} patches read",
             flush=True,
         )
-        med = {key: float(np.median([r["wall"] for r in rows])) for key, rows in results.items()}
+        # per dump in a chunk: the dumps after a process's first (which also pays the process's
+        # one-off costs: imports, loading the compiled sampler, first reads of the files)
+        steady = {key: rows[1:] or rows for key, rows in results.items()}
+        med = {key: float(np.median([r["wall"] for r in rows])) for key, rows in steady.items()}
         peak = {key: max(r["peak_mib"] for r in rows) for key, rows in results.items()}
-        touched = {key: float(np.median([r["patches_read"] for r in rows])) for key, rows in results.items()}
-        raw = float(np.median([r["raw_read"] for r in results["h1", True]]))
+        touched = {key: float(np.median([r["patches_read"] for r in rows])) for key, rows in steady.items()}
+        raw = float(np.median([r["raw_read"] for r in steady["h1", True]]))
         for name in HIERARCHIES:
             print(
                 f"{name}: median {med[name, False]:.2f} s per dump without the correction, {med[name, True]:.2f} s "
-                f"with it (x{med[name, True] / med[name, False]:.2f}); peak {peak[name, False]:.0f} / "
-                f"{peak[name, True]:.0f} MiB"
+                f"with it (x{med[name, True] / med[name, False]:.2f}; dumps after each process's first; the "
+                f"first {results[name, False][0]['wall']:.2f} / {results[name, True][0]['wall']:.2f} s); "
+                f"peak of the {args.dumps}-dump process {peak[name, False]:.0f} / {peak[name, True]:.0f} MiB"
             )
         per_patch = {name: med[name, True] / touched[name, True] for name in HIERARCHIES}
         print(f"cost per touched patch, h2 over h1 (with the correction): {per_patch['h2'] / per_patch['h1']:.2f}")
@@ -213,7 +223,8 @@ def main():
         )
         print(
             f"h1 dump 1 without correction: the whole-field algorithm takes "
-            f"{base['wall'] / results['h1', False][1]['wall']:.1f} times fishbeam's stage"
+            f"{base['wall'] / results['h1', False][1]['wall']:.1f} times fishbeam's stage (its dump 1, "
+            f"the second of its process)"
         )
         print(f"ratio {med['h1', True] / raw:.1f}")
     finally:

@@ -43,8 +43,8 @@ fluid:
   pressure_reference: far_field # constant taken off the dumps' pressure: far_field (median on the domain's faces) | none | a number (dump units)
   dumps_per_chunk: 15         # dumps per fluid-force job (a trial's dumps split into blocks of this many)
   job:                        # what one fluid-force job asks its scheduler for (measured: README, Benchmarks)
-    mem_mb: 1000              # peak 0.5 GB measured on l/250 dumps of 600 and 1600 patches
-    seconds_per_dump: 20      # 4-6 s measured there; runtime = dumps in the job x this (at least 10 min)
+    mem_mb: 1000              # peak 0.7 GB measured on l/250 dumps of 600 and 1800 patches
+    seconds_per_dump: 20      # 2.5-3.6 s measured there; runtime = dumps in the job x this (at least 10 min)
   control_volume:             # forces on the body, not on the offset surface (moving control volume)
     enabled: true             # default for ibamr trials; the manifest's control_volume column overrides
     points_per_cell: 1.5      # quadrature points per finest cell and direction, in the band next to the surface

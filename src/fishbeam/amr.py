@@ -29,6 +29,7 @@ import itertools
 
 import numpy as np
 
+from . import _kernels
 from .ibamr import VisItDump
 from .io import InputError
 
@@ -53,9 +54,9 @@ class _Bricks:
 
     Bricks are added as sample calls need them (:meth:`ensure`) and kept for the sampler's life,
     so sampling the same region again (the enclosed volume block after block) copies nothing
-    twice. ``stencil`` gives the data at the corners of interpolation cells (NaN where the level
-    holds none), ``gradient`` differences at grid points, ``covered`` whether a cell lies in one
-    of the level's patches.
+    twice. ``interpolate`` gives multilinear values and whether the level can give them (the
+    point's cell in one of its patches, every corner holding data), ``gradient`` differences at
+    grid points.
     """
 
     def __init__(self, sampler, level: _Level):
@@ -207,31 +208,26 @@ class _Bricks:
     def rows(self):
         return self.data.reshape(-1, self.depth)
 
-    def stencil(self, lower, corners):
-        """Values (n, 2^d, depth) at the corners ``lower + corners`` of every point's interpolation cell.
-
-        Where a point's whole stencil lies in one brick (most points), its corners are fixed strides
-        from its lower corner; the others are looked up one by one."""
-        if self.n == 0:
-            return np.full(lower.shape[:1] + corners.shape[:1] + (self.depth,), np.nan), np.zeros(len(lower), int)
-        B = BRICK
-        strides = B ** np.arange(self.dim - 1, -1, -1)
-        base = self._flat(lower)
-        flat = base[:, None] + (corners @ strides)[None]
-        loc = lower & (B - 1)
-        split = _any_axes(loc + corners.max(axis=0) >= B)
-        if split.any():
-            flat[split] = self._flat(lower[split][:, None, :] + corners[None])
-        return np.take(self.rows, flat, axis=0), base
-
-    def covered_at(self, flat):
-        """Whether the cells at rows ``flat`` (from :meth:`_flat`) lie in one of the level's patches."""
-        return self.cells.reshape(-1)[flat]
-
-    def covered(self, cells):
-        if self.n == 0:
-            return np.zeros(cells.shape[:-1], bool)
-        return self.cells.reshape(-1)[self._flat(cells)]
+    def interpolate(self, lower, frac, cell, node_cells):
+        """Values (n, depth) at points whose interpolation cells start at grid points ``lower``
+        (n, d), at fractions ``frac``, and whether each is usable: its cell ``cell`` (n, d) lies
+        in one of the level's patches and all 2^d corners hold data (:func:`fishbeam._kernels.interpolate`)."""
+        dense = self.table is not None
+        kernel = _kernels.interpolate if self.dim == 3 else _kernels.interpolate_nd
+        return kernel(
+            np.ascontiguousarray(lower, np.int64),
+            np.ascontiguousarray(frac, float),
+            np.ascontiguousarray(cell, np.int64),
+            self.origin.astype(np.int64),
+            self.extent.astype(np.int64),
+            self.table if dense else np.empty(0, np.int32),
+            self.ids,
+            self.slots,
+            self.rows,
+            self.cells.reshape(-1),
+            SHIFT,
+            node_cells,
+        )
 
     def gradient(self, idx, dx):
         """Differences (..., depth, dim) at grid points ``idx`` (..., d) that hold data, from their
@@ -362,23 +358,17 @@ class Sampler:
             done = np.zeros(P, bool)
             for b, i0, xi in zip(blocks, lower, grid):
                 frac = xi - i0
-                cv, base = bricks.stencil(i0, corners)  # (n, 2^d, depth)
-                # node data: the point's cell is its lower corner's index, whose row is known
-                if self.extra:
-                    ok = bricks.covered_at(base)
-                else:  # cell data: the point's cell, from the point itself
-                    ok = bricks.covered(np.floor((pts[b] - self.dump.xlo) / dx).astype(np.int64))
-                w = _weights(frac)
-                v = np.einsum("nc,ncv->nv", w, cv)  # NaN wherever a corner has no data
-                ok &= _all_axes(np.isfinite(v))
+                # the point's cell: for node data its lower corner, for cell data from the point itself
+                cell = i0 if self.extra else np.floor((pts[b] - self.dump.xlo) / dx).astype(np.int64)
+                v, ok = bricks.interpolate(i0, frac, cell, bool(self.extra))  # NaN wherever a corner has no data
                 if not ok.all():
                     if not ok.any():
                         continue
-                    b, i0, v, w = b[ok], i0[ok], v[ok], w[ok]
+                    b, i0, v, frac = b[ok], i0[ok], v[ok], frac[ok]
                 values[b] = v
                 if gradient:
                     nodes = i0[:, None, :] + corners[None]  # (n, 2^d, d)
-                    grads[b] = np.einsum("nc,ncvd->nvd", w, bricks.gradient(nodes, dx))
+                    grads[b] = np.einsum("nc,ncvd->nvd", _weights(frac), bricks.gradient(nodes, dx))
                 level_of[b] = L
                 done[b] = True
             todo = todo[~done[todo]]
@@ -445,11 +435,10 @@ class WholeFieldSampler(Sampler):
             cv = np.full(idx.shape[:2] + (depth,), np.nan)
             cv[ok] = arr[tuple(idx[ok][..., d] for d in range(dim))]
             ok &= np.all(np.isfinite(cv), axis=(1, 2))
-            w = _weights(frac[ok])
-            values[todo[ok]] = np.einsum("nc,ncv->nv", w, cv[ok])
+            values[todo[ok]] = _kernels.blend(frac[ok], cv[ok])
             if gradient:
                 cg = garr[tuple(idx[ok][..., d] for d in range(dim))]
-                grads[todo[ok]] = np.einsum("nc,ncvd->nvd", w, cg)
+                grads[todo[ok]] = np.einsum("nc,ncvd->nvd", _weights(frac[ok]), cg)
             level_of[todo[ok]] = L
             todo = todo[~ok]
         if todo.size:

@@ -351,23 +351,26 @@ def momentum_flux(surface, velocity, surface_velocity_, rho):
     )
 
 
-def surface_motion(build, t, dt):
+def surface_motion(build, t, dt, faces=None):
     """Velocities of a surface that moves with the body [m s-1]: of every face centre (F, 3), of
     every ring vertex (n_rings, m, 3) and of every ring centre (n_rings, 3).
 
-    ``build(t)`` returns the surface at time ``t`` (same topology at every time); the velocities are
-    central differences over ``t +- dt``, which follow the mesh's own motion (translation,
-    rotation and deformation of the sections) to O(dt^2).
+    ``build(t)`` returns the surface at time ``t`` (same topology at every time; its mesh is not
+    needed: the vertices are its rings and end points, as :func:`fishbeam.surface.body_surface`
+    lays them out) and ``faces`` (F, 3) the mesh's faces (default: ``build(t)``'s). The velocities
+    are central differences over ``t +- dt``, which follow the mesh's own motion (translation,
+    rotation and deformation of the sections) to O(dt^2); a face centre's is the mean of its
+    vertices' (the centre is their mean).
     """
+    if faces is None:
+        faces = build(t).mesh.faces
     ahead, behind = build(t + dt), build(t - dt)
-    return tuple(
-        (a - b) / (2 * dt)
-        for a, b in (
-            (ahead.mesh.triangles_center, behind.mesh.triangles_center),
-            (ahead.rings, behind.rings),
-            (ahead.ring_centres, behind.ring_centres),
-        )
-    )
+
+    def rate(a, b):
+        return (a - b) / (2 * dt)
+
+    vertex = rate(*(np.concatenate([x.rings.reshape(-1, 3), x.end_points]) for x in (ahead, behind)))
+    return vertex[faces].mean(axis=1), rate(ahead.rings, behind.rings), rate(ahead.ring_centres, behind.ring_centres)
 
 
 def annulus_quadrature(surface, n_angular=2, n_radial=3):

@@ -277,7 +277,7 @@ def dump_terms(
         )
     width, height = morph.width.values, morph.height.values
 
-    def build(tt):
+    def build(tt, with_mesh=True):
         return body_surface(
             ki.centreline(tt),
             ki.s,
@@ -289,6 +289,7 @@ def dump_terms(
             surface.points_per_ring,
             offset,
             section_axis=ki.section_axis(tt),
+            with_mesh=with_mesh,
         )
 
     surf = build(t)
@@ -324,7 +325,9 @@ def dump_terms(
         n_seg = ds.size
         normal = surf.normal
         dt = 1e-3 * float(np.min(np.diff(ki.t)))
-        u_S, ring_velocity, centre_velocity = cv.surface_motion(build, t, dt)
+        u_S, ring_velocity, centre_velocity = cv.surface_motion(
+            lambda tt: build(tt, with_mesh=False), t, dt, mesh.faces
+        )
         u_f = u_f * units.velocity
         flux, flux_m = cv.momentum_flux(surf, u_f, u_S, fluid_density)
         # the annular faces between skin and surface at the segment edges (closed segment balances)

@@ -218,6 +218,7 @@ def body_surface(
     offset=0.0,
     cap_rings=6,
     section_axis=None,
+    with_mesh=True,
 ) -> BodySurface:
     """Build the offset body surface.
 
@@ -232,6 +233,8 @@ def body_surface(
     section_axis : (3,) world direction along which the body's sections are sliced, for bodies
         whose sections are not perpendicular to the centreline (IBAMR's eel: slices along its
         body frame's y axis); default perpendicular to the centreline
+    with_mesh : build the mesh and its face maps; without (``mesh``, ``face_segment`` and ``face_s``
+        None) only the rings, centres and end points: what the surface's motion needs
     """
     s = np.asarray(s, float)
     length = s[-1]
@@ -274,6 +277,20 @@ def body_surface(
         centres, ring_s, ring_segment = c, sr, seg_body
     n_rings = rings.shape[0]
     ends = np.stack([centres[0], centres[-1]])
+    edges = np.linspace(0.0, length, n_segments + 1)
+    at_edges = np.arange(n_segments + 1) * rings_per_segment  # body stations on the segment edges
+    stations = dict(
+        rings=rings,
+        ring_centres=centres,
+        ring_s=ring_s,
+        ring_segment=ring_segment,
+        end_points=ends,
+        edge_rings=at_edges + (cap_rings if offset else 0),
+        edge_axes=np.stack([lat[at_edges], d[at_edges]], axis=1),
+        edge_semi_axes=np.stack([w[at_edges], h[at_edges]], axis=1),
+    )
+    if not with_mesh:
+        return BodySurface(None, None, None, edges, spl, normal, **stations)
     verts = np.concatenate([rings.reshape(-1, 3), ends])
     e0, e1 = n_rings * m, n_rings * m + 1
     last = (n_rings - 1) * m
@@ -286,21 +303,4 @@ def body_surface(
         mesh = trimesh.Trimesh(verts, faces[:, ::-1], process=False)
     v_s = np.concatenate([np.repeat(ring_s, m), [0.0, length]])
     face_s = v_s[mesh.faces].mean(axis=1)
-    edges = np.linspace(0.0, length, n_segments + 1)
-    at_edges = np.arange(n_segments + 1) * rings_per_segment  # body stations on the segment edges
-    return BodySurface(
-        mesh,
-        seg,
-        face_s,
-        edges,
-        spl,
-        normal,
-        rings,
-        centres,
-        ring_s,
-        ring_segment,
-        ends,
-        edge_rings=at_edges + (cap_rings if offset else 0),
-        edge_axes=np.stack([lat[at_edges], d[at_edges]], axis=1),
-        edge_semi_axes=np.stack([w[at_edges], h[at_edges]], axis=1),
-    )
+    return BodySurface(mesh, seg, face_s, edges, spl, normal, **stations)
