@@ -6,6 +6,7 @@ Each returns pressure ``p`` (N,) and velocity ``u`` (N, 3) at points (N, 3).
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 
 def uniform(points, p0=1.0):
@@ -37,29 +38,50 @@ def stokes_sphere(points, centre, radius, velocity, mu):
     return p, u
 
 
-def regularized_stokeslets(points, centres, strengths, eps, mu, chunk=1024):
+def regularized_stokeslets(points, centres, strengths, eps, mu):
     """Regularised Stokeslets (Cortez, Fauci & Medovikov 2005, blob 15 eps^4 / 8 pi (r^2+eps^2)^(7/2)).
 
     Point forces ``strengths`` (K, 3) applied to the fluid at ``centres`` (K, 3). For a closed
     surface enclosing all blobs, the fluid force on the enclosed body is ``-sum(strengths)``
-    up to the blob force outside the surface (tiny for eps << distance). Points go in blocks of
-    ``chunk`` (1024: the (chunk, K) temporaries stay in cache; 30 % faster than 4096 here).
+    up to the blob force outside the surface (tiny for eps << distance). With ``x_k = x - c_k``,
+    ``d^2 = |x_k|^2 + eps^2``:
+
+        u = sum_k [(|x_k|^2 + 2 eps^2) f_k + (x_k . f_k) x_k] / (8 pi mu d^3),
+        p = sum_k (x_k . f_k) (2 |x_k|^2 + 5 eps^2) / (8 pi d^5),
+
+    summed point by point in a compiled loop (every point meets every blob: the bundled larva's
+    dumps are 174 such sums).
     """
-    pts = np.asarray(points, float)
+    pts = np.ascontiguousarray(points, float)
     c = np.asarray(centres, float)
     f = np.asarray(strengths, float)
-    p = np.zeros(len(pts))
-    u = np.zeros((len(pts), 3))
-    cf = np.sum(c * f, axis=1)  # (K,)
-    cc = np.sum(c * c, axis=1)
-    e2 = eps**2
-    for a in range(0, len(pts), chunk):
-        x = pts[a : a + chunk]  # (n, 3); the separation x - c_k enters through products only
-        r2 = np.maximum(np.sum(x * x, axis=1)[:, None] + cc[None] - 2 * x @ c.T, 0.0)  # (n, K)
-        d2 = r2 + e2
-        inv_d3 = 1.0 / (d2 * np.sqrt(d2))  # 1 / d^3 without a power function
-        g = (x @ f.T - cf[None]) * inv_d3  # (x - c_k) . f_k / d^3
-        # sum_k [(r2 + 2 eps^2) / d3 f_k + (fx / d3) (x - c_k)]
-        u[a : a + chunk] = (((r2 + 2 * e2) * inv_d3) @ f + g.sum(axis=1)[:, None] * x - g @ c) / (8 * np.pi * mu)
-        p[a : a + chunk] = np.sum(g * (2 * r2 + 5 * e2) / d2, axis=1) / (8 * np.pi)
+    # blobs as coordinate rows (3, K): the inner loop over blobs reads contiguous memory
+    cT, fT = (np.ascontiguousarray(a.reshape(-1, 3).T) for a in (c, f))
+    p, u = _stokeslet_sums(pts.reshape(-1, 3), cT, fT, float(eps) ** 2)
+    return p / (8 * np.pi), u / (8 * np.pi * mu)
+
+
+@njit(cache=True)
+def _stokeslet_sums(pts, c, f, e2):
+    """The sums of :func:`regularized_stokeslets` without their constant factors."""
+    n, K = pts.shape[0], c.shape[1]
+    p = np.empty(n)
+    u = np.empty((n, 3))
+    for i in range(n):
+        x0, x1, x2 = pts[i, 0], pts[i, 1], pts[i, 2]
+        u0 = u1 = u2 = q = 0.0
+        for k in range(K):
+            d0, d1, d2 = x0 - c[0, k], x1 - c[1, k], x2 - c[2, k]
+            r2 = d0 * d0 + d1 * d1 + d2 * d2
+            inv_d = 1.0 / np.sqrt(r2 + e2)
+            inv_d2 = inv_d * inv_d
+            inv_d3 = inv_d2 * inv_d
+            g = (d0 * f[0, k] + d1 * f[1, k] + d2 * f[2, k]) * inv_d3
+            a = (r2 + 2 * e2) * inv_d3
+            u0 += a * f[0, k] + g * d0
+            u1 += a * f[1, k] + g * d1
+            u2 += a * f[2, k] + g * d2
+            q += g * (2 * r2 + 5 * e2) * inv_d2
+        p[i] = q
+        u[i, 0], u[i, 1], u[i, 2] = u0, u1, u2
     return p, u
