@@ -67,3 +67,11 @@ def ran(project):
     r = smk(project, "--cores", "2")
     CONSOLE["default_run"] = r.stdout + r.stderr
     return project, time.time() - t0
+
+
+def pytest_collection_modifyitems(config, items):
+    """Under pytest-xdist (``-n 2``, ``--dist loadgroup``), every test that uses the default run
+    goes to one worker, so the run is made once: those tests share the session's ``ran``."""
+    for item in items:
+        if "ran" in getattr(item, "fixturenames", ()):
+            item.add_marker(pytest.mark.xdist_group("default_run"))

@@ -15,8 +15,9 @@ millions of points): on each level the stencils' grid points are looked up in *b
 The patches a brick needs are found from the patch boxes alone (a summed-area table of the
 needed bricks, one box query per patch), so neither memory nor time ever grows with points x
 patches; each needed patch is read once per dump (the sampler caches it) and copied into the
-bricks it overlaps; points are processed in blocks of ``BLOCK``. Gradients are differenced at the
-stencils' own grid points only, never over a whole level.
+bricks it overlaps; points are processed in blocks of ``BLOCK``, each point's interpolation in
+one compiled loop (:mod:`fishbeam._kernels`). Gradients are differenced at the stencils' own grid
+points only, never over a whole level.
 
 :class:`WholeFieldSampler` is the method's own algorithm (read every patch, form the gradient
 fields on whole levels, then interpolate): the baseline of the benchmarks and an independent
@@ -29,7 +30,6 @@ import itertools
 
 import numpy as np
 
-from . import _kernels
 from .ibamr import VisItDump
 from .io import InputError
 
@@ -212,6 +212,8 @@ class _Bricks:
         """Values (n, depth) at points whose interpolation cells start at grid points ``lower``
         (n, d), at fractions ``frac``, and whether each is usable: its cell ``cell`` (n, d) lies
         in one of the level's patches and all 2^d corners hold data (:func:`fishbeam._kernels.interpolate`)."""
+        from . import _kernels  # numba: loaded with the first sample, not with the module
+
         dense = self.table is not None
         kernel = _kernels.interpolate if self.dim == 3 else _kernels.interpolate_nd
         return kernel(
@@ -281,6 +283,13 @@ def _weights(frac):
         lo, hi = 1 - frac[:, a], frac[:, a]
         cols = [c * f for c in cols for f in (lo, hi)]
     return np.stack(cols, axis=1)
+
+
+def _blend(frac, corner_values):
+    """:func:`fishbeam._kernels.blend` (numba loaded on first use)."""
+    from . import _kernels
+
+    return _kernels.blend(frac, corner_values)
 
 
 def _one_sided_gradient(v, vp, vm, vp2, vm2, h):
@@ -435,7 +444,7 @@ class WholeFieldSampler(Sampler):
             cv = np.full(idx.shape[:2] + (depth,), np.nan)
             cv[ok] = arr[tuple(idx[ok][..., d] for d in range(dim))]
             ok &= np.all(np.isfinite(cv), axis=(1, 2))
-            values[todo[ok]] = _kernels.blend(frac[ok], cv[ok])
+            values[todo[ok]] = _blend(frac[ok], cv[ok])
             if gradient:
                 cg = garr[tuple(idx[ok][..., d] for d in range(dim))]
                 grads[todo[ok]] = np.einsum("nc,ncvd->nvd", _weights(frac[ok]), cg)

@@ -6,7 +6,6 @@ Each returns pressure ``p`` (N,) and velocity ``u`` (N, 3) at points (N, 3).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 
 def uniform(points, p0=1.0):
@@ -57,31 +56,7 @@ def regularized_stokeslets(points, centres, strengths, eps, mu):
     f = np.asarray(strengths, float)
     # blobs as coordinate rows (3, K): the inner loop over blobs reads contiguous memory
     cT, fT = (np.ascontiguousarray(a.reshape(-1, 3).T) for a in (c, f))
-    p, u = _stokeslet_sums(pts.reshape(-1, 3), cT, fT, float(eps) ** 2)
+    from .._kernels import stokeslet_sums  # numba: loaded on first use
+
+    p, u = stokeslet_sums(pts.reshape(-1, 3), cT, fT, float(eps) ** 2)
     return p / (8 * np.pi), u / (8 * np.pi * mu)
-
-
-@njit(cache=True)
-def _stokeslet_sums(pts, c, f, e2):
-    """The sums of :func:`regularized_stokeslets` without their constant factors."""
-    n, K = pts.shape[0], c.shape[1]
-    p = np.empty(n)
-    u = np.empty((n, 3))
-    for i in range(n):
-        x0, x1, x2 = pts[i, 0], pts[i, 1], pts[i, 2]
-        u0 = u1 = u2 = q = 0.0
-        for k in range(K):
-            d0, d1, d2 = x0 - c[0, k], x1 - c[1, k], x2 - c[2, k]
-            r2 = d0 * d0 + d1 * d1 + d2 * d2
-            inv_d = 1.0 / np.sqrt(r2 + e2)
-            inv_d2 = inv_d * inv_d
-            inv_d3 = inv_d2 * inv_d
-            g = (d0 * f[0, k] + d1 * f[1, k] + d2 * f[2, k]) * inv_d3
-            a = (r2 + 2 * e2) * inv_d3
-            u0 += a * f[0, k] + g * d0
-            u1 += a * f[1, k] + g * d1
-            u2 += a * f[2, k] + g * d2
-            q += g * (2 * r2 + 5 * e2) * inv_d2
-        p[i] = q
-        u[i, 0], u[i, 1], u[i, 2] = u0, u1, u2
-    return p, u
