@@ -17,8 +17,11 @@ TOOL = ROOT / "tools" / "slurm-local.sh"
 JOBCOMP = Path("/var/log/slurm/jobcomp.log")
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")
 def cluster():
+    """The one-node cluster, up until the session ends: with SLURM installed but its controller
+    down, every later snakemake call (local ones too) would wait 9 s on the SLURM plugin's
+    `scontrol show config` at start-up."""
     if os.geteuid() != 0:
         pytest.fail("the SLURM test installs and starts daemons: it must run as root (CI does)")
     running_before = {

@@ -3,26 +3,27 @@ read inputs, call one of these and write outputs)."""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 import xarray as xr
 
+from . import fluid as _fluid
 from . import frames as _frames
 from . import inverse as _inverse
 from . import power as _power
+from .fluidforces import (
+    CFDUnits,
+    ControlVolume,
+    PressureReference,
+    SurfaceParameters,
+    finest_cell,
+    ibamr_chunk,
+    trial_dumps,
+)
 from .io import InputError, attrs
 from .kinematics import check_arc_length, open_kinematics
 from .loads import on_kinematics_grid, overlap
 from .morphology import check_against_body, on_grid, open_morphology
-
-if TYPE_CHECKING:
-    from .fluidforces import CFDUnits, ControlVolume, PressureReference, SurfaceParameters
-    from .reduced import ResistiveCoefficients
-
-# The fluid stages' modules (the AMR reader and sampler, its compiled loops, the surface mesh,
-# reduced-order models) are imported by the functions that use them, so the other stages' jobs
-# do not pay for them at start-up (about 1 s each).
+from .reduced import ResistiveCoefficients, reduced_fluid_forces
 
 
 def open_trial(kinematics_path, morphology_path, arc_length_tolerance=0.05, extent_tolerance=0.02):
@@ -55,16 +56,13 @@ def fluid_chunk(
     velocity="U",
     progress=None,
     *,
-    pressure_reference: PressureReference | None = None,
+    pressure_reference: PressureReference = PressureReference(),
 ):
     """Per-dump fluid-force terms of chunk ``chunk`` (0-based) of a trial's dumps in blocks of
-    ``dumps_per_chunk`` (``None``: all of them, one chunk); ``pressure_reference`` defaults to
-    :class:`fishbeam.fluidforces.PressureReference`'s.
+    ``dumps_per_chunk`` (``None``: all of them, one chunk).
 
     The offset in cells refers to the finest cell of all the trial's dumps, so every chunk builds
     the same surface."""
-    from .fluidforces import PressureReference, finest_cell, ibamr_chunk, trial_dumps
-
     mine, every = trial_dumps(dumps_dir, chunk, dumps_per_chunk)
     if not mine:
         return xr.Dataset()
@@ -82,7 +80,7 @@ def fluid_chunk(
         pressure,
         velocity,
         progress,
-        pressure_reference=pressure_reference or PressureReference(),
+        pressure_reference=pressure_reference,
     )
 
 
@@ -105,9 +103,6 @@ def fluid_forces(
     ``precomputed`` and ``kin``; ``rft``/``ebt``: ``kin``, ``frame``, ``morph``, ``fluid_density``,
     ``viscosity``, ``reduced`` and the derivative scheme.
     """
-    from . import fluid as _fluid
-    from .reduced import ResistiveCoefficients, reduced_fluid_forces
-
     if source == "ibamr":
         return _fluid.gather_ibamr(chunks)
     if source == "precomputed":
