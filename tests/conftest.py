@@ -67,15 +67,3 @@ def ran(project):
     r = smk(project, "--cores", "2")
     CONSOLE["default_run"] = r.stdout + r.stderr
     return project, time.time() - t0
-
-
-def pytest_collection_modifyitems(config, items):
-    """Under pytest-xdist (``-n 2``, ``--dist loadgroup``), the workflow's tests go to one worker:
-    every test that uses the project copy (``project``, or the default run ``ran`` made in it) and
-    every test of the workflow and cluster modules. The default run is then made once, the tests
-    after it reuse its outputs as in a serial run, and the cluster the SLURM tests start is up
-    for every snakemake call after them."""
-    for item in items:
-        uses_project = {"ran", "project"} & set(getattr(item, "fixturenames", ()))
-        if uses_project or item.path.name in ("test_workflow.py", "test_slurm.py"):
-            item.add_marker(pytest.mark.xdist_group("default_run"))

@@ -12,7 +12,8 @@ import xarray as xr
 
 from conftest import ROOT, copy_project, smk
 
-pytestmark = pytest.mark.slow
+# on one pytest-xdist worker with every test that uses the default run (made once, then reused)
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("default_run")]
 TOOL = ROOT / "tools" / "slurm-local.sh"
 JOBCOMP = Path("/var/log/slurm/jobcomp.log")
 
