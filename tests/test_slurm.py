@@ -12,8 +12,7 @@ import xarray as xr
 
 from conftest import ROOT, copy_project, smk
 
-# on one pytest-xdist worker with every test that uses the default run (made once, then reused)
-pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("default_run")]
+pytestmark = pytest.mark.slow
 TOOL = ROOT / "tools" / "slurm-local.sh"
 JOBCOMP = Path("/var/log/slurm/jobcomp.log")
 

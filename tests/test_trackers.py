@@ -225,7 +225,6 @@ def test_command_line_import(motion, tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xdist_group("default_run")  # with the other tests of the default run
 def test_a_deeplabcut_trial_runs_through_every_stage(ran, tmp_path):
     """A manifest row whose kinematics are a DeepLabCut CSV (with gaps and low-likelihood points)
     and fluid_source rft: imported by the workflow's own rule, then every stage of the trial."""

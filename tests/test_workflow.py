@@ -9,8 +9,7 @@ import pytest
 
 from conftest import copy_project, planned_rules, smk
 
-# on one pytest-xdist worker with every test that uses the default run (made once, then reused)
-pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("default_run")]
+pytestmark = pytest.mark.slow
 
 
 def test_dry_run_plans_the_whole_dag(tmp_path):
