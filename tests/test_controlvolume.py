@@ -7,7 +7,8 @@ import xarray as xr
 
 from fishbeam import controlvolume as cv
 from fishbeam.fluid import gather_ibamr
-from fishbeam.fluidforces import CFDUnits, ControlVolume, SurfaceParameters, ibamr_chunk
+from fishbeam.fluidforces import ControlVolume, SurfaceParameters, ibamr_chunk
+from fishbeam.units import CFDUnits
 from fishbeam.ibamr import list_dumps
 from fishbeam.io import InputError, save_dataset
 from fishbeam.morphology import larva_morphology, make_morphology

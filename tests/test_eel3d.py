@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from fishbeam.eel3d import EelRun, eel_inputs, read_vertex, structure_volume, table_names
-from fishbeam.fluidforces import CFDUnits, SurfaceParameters, finest_cell
+from fishbeam.fluidforces import SurfaceParameters, finest_cell
+from fishbeam.units import CFDUnits
 from fishbeam.ibamr import list_dumps
 from fishbeam.io import InputError
 from fishbeam.kinematics import KinematicsInterpolator, time_precision
@@ -137,3 +138,94 @@ def test_inspect_dump_reports_a_truncated_processor_file(tmp_path, capsys):
     f.write_bytes(f.read_bytes()[:1000])
     assert main(["inspect-dump", str(dump)]) == 2
     assert "processor_cluster.00001.samrai" in capsys.readouterr().err
+
+
+def test_eel3d_inputs_command_names_what_is_wrong(tmp_path, capsys):
+    """A rotation table cut short, a missing input file, a run folder that does not exist and a
+    console log without the structure volume: each a message naming the file, exit 2."""
+    import shutil
+
+    from fishbeam.cli import main
+
+    run = tmp_path / "run"
+    shutil.copytree(RUN, run, ignore=shutil.ignore_patterns("viz_eel3d"))
+    (run / "viz_eel3d").mkdir()
+    shutil.copytree(RUN / "viz_eel3d" / "visit_dump.00040", run / "viz_eel3d" / "visit_dump.00040")
+    out = tmp_path / "out"
+    rot = table_names(run)["rot"]
+    lines = rot.read_text().splitlines(keepends=True)
+    rot.write_text("".join(lines[: len(lines) // 2]))
+    assert main(["eel3d-inputs", str(run), str(out)]) == 2
+    assert f"{rot} has {len(lines) // 2} rows" in capsys.readouterr().err
+    shutil.copy(table_names(RUN)["rot"], rot)
+    assert main(["eel3d-inputs", str(run), str(out), "--input", "no_such_input"]) == 2
+    assert "no_such_input: the run's input file does not exist" in capsys.readouterr().err
+    assert main(["eel3d-inputs", str(tmp_path / "nowhere"), str(out)]) == 2
+    assert "nowhere: the run folder does not exist" in capsys.readouterr().err
+    (run / "console.log").write_text("")
+    assert main(["eel3d-inputs", str(run), str(out)]) == 2
+    assert "console.log: no 'VOLUME OF THE STRUCTURE = ...' line" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_a_body_the_grid_cannot_resolve_is_refused(eel):
+    """The eel's dumps read with a wrong length unit (1 CFD unit = 1 km: the body is 6.4e-5
+    finest cells long) are refused before any dump is read, with the numbers."""
+    from fishbeam.frames import head_frame
+    from fishbeam.stages.ibamr import fluid_chunk
+
+    kin, morph, _ = eel
+    frame = head_frame(kin, morph)
+    kw = dict(fluid_density=1.0, viscosity=1e-3, surface=SurfaceParameters(), control=_cv(False))
+    with pytest.raises(InputError, match=r"the CFD grid cannot have resolved this body.*cfd_length_unit"):
+        fluid_chunk(RUN / "viz_eel3d", 0, None, kin, frame, morph, units=CFDUnits(1e3, 1.0, 1e9), **kw)
+
+
+def test_an_offset_whose_surface_overlaps_in_the_bend_is_refused_and_a_large_one_warned(eel):
+    """50 cells (0.78 body lengths) folds the offset surface on the inside of the bend: refused;
+    4.5 cells, past the studied 2-4 cells, runs with a warning; 3 cells runs silently."""
+    import warnings
+
+    from fishbeam.fluidforces import GridChecks, bend_overlap, ibamr_chunk
+    from fishbeam.frames import head_frame
+
+    kin, morph, _ = eel
+    frame = head_frame(kin, morph)
+    dump = list_dumps(RUN / "viz_eel3d")[-1:]  # t = 0.2, the most bent
+    units = CFDUnits(nondimensional=True)
+
+    def run(cells, checks=GridChecks()):
+        return ibamr_chunk(
+            dump, kin, frame, morph, units, 1.0, 1e-3, SurfaceParameters(cells, "cells"), _cv(False), checks=checks
+        )
+
+    with pytest.raises(InputError, match=r"offset surface of neighbouring sections overlaps \(curvature"):
+        run(50.0)
+    with pytest.warns(UserWarning, match="beyond the 4 cells the offset studies cover"):
+        run(4.5)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        run(3.0)
+    # the overlap measure on a circle of radius R: kappa = 1/R exactly
+    s = np.linspace(0.0, 1.0, 201)
+    R = 0.5
+    circle = np.stack([R * np.sin(s / R), R * (1 - np.cos(s / R)), 0 * s], 1)
+    assert bend_overlap(circle, s, np.full(s.size, 0.2), 0.3) == pytest.approx((0.1 + 0.3) / R, rel=1e-3)
+
+
+def test_a_surface_outside_the_finest_level_is_refused():
+    from fishbeam.fluidforces import GridChecks
+
+    checks = GridChecks()
+    checks.levels(np.full(100, 2), 2, "dump")  # every face on the finest level: accepted
+    level = np.full(100, 2)
+    level[:7] = 1
+    with pytest.raises(InputError, match=r"dump: 7 % of the offset surface's faces lie outside the finest level"):
+        checks.levels(level, 2, "dump")
+    GridChecks(finest_level_fraction=0.9).levels(level, 2, "dump")  # allowed by the config
+
+
+def _cv(enabled):
+    from fishbeam.fluidforces import ControlVolume
+
+    return ControlVolume(enabled)

@@ -9,7 +9,8 @@ import pytest
 import xarray as xr
 
 from fishbeam.amr import Sampler
-from fishbeam.fluidforces import CFDUnits, SurfaceParameters, fluid_forces
+from fishbeam.fluidforces import SurfaceParameters, fluid_forces
+from fishbeam.units import CFDUnits
 from fishbeam.ibamr import VisItDump, list_dumps
 from fishbeam.io import InputError
 from fishbeam.morphology import make_morphology

@@ -6,7 +6,7 @@ import xarray as xr
 
 from fishbeam.io import InputError, attrs, open_checked, save_dataset, stage_parameters
 from fishbeam.morphology import make_morphology, open_morphology
-from fishbeam.stages import open_kinematics
+from fishbeam.kinematics import open_kinematics
 
 
 def _kin(values=None, units="m"):
@@ -135,7 +135,7 @@ def test_empty_and_text_files_are_named_for_what_they_are(tmp_path):
 
 
 def test_files_that_disagree_with_each_other_are_refused(tmp_path):
-    from fishbeam.stages import open_trial
+    from fishbeam.stages.trial import open_trial
 
     s = np.linspace(0, 1e-3, 4)
     _kin().to_netcdf(tmp_path / "k.nc")

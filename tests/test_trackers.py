@@ -1,6 +1,8 @@
 """Kinematics from tracker files: DeepLabCut (CSV, HDF5) and SLEAP analysis files written here
 as their documentation describes, plain CSV and NumPy arrays, round-tripping a known motion."""
 
+from pathlib import Path
+
 import h5py
 import numpy as np
 import pandas as pd
@@ -275,3 +277,60 @@ def test_a_deeplabcut_trial_runs_through_every_stage(ran, tmp_path):
         assert kin.attrs["points_filled"] == 5 and kin.attrs["points_below_likelihood"] == 3
     with xr.open_dataset(project / outputs[0]) as inv:
         assert np.isfinite(inv.bending_moment.values).all() and float(abs(inv.bending_moment).max()) > 0
+
+
+def test_command_line_refuses_bad_values_with_a_message(motion, tmp_path, capsys):
+    """No traceback reaches the user: a non-numeric cell, bad --frames, a quoted y_down and a
+    negative number argparse takes for an option each get a message naming what is wrong."""
+    from fishbeam.cli import main
+
+    t, keys, pixels, lik = motion
+    cols = {"time": t}
+    for j, k in enumerate(KEYS):
+        cols[f"{k}_x"], cols[f"{k}_y"] = pixels[:, j, 0], pixels[:, j, 1]
+    df = pd.DataFrame(cols)
+    df[f"{KEYS[2]}_y"] = df[f"{KEYS[2]}_y"].astype(object)
+    df.loc[7, f"{KEYS[2]}_y"] = "abc"
+    df.to_csv(tmp_path / "bad.csv", index=False)
+    base = ["--format", "csv", "--scale", str(SCALE), "-o", str(tmp_path / "o.nc")]
+    assert main(["import-kinematics", str(tmp_path / "bad.csv"), *base]) == 2
+    err = capsys.readouterr().err
+    assert f"bad.csv: column '{KEYS[2]}_y', data row 8: 'abc' is not a number" in err, err
+    np.save(tmp_path / "k.npy", pixels)
+    npy = [str(tmp_path / "k.npy"), "--format", "npy", "--fps", str(FPS), "-o", str(tmp_path / "o.nc")]
+    for frames in ("a,b", "10", "5,2", "1,2,3"):
+        assert main(["import-kinematics", *npy, "--frames", frames]) == 2
+        assert "frames must be two frame numbers 'first,last'" in capsys.readouterr().err
+    (tmp_path / "s.yaml").write_text('y_down: "false"\n')
+    assert main(["import-kinematics", *npy, "--settings", str(tmp_path / "s.yaml")]) == 2
+    assert "y_down must be true or false" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["import-kinematics", *npy, "--scale", "-1e-5"])
+    assert "--option=-1e-5" in capsys.readouterr().err
+    assert main(["import-kinematics", *npy, "--scale=-1e-5"]) == 2
+    assert "scale must be positive" in capsys.readouterr().err
+    assert not (tmp_path / "o.nc").exists()
+
+
+def test_library_and_workflow_share_the_import_defaults():
+    """ImportSettings' defaults are the config's import_kinematics values (one default each)."""
+    import yaml
+
+    cfg = yaml.safe_load((Path(__file__).parents[1] / "config/config.yaml").read_text())["import_kinematics"]
+    defaults = ImportSettings()
+    for key, value in cfg.items():
+        assert getattr(defaults, key) == value, key
+
+
+def test_smoothing_longer_than_a_tenth_of_the_beat_warns():
+    t = np.arange(200) / FPS  # 3.2 beats (the fixture's 60 frames hold less than one: no period, no warning)
+    pixels = midline(np.linspace(0.0, L, len(KEYS)), t) / SCALE
+    tr = Tracks(t, pixels, np.full(pixels.shape[:2], 0.98), list(KEYS), "test")
+    period = 1.0 / 8.0  # the midline's beat frequency [Hz]
+    with pytest.warns(UserWarning, match="more than a tenth of the beat period"):
+        clean(tr, settings(smoothing=0.2 * period))
+    import warnings as _w
+
+    with _w.catch_warnings():
+        _w.simplefilter("error")
+        clean(tr, settings(smoothing=0.05 * period))

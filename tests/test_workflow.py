@@ -235,7 +235,9 @@ def test_library_edit_reruns_exactly_the_rules_that_import_it(ran):
         return {rule_of[j] for j in out}
 
     modules = sorted(set().union(*imports.values()))
-    assert {"kinematics.py", "controlvolume.py", "fluid.py", "stages.py", "eel3d.py"} <= set(modules)
+    assert {"kinematics.py", "controlvolume.py", "fluid.py", "stages/frames.py", "eel3d.py"} <= set(modules)
+    # the head-frame stage does not run the IBAMR reader, sampler or surface code
+    assert not {"amr.py", "ibamr.py", "surface.py", "fluidforces.py"} & imports["fictitious_forces"]
     # modules imported by the same set of rules must plan the same jobs: edit one of each such
     # group (every rule and every dependency pattern is still exercised), to keep the suite short
     groups = {}
@@ -246,13 +248,23 @@ def test_library_edit_reruns_exactly_the_rules_that_import_it(ran):
         path = project / "src/fishbeam" / module
         text = path.read_text()
         try:
-            path.write_text(text + "\n# an edit\n")
+            path.write_text(text + "\n_FISHBEAM_TEST_EDIT = 1\n")  # code, not a comment
             direct = {r for r, mods in imports.items() if module in mods}
             jobs = downstream(direct)  # empty for a module only rules outside the default run import
             assert planned_rules(project) == (jobs | {"all"} if jobs else set()), module
         finally:
             path.write_text(text)
     assert planned_rules(project) == set()
+    # a comment and a docstring edited in the module every rule imports plan nothing
+    path = project / "src/fishbeam/io.py"
+    text = path.read_text()
+    try:
+        edited = text.replace('"""', '"""Edited. ', 1).replace("\nimport ", "\n# a comment\nimport ", 1)
+        assert edited != text
+        path.write_text(edited)
+        assert planned_rules(project) == set()
+    finally:
+        path.write_text(text)
 
 
 def test_replacing_a_file_inside_a_dump_folder_reruns_its_trial(ran):
@@ -325,6 +337,27 @@ def test_bad_manifest_stops_before_any_job(project, tmp_path, edit, message):
         target.unlink()
     assert r.returncode != 0
     assert re.search(message, r.stdout + r.stderr), r.stdout[-2000:] + r.stderr[-2000:]
+
+
+@pytest.mark.parametrize(
+    "typo, right", [("control_volum", "control_volume"), ("trackin_sd", "tracking_sd"), ("notes", None)]
+)
+def test_unknown_manifest_column_is_refused_with_the_nearest_name(project, typo, right):
+    """A mistyped column would otherwise be dropped and its default used: refused, naming it."""
+    rows = (project / "config/trials.tsv").read_text().splitlines()
+    header = rows[0].split("\t")
+    col = right if right in header else "tracking_correlation_time"
+    rows[0] = "\t".join(typo if h == col else h for h in header)
+    target = project / "config" / f"typo_{typo}.tsv"
+    target.write_text("\n".join(rows) + "\n")
+    try:
+        r = smk(project, "-n", "--cores", "1", "--config", f"trials={target}", check=False)
+    finally:
+        target.unlink()
+    out = r.stdout + r.stderr
+    assert r.returncode != 0
+    assert f"unknown column '{typo}'" in out, out[-2000:]
+    assert (f"did you mean '{right}'" in out) if right else ("the columns are trial, kinematics" in out)
 
 
 @pytest.mark.parametrize(
@@ -440,7 +473,7 @@ def test_uncertainty_refuses_a_nominal_result_its_inputs_do_not_give(ran):
     import xarray as xr
 
     from fishbeam.reduced import ResistiveCoefficients
-    from fishbeam.stages import open_trial
+    from fishbeam.stages.trial import open_trial
     from fishbeam.uncertainty import TrackingNoise, trial_uncertainty
 
     project, _ = ran

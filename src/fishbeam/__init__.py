@@ -7,7 +7,7 @@ Information (equations S1-S36 are cited by number in the code that implements th
 Modules, each with one responsibility:
 
 ``io``          dataset conventions: open, check, save with provenance
-``units``       unit strings: parsing, checking, conversion to SI
+``units``       unit strings: parsing, checking, conversion to SI; CFD unit systems
 ``kinematics``  opening kinematics.nc; the centreline and head frame between samples
 ``morphology``  cross-section area, second moment, density
 ``beam``        the beam equations S6, S10-S12, S16, S20-S22 (used by both solvers)
@@ -28,7 +28,8 @@ Modules, each with one responsibility:
 ``reduced``     reduced-order fluid forces: resistive-force and elongated-body theory
 ``loads``       fluid forces on the kinematics' grid and into the head frame
 ``eel3d``       kinematics and morphology of IBAMR's eel3d example from its definitions
-``stages``      one function per workflow stage
+``stages``      one module per workflow stage (trial, frames, ibamr, fluid, inverse, power),
+                each importing only what its stage uses
 ``validation``  the validation studies (sections 5 and 6)
 ``reference``   analytic and synthetic problems (elastica, modes, swimmer, exact flows, dump writer)
 ``plots``       figures from datasets

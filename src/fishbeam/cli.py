@@ -77,6 +77,8 @@ def eel3d_inputs(args) -> int:
     run = Path(args.run_dir)
     names = table_names(run)
     try:
+        if not run.is_dir():
+            raise InputError(f"{run}: the run folder does not exist")
         viz = sorted(p for p in run.glob("viz_*") if p.is_dir())
         if not viz:
             raise InputError(f"{run}: holds no viz_* dump folder")
@@ -142,8 +144,17 @@ def import_kinematics_cmd(args) -> int:
     return 0
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, with a hint where it takes a negative number in exponent form for an option."""
+
+    def error(self, message):
+        if "expected one argument" in message:
+            message += " (a negative value such as -1e-5 must be written --option=-1e-5)"
+        super().error(message)
+
+
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="fishbeam", description=__doc__.splitlines()[0])
+    parser = _Parser(prog="fishbeam", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("inspect-dump", help="show what an IBAMR VisIt dump holds")
     p.add_argument("path", help="a visit_dump.NNNNN folder, its summary.samrai, or a viz_* folder")
@@ -166,7 +177,12 @@ def main(argv=None) -> int:
     k.add_argument("--individual", help="the animal to take (default: the only one)")
     k.add_argument("--n-nodes", dest="n_nodes", type=int, help="centreline nodes (default 41)")
     k.add_argument("--length", type=float, help="body length [m] (default: the median frame's)")
-    k.add_argument("--min-likelihood", dest="min_likelihood", type=float, help="points below become gaps")
+    k.add_argument(
+        "--min-likelihood",
+        dest="min_likelihood",
+        type=float,
+        help="tracked points below it become gaps (default 0.6; 0 keeps all)",
+    )
     k.add_argument("--max-gap", dest="max_gap", type=int, help="longest gap filled, frames (default 5)")
     k.add_argument("--smoothing", type=float, help="Gaussian smoothing in time, s (default 0)")
     k.add_argument("--frames", help="first,last frame kept (inclusive)")

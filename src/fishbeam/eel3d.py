@@ -60,6 +60,8 @@ class EelDefinition:
     def from_input(cls, path) -> "EelDefinition":
         """Read ``interp_coefs``, ``tau_tail``, ``time_period`` and ``initial_angle_horizontal``
         from an IBAMR input file (the first occurrence of each)."""
+        if not Path(path).is_file():
+            raise InputError(f"{path}: the run's input file does not exist (eel3d-inputs --input names it)")
         text = Path(path).read_text()
         text = re.sub(r"//[^\n]*", "", text)
 
@@ -191,14 +193,19 @@ class EelRun:
     def from_files(cls, input_file, vertex_file, com_file, rot_file, trans_file, dx):
         definition = EelDefinition.from_input(input_file)
         vertex = read_vertex(vertex_file)
-        return cls(
-            definition,
-            np.asarray(dx, float),
-            read_table(com_file, 4),
-            read_table(rot_file, 7),
-            read_table(trans_file, 7),
-            vertex.mean(axis=0),
-        )
+        rot, trans = read_table(rot_file, 7), read_table(trans_file, 7)
+        if len(rot) != len(trans):  # IBAMR writes both at every time step
+            raise InputError(
+                f"{rot_file} has {len(rot)} rows (to t = {rot[-1, 0]:.6g}), {trans_file} has {len(trans)} "
+                f"(to t = {trans[-1, 0]:.6g}); IBAMR writes both at every time step: is one of them cut short?"
+            )
+        bad = np.flatnonzero(~np.isclose(rot[:, 0], trans[:, 0], rtol=0, atol=1e-9))
+        if bad.size:
+            raise InputError(
+                f"{rot_file} and {trans_file}: the times differ from row {bad[0] + 1} on "
+                f"(t = {rot[bad[0], 0]:.6g} and {trans[bad[0], 0]:.6g}): tables of different runs?"
+            )
+        return cls(definition, np.asarray(dx, float), read_table(com_file, 4), rot, trans, vertex.mean(axis=0))
 
     @functools.cached_property
     def sections(self):
@@ -336,9 +343,18 @@ class EelRun:
 
 
 def structure_volume(console_log):
-    """IBAMR's "VOLUME OF THE STRUCTURE" from a run's console log (None if absent)."""
-    m = re.search(r"VOLUME OF THE STRUCTURE\s*=\s*([0-9.eE+-]+)", Path(console_log).read_text())
-    return float(m.group(1)) if m else None
+    """IBAMR's "VOLUME OF THE STRUCTURE" from a run's console log; a missing log, or one
+    without that line, is an error naming the file (the morphology's density scale needs it)."""
+    path = Path(console_log)
+    if not path.is_file():
+        raise InputError(f"{path}: the run's console log does not exist (it gives the structure volume)")
+    m = re.search(r"VOLUME OF THE STRUCTURE\s*=\s*([0-9.eE+-]+)", path.read_text(errors="replace"))
+    if not m:
+        raise InputError(
+            f"{path}: no 'VOLUME OF THE STRUCTURE = ...' line (IBAMR's ConstraintIB prints it at start-up; "
+            "is this the run's console output, complete?)"
+        )
+    return float(m.group(1))
 
 
 def read_vertex(path):

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import xarray as xr
@@ -32,46 +33,9 @@ from .kinematics import FrameInterpolator, KinematicsInterpolator
 from .morphology import on_grid
 from .surface import body_surface
 from .traction import segment_loads, traction
+from .units import CFDUnits
 
 OFFSET_UNITS = ("cells", "m")
-
-
-@dataclass(frozen=True)
-class CFDUnits:
-    """SI size of one CFD unit of length [m], time [s] and mass [kg] (1, 1, 1 for SI).
-
-    ``nondimensional`` says the CFD run has no physical units at all (for example IBAMR's eel3d
-    example, rho = 1 and L = 1): the numbers pass through unchanged and every output says so.
-    """
-
-    length: float = 1.0
-    time: float = 1.0
-    mass: float = 1.0
-    nondimensional: bool = False
-
-    def __post_init__(self):
-        for name in ("length", "time", "mass"):
-            v = getattr(self, name)
-            if not (np.isfinite(v) and v > 0):
-                raise InputError(f"CFD unit '{name}' must be a positive number, got {v!r}")
-        if self.nondimensional and (self.length, self.time, self.mass) != (1.0, 1.0, 1.0):
-            raise InputError("a nondimensional CFD run needs CFD units 1, 1, 1 (there is nothing to convert)")
-
-    @property
-    def pressure(self):
-        return self.mass / (self.length * self.time**2)
-
-    @property
-    def velocity(self):
-        return self.length / self.time
-
-    @property
-    def velocity_gradient(self):
-        return 1.0 / self.time
-
-    @property
-    def label(self):
-        return "nondimensional (CFD units; unit strings give the dimension)" if self.nondimensional else "SI"
 
 
 @dataclass(frozen=True)
@@ -98,6 +62,70 @@ class SurfaceParameters:
     def offset_m(self, finest_cell):
         """The offset in metres on a grid whose finest cell is ``finest_cell`` [m]."""
         return self.offset * finest_cell if self.offset_unit == "cells" else self.offset
+
+
+@dataclass(frozen=True)
+class GridChecks:
+    """What a trial's CFD grid must resolve of the body before its forces are believed (the
+    config's ``checks:``); a body the grid cannot have seen (a unit mistake, a wrong dump folder)
+    is refused with the numbers instead of giving forces many times too large.
+
+    min_body_cells : body length in finest cells, at least
+    min_width_cells : largest section width in finest cells, at least
+    finest_level_fraction : share of the offset surface's faces that must sample the finest level
+    max_offset_cells : largest offset the project's offset studies cover (eel3d: 2-4 cells, the
+        Stokeslet body: 0-3); a larger one is warned about
+    """
+
+    min_body_cells: float = 20.0
+    min_width_cells: float = 2.0
+    finest_level_fraction: float = 1.0
+    max_offset_cells: float = 4.0
+
+    @classmethod
+    def from_config(cls, checks: dict) -> "GridChecks":
+        """From the config's ``checks:`` mapping (keys of other checks are ignored)."""
+        return cls(**{k: float(checks[k]) for k in cls.__dataclass_fields__ if k in checks})
+
+    def body(self, length, max_width, finest, offset, source):
+        """Refuse a body the finest level does not resolve; warn past the studied offsets."""
+        cells = length / finest
+        if cells < self.min_body_cells or max_width / finest < self.min_width_cells:
+            raise InputError(
+                f"{source}: the body is {length:.4g} m long and at most {max_width:.4g} m wide, "
+                f"{cells:.3g} x {max_width / finest:.3g} finest cells of {finest:.4g} m (at least "
+                f"{self.min_body_cells:g} x {self.min_width_cells:g} needed, checks.min_body_cells, "
+                "checks.min_width_cells): the CFD grid cannot have resolved this body; are the trial's "
+                "cfd_length_unit and its dumps right?"
+            )
+        if offset / finest > self.max_offset_cells * (1 + 1e-9):
+            warnings.warn(
+                f"{source}: surface offset {offset / finest:.3g} finest cells is beyond the "
+                f"{self.max_offset_cells:g} cells the offset studies cover (checks.max_offset_cells); "
+                "the control volume then holds fluid that does not move with the body",
+                stacklevel=3,
+            )
+
+    def levels(self, face_level, finest_level, source):
+        """Refuse a surface that lies partly outside the finest level's boxes."""
+        share = float(np.mean(face_level >= finest_level))
+        if share < self.finest_level_fraction:
+            raise InputError(
+                f"{source}: {100 * (1 - share):.3g} % of the offset surface's faces lie outside the finest "
+                f"level's boxes (sampled on level {int(face_level.min())} of 0-{finest_level}; at most "
+                f"{100 * (1 - self.finest_level_fraction):.3g} % allowed, checks.finest_level_fraction): "
+                "the body is not where the grid was refined (wrong units, wrong dumps or too large an offset)"
+            )
+
+
+def bend_overlap(centreline, s, width, offset):
+    """Largest ``kappa (w/2 + offset)`` along the body: at 1 the offset surface of neighbouring
+    sections crosses itself on the inside of the bend (curvature ``kappa`` of the centreline
+    (n, 3) [m] over ``s`` [m], section width ``width`` (n,) [m], offset [m])."""
+    tangent = np.gradient(centreline, s, axis=0)
+    tangent /= np.linalg.norm(tangent, axis=1, keepdims=True)
+    kappa = np.linalg.norm(np.gradient(tangent, s, axis=0), axis=1)
+    return float(np.max(kappa * (0.5 * np.asarray(width) + offset)))
 
 
 @dataclass(frozen=True)
@@ -259,6 +287,7 @@ def dump_terms(
     *,
     pressure_reference: PressureReference = PressureReference(),
     annulus_points_per_cell: float = 1.0,
+    checks: GridChecks = GridChecks(),
 ) -> dict:
     """Every per-dump integral of one dump (SI, world frame; nothing differentiated in time).
 
@@ -276,6 +305,13 @@ def dump_terms(
             f"{source}: time {t:.9g} s lies outside the head frame's times ({frame.t[0]:.9g} .. {frame.t[-1]:.9g} s)"
         )
     width, height = morph.width.values, morph.height.values
+    overlap = bend_overlap(ki.centreline(t), ki.s, width, offset)
+    if overlap >= 1.0:
+        raise InputError(
+            f"{source}: at t = {t:.6g} s the body bends so sharply that the offset surface of neighbouring "
+            f"sections overlaps (curvature x (half width + offset) = {overlap:.3g} >= 1, offset {offset:.4g} m): "
+            "use a smaller fluid.offset"
+        )
 
     def build(tt, with_mesh=True):
         return body_surface(
@@ -301,6 +337,7 @@ def dump_terms(
     p, _, lp = _sample(p_sampler, centres, False, "the offset surface's face centres")
     u_sampler = sampler(dump, velocity)
     u_f, gu, lu = _sample(u_sampler, centres, True, "the offset surface's face centres")
+    checks.levels(np.minimum(lp, lu), dump.n_levels - 1, source)
     p = (p[:, 0] - p0) * units.pressure
     misfit = interior_velocity_misfit(u_sampler, ki, t, units)
     t_p, t_f = traction(p, gu * units.velocity_gradient, mesh.face_normals, viscosity)
@@ -457,6 +494,7 @@ def ibamr_chunk(
     read_all=False,
     *,
     pressure_reference: PressureReference = PressureReference(),
+    checks: GridChecks = GridChecks(),
 ) -> xr.Dataset:
     """Per-dump fluid-force terms of a list of dump folders, ordered by time.
 
@@ -486,6 +524,8 @@ def ibamr_chunk(
         warnings.warn(msg, stacklevel=2)
         if progress:
             progress("WARNING: " + msg)
+    where = str(Path(dump_paths[0]).parent) if len(dump_paths) else "fluid forces"
+    checks.body(float(ki.s[-1]), float(morph.width.max()), finest, offset, where)
     counts = control.counts(morph, surface, offset, finest)
     rows = []
     for k, path in enumerate(dump_paths):
@@ -506,6 +546,7 @@ def ibamr_chunk(
                 velocity,
                 read_all,
                 pressure_reference=pressure_reference,
+                checks=checks,
             )
             row.update(patches_read=len(dump.patches_read), patches_total=len(dump.patches), bytes_read=dump.bytes_read)
         rows.append(row)

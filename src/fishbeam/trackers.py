@@ -27,6 +27,7 @@ module turns them into a ``kinematics.nc`` (:mod:`fishbeam.kinematics`):
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -37,6 +38,7 @@ from scipy.interpolate import CubicSpline, make_interp_spline
 from scipy.ndimage import gaussian_filter1d
 
 from .io import InputError, attrs
+from .signals import dominant_period
 
 FORMATS = ("dlc", "sleap", "csv", "npy")
 _MOVEMENT_SOFTWARE = {"dlc": "DeepLabCut", "sleap": "SLEAP"}
@@ -68,7 +70,7 @@ class ImportSettings:
     n_nodes : centreline nodes of the output
     length : body length [m] (None: the median frame's midline length)
     length_tolerance : largest accepted |frame length / l - 1|
-    min_likelihood : points below it become gaps (0: keep all)
+    min_likelihood : points below it become gaps (0: keep all; 0.6 as in the workflow's config)
     max_gap : longest gap filled [frames]
     smoothing : Gaussian standard deviation in time [s] (0: none)
     frames : (first, last) frames kept, inclusive (None: all)
@@ -82,7 +84,7 @@ class ImportSettings:
     n_nodes: int = 41
     length: float | None = None
     length_tolerance: float = 0.1
-    min_likelihood: float = 0.0
+    min_likelihood: float = 0.6
     max_gap: int = 5
     smoothing: float = 0.0
     frames: tuple | None = None
@@ -162,6 +164,22 @@ def _read_movement(path, fmt, settings):
     )
 
 
+def _numeric_column(df, col, path):
+    """Column ``col`` of a tracker table as floats: empty cells are gaps (NaN); any other cell
+    that is not a number is an error naming the file, the column, the row and the cell."""
+    raw = df[col]
+    values = pd.to_numeric(raw, errors="coerce").to_numpy(float)
+    bad = np.flatnonzero(np.isnan(values) & raw.notna().to_numpy() & (raw.astype(str).str.strip() != "").to_numpy())
+    bad = [i for i in bad if str(raw.iloc[i]).strip().lower() not in ("nan", "na")]
+    if bad:
+        i = bad[0]
+        raise InputError(
+            f"{path}: column '{col}', data row {i + 1}: '{raw.iloc[i]}' is not a number"
+            + (f" ({len(bad)} such cells)" if len(bad) > 1 else "")
+        )
+    return values
+
+
 def _read_csv(path, settings):
     try:
         df = pd.read_csv(path, comment="#")
@@ -169,11 +187,11 @@ def _read_csv(path, settings):
         raise InputError(f"{path}: not a comma-separated table ({exc})") from exc
     cols = list(df.columns)
     if "time" in cols:
-        t = df["time"].to_numpy(float)
+        t = _numeric_column(df, "time", path)
     elif "frame" in cols:
         if settings.fps is None:
             raise InputError(f"{path}: the file has a 'frame' column, not 'time': give the frame rate (fps)")
-        t = df["frame"].to_numpy(float) / float(settings.fps)
+        t = _numeric_column(df, "frame", path) / float(settings.fps)
     else:
         raise InputError(f"{path}: needs a 'time' (s) or 'frame' column; has {', '.join(map(str, cols[:6]))} ...")
     names = []
@@ -189,11 +207,15 @@ def _read_csv(path, settings):
             col = f"{k}_{ax}"
             if col not in cols:
                 raise InputError(f"{path}: keypoint '{k}' has no column '{col}'")
-            pts[:, j, d] = pd.to_numeric(df[col], errors="coerce").to_numpy(float)
+            pts[:, j, d] = _numeric_column(df, col, path)
     conf = None
     if any(f"{k}_likelihood" in cols for k in names):
         conf = np.stack(
-            [df[f"{k}_likelihood"].to_numpy(float) if f"{k}_likelihood" in cols else np.ones(len(df)) for k in names], 1
+            [
+                _numeric_column(df, f"{k}_likelihood", path) if f"{k}_likelihood" in cols else np.ones(len(df))
+                for k in names
+            ],
+            1,
         )
     return Tracks(t, pts, conf, names, f"plain CSV ({path.name})")
 
@@ -281,6 +303,14 @@ def clean(tr: Tracks, settings: ImportSettings, path="tracks") -> Tracks:
             longest = max([longest] + [b - a for a, b in _runs(missing[:, j])])
     if settings.smoothing > 0:
         dt = float(np.median(np.diff(t)))
+        period = dominant_period(t, pts[:, -1, :2] - pts[:, 0, :2])  # tail about the snout
+        if period is not None and settings.smoothing > 0.1 * period:
+            warnings.warn(
+                f"{path}: smoothing {settings.smoothing:.4g} s is more than a tenth of the beat period "
+                f"found in the tracks ({period:.4g} s): it damps the undulation itself; use at most "
+                f"{0.1 * period:.3g} s",
+                stacklevel=2,
+            )
         pts = gaussian_filter1d(pts, settings.smoothing / dt, axis=0, mode="nearest")
     notes = dict(tr.notes)
     notes.update(
@@ -424,7 +454,22 @@ def settings_from_mapping(values: dict, source="import settings") -> ImportSetti
         if kw.get(key) is not None:
             if isinstance(kw[key], str):
                 kw[key] = [v.strip() for v in kw[key].split(",") if v.strip()]
-            kw[key] = tuple(int(v) for v in kw[key]) if key == "frames" else tuple(str(v) for v in kw[key])
+            elif not isinstance(kw[key], (list, tuple)):
+                kw[key] = [kw[key]]
+            kw[key] = tuple(str(v) for v in kw[key])
+    if kw.get("frames") is not None:
+        frames = kw["frames"]
+        try:
+            kw["frames"] = tuple(int(v) for v in frames)
+        except ValueError:
+            kw["frames"] = None
+        if kw["frames"] is None or len(frames) != 2 or not (0 <= kw["frames"][0] <= kw["frames"][1]):
+            raise InputError(
+                f"{source}: frames must be two frame numbers 'first,last' with 0 <= first <= last, "
+                f"got {','.join(frames)!r}"
+            )
+    if "y_down" in kw and not isinstance(kw["y_down"], bool):
+        raise InputError(f"{source}: y_down must be true or false (a YAML boolean, unquoted), got {kw['y_down']!r}")
     try:
         for key in ("fps", "scale", "length", "length_tolerance", "min_likelihood", "smoothing"):
             if kw.get(key) is not None:
@@ -432,8 +477,6 @@ def settings_from_mapping(values: dict, source="import settings") -> ImportSetti
         for key in ("n_nodes", "max_gap"):
             if kw.get(key) is not None:
                 kw[key] = int(kw[key])
-        if "y_down" in kw:
-            kw["y_down"] = bool(kw["y_down"])
     except (TypeError, ValueError) as exc:
         raise InputError(f"{source}: {exc}") from exc
     return ImportSettings(**kw)

@@ -33,7 +33,9 @@ from scipy.special import ndtri
 
 from .io import InputError, attrs
 from .reduced import ResistiveCoefficients
-from .stages import fictitious, fluid_forces, internal_forces
+from .stages.fluid import fluid_forces
+from .stages.frames import fictitious
+from .stages.inverse import internal_forces
 
 QUANTITIES = {"normal_force": "N", "shear_force": "N", "bending_moment": "N m"}
 COMPONENTS = ("x", "y", "z")

@@ -12,6 +12,7 @@ what follows in the denominator.
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
@@ -92,3 +93,41 @@ def convert(da: xr.DataArray, target: str, source: str, name: str) -> xr.DataArr
     if k != 1.0:
         out.attrs["converted_from"] = str(got)
     return out
+
+
+@dataclass(frozen=True)
+class CFDUnits:
+    """SI size of one CFD unit of length [m], time [s] and mass [kg] (1, 1, 1 for SI).
+
+    ``nondimensional`` says the CFD run has no physical units at all (for example IBAMR's eel3d
+    example, rho = 1 and L = 1): the numbers pass through unchanged and every output says so.
+    """
+
+    length: float = 1.0
+    time: float = 1.0
+    mass: float = 1.0
+    nondimensional: bool = False
+
+    def __post_init__(self):
+        for name in ("length", "time", "mass"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v > 0):
+                raise InputError(f"CFD unit '{name}' must be a positive number, got {v!r}")
+        if self.nondimensional and (self.length, self.time, self.mass) != (1.0, 1.0, 1.0):
+            raise InputError("a nondimensional CFD run needs CFD units 1, 1, 1 (there is nothing to convert)")
+
+    @property
+    def pressure(self):
+        return self.mass / (self.length * self.time**2)
+
+    @property
+    def velocity(self):
+        return self.length / self.time
+
+    @property
+    def velocity_gradient(self):
+        return 1.0 / self.time
+
+    @property
+    def label(self):
+        return "nondimensional (CFD units; unit strings give the dimension)" if self.nondimensional else "SI"

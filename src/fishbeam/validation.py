@@ -12,7 +12,8 @@ import xarray as xr
 
 from .amr import Sampler
 from .eel3d import read_table
-from .fluidforces import CFDUnits, ControlVolume, SurfaceParameters, finest_cell, fluid_forces, ibamr_chunk
+from .fluidforces import ControlVolume, SurfaceParameters, finest_cell, fluid_forces, ibamr_chunk
+from .units import CFDUnits
 from .forward import simulate
 from .frames import head_frame, world_to_head
 from .ibamr import VisItDump

@@ -1,18 +1,20 @@
 # Config and manifest validation, manifest helpers and the library hash shared by all rules.
 
-import ast
-import functools
+import difflib
 import json
-import hashlib
 import math
 import os
 import re
+import sys
 from pathlib import Path
 
 import jsonschema
 import pandas as pd
 import yaml
 from snakemake.utils import validate
+
+sys.path.insert(0, str(Path(workflow.basedir) / "workflow" / "scripts"))
+import _codehash  # noqa: E402  (the workflow's code hash, importable and tested on its own)
 
 FLOAT = __import__("re").compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)$")
 
@@ -57,64 +59,9 @@ PATH_COLUMNS = {"kinematics": "always", "morphology": "always", "dumps": "ibamr"
 TRACKER_FORMATS = ("dlc", "sleap", "csv", "npy")
 
 
-def _module_file(name):
-    """src/fishbeam file of a dotted module name under fishbeam (a package's __init__.py)."""
-    rel = name.split(".")[1:]
-    pkg = LIB.joinpath(*rel)
-    return pkg / "__init__.py" if pkg.is_dir() else pkg.with_suffix(".py")
-
-
-@functools.lru_cache(maxsize=None)
-def _imports(path, package):
-    """fishbeam modules a Python file imports (absolute and relative), as dotted names."""
-    tree = ast.parse(Path(path).read_text())
-    found = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            found |= {a.name for a in node.names if a.name.split(".")[0] == "fishbeam"}
-        elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = package.split(".")[: len(package.split(".")) - node.level + 1]
-                mod = ".".join(base + ([node.module] if node.module else []))
-            else:
-                mod = node.module or ""
-            if mod.split(".")[0] != "fishbeam":
-                continue
-            found.add(mod)
-            for a in node.names:  # "from fishbeam import plots" names a module
-                if _module_file(f"{mod}.{a.name}").exists():
-                    found.add(f"{mod}.{a.name}")
-    return frozenset(found)
-
-
-def library_modules(script):
-    """Every fishbeam module a workflow script imports, transitively (files under src/fishbeam)."""
-    todo = set(_imports(BASE / "workflow" / "scripts" / script, ""))
-    seen = {"fishbeam"}
-    while todo:
-        mod = todo.pop()
-        if mod in seen:
-            continue
-        seen.add(mod)
-        f = _module_file(mod)
-        if f.exists():
-            pkg = mod if f.name == "__init__.py" else mod.rsplit(".", 1)[0]
-            todo |= set(_imports(f, pkg)) - seen
-    files = {_module_file(m) for m in seen}
-    for f in list(files):  # a submodule's package __init__ runs first
-        for parent in f.relative_to(LIB).parents:
-            files.add(LIB / parent / "__init__.py")
-    return sorted(str(f.relative_to(LIB)) for f in files if f.exists())
-
-
 def lib_hash(script):
-    """Hash of the library modules a rule's script imports (derived, so it cannot drift), passed
-    as a param: editing any of them re-runs exactly the rules whose code changed."""
-    h = hashlib.sha256()
-    for m in library_modules(script):
-        h.update(m.encode())
-        h.update((LIB / m).read_bytes())
-    return h.hexdigest()[:16]
+    """Hash of the code of the library modules a rule's script imports (see workflow/scripts/_codehash.py)."""
+    return _codehash.lib_hash(BASE, script)
 
 
 def dump_files(folder):
@@ -142,6 +89,12 @@ def load_manifest(path):
         df = pd.read_csv(path, sep="\t", dtype=str, keep_default_na=False, comment="#")
     except (pd.errors.ParserError, UnicodeDecodeError, pd.errors.EmptyDataError) as exc:
         raise ValueError(f"trial manifest {path}: not a tab-separated table ({exc})") from None
+    known = list(TRIAL_SCHEMA.schema["properties"])
+    for col in df.columns:
+        if col not in known:
+            near = difflib.get_close_matches(col, known, n=1, cutoff=0.6)
+            hint = f"; did you mean '{near[0]}'?" if near else f"; the columns are {', '.join(known)}"
+            raise ValueError(f"trial manifest {path}: unknown column '{col}'{hint}")
     missing = [c for c in ["trial", "kinematics", "morphology", "fluid_source"] + NUMERIC if c not in df.columns]
     if missing:
         raise ValueError(f"trial manifest {path}: missing column(s) {', '.join(missing)}")

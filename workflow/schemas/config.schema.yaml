@@ -33,6 +33,27 @@ properties:
         type: number
         exclusiveMinimum: 0
         description: relative tolerance of the morphology's s range against the body's length
+      min_body_cells:
+        type: number
+        minimum: 0
+        default: 20.0
+        description: ibamr trials, body length in finest cells at least (a body the grid cannot resolve is refused)
+      min_width_cells:
+        type: number
+        minimum: 0
+        default: 2.0
+        description: ibamr trials, largest section width in finest cells at least
+      finest_level_fraction:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 1.0
+        description: ibamr trials, share of the offset surface's faces that must sample the finest level
+      max_offset_cells:
+        type: number
+        exclusiveMinimum: 0
+        default: 4.0
+        description: ibamr trials, surface offsets beyond this many finest cells (past the offset studies) are warned about
   import_kinematics:
     type: object
     additionalProperties: false

@@ -1,6 +1,7 @@
 $schema: https://json-schema.org/draft/2020-12/schema
 description: one row of the trial manifest (config/trials.tsv)
 type: object
+additionalProperties: false  # a mistyped column is refused, with the nearest known name
 required:
 - trial
 - kinematics

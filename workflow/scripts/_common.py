@@ -1,4 +1,7 @@
-"""Helpers for workflow scripts: logging to snakemake.log and to the console.
+"""Helpers for workflow scripts: logging to snakemake.log and to the console, the CFD units.
+
+Library imports sit at the top of the module (never inside functions), so the workflow's code
+hash, which follows a script's imports into this module, sees every one of them.
 
 Progress lines go to the rule's log file; warnings and errors go to the log and to the console
 (the terminal Snakemake runs in), so a bad input is reported where the user looks, with the
@@ -9,6 +12,8 @@ import logging
 import sys
 import traceback
 import warnings
+
+from fishbeam.units import CFDUnits
 
 
 def setup_logging(snakemake):
@@ -45,8 +50,6 @@ def setup_logging(snakemake):
 
 def cfd_units(params):
     """CFDUnits of a trial from the rule's ``units`` param."""
-    from fishbeam.fluidforces import CFDUnits
-
     u = params.units
     return CFDUnits(u["length"], u["time"], u["mass"], bool(u["nondimensional"]))
 
@@ -54,41 +57,3 @@ def cfd_units(params):
 def unit_attributes(params):
     """Global attributes that label a trial's outputs with its unit system."""
     return {"unit_system": cfd_units(params).label}
-
-
-def fluid_chunk_terms(snakemake, chunk, dumps_per_chunk, surface):
-    """Per-dump fluid-force terms of chunk ``chunk`` of a rule's trial (its dumps split into blocks of
-    ``dumps_per_chunk``; None: all of them) at the surface ``surface`` (a dict of
-    :class:`fishbeam.fluidforces.SurfaceParameters`)."""
-    import xarray as xr
-
-    from fishbeam.fluidforces import ControlVolume, PressureReference, SurfaceParameters
-    from fishbeam.stages import fluid_chunk, open_trial
-
-    p = snakemake.params
-    c = p.checks
-    kin, morph = open_trial(
-        snakemake.input.kinematics,
-        snakemake.input.morphology,
-        c["arc_length_tolerance"],
-        c["morphology_extent_tolerance"],
-    )
-    with xr.open_dataset(snakemake.input.frame) as fr:
-        frame = fr.load()
-    return fluid_chunk(
-        p.dumps,
-        chunk,
-        dumps_per_chunk,
-        kin,
-        frame,
-        morph,
-        cfd_units(p),
-        p.fluid["fluid_density"],
-        p.fluid["viscosity"],
-        SurfaceParameters(**surface),
-        ControlVolume(**p.control),
-        p.variables["pressure"],
-        p.variables["velocity"],
-        progress=logging.getLogger("fishbeam").info,
-        pressure_reference=PressureReference.from_config(p.pressure_reference),
-    )

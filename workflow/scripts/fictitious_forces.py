@@ -3,7 +3,8 @@
 from _common import setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
-from fishbeam.stages import fictitious, open_trial
+from fishbeam.stages.frames import fictitious
+from fishbeam.stages.trial import open_trial
 
 log = setup_logging(snakemake)
 f, c = snakemake.params.frames, snakemake.params.checks

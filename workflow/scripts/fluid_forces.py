@@ -1,12 +1,13 @@
-"""A trial's fluid_forces.nc from its fluid source (fishbeam.stages.fluid_forces chooses)."""
+"""A trial's fluid_forces.nc from its fluid source (fishbeam.stages.fluid.fluid_forces chooses)."""
 
 import xarray as xr
 from _common import setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
-from fishbeam.kinematics import check_arc_length
 from fishbeam.reduced import ResistiveCoefficients
-from fishbeam.stages import fluid_forces, open_kinematics, open_trial
+from fishbeam.kinematics import check_arc_length, open_kinematics
+from fishbeam.stages.fluid import fluid_forces
+from fishbeam.stages.trial import open_trial
 
 log = setup_logging(snakemake)
 p, i = snakemake.params, snakemake.input

@@ -3,7 +3,7 @@
 from _common import setup_logging, unit_attributes
 
 from fishbeam.io import read_netcdf, save_dataset
-from fishbeam.stages import fluid_forces
+from fishbeam.stages.fluid import fluid_forces
 
 log = setup_logging(snakemake)
 p = snakemake.params

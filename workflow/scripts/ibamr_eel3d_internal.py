@@ -10,7 +10,7 @@ from fishbeam.ibamr import list_dumps
 from fishbeam.io import save_dataset, write_json
 from fishbeam.kinematics import open_kinematics
 from fishbeam.morphology import open_morphology
-from fishbeam.stages import internal_forces
+from fishbeam.stages.inverse import internal_forces
 from fishbeam.validation import ibamr_eel3d_internal_study
 
 log = setup_logging(snakemake)

@@ -5,7 +5,7 @@ from _common import setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
 from fishbeam.morphology import open_morphology
-from fishbeam.stages import internal_forces
+from fishbeam.stages.inverse import internal_forces
 
 log = setup_logging(snakemake)
 inv = snakemake.params.inverse

@@ -4,7 +4,8 @@ import xarray as xr
 from _common import setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
-from fishbeam.stages import open_trial, power
+from fishbeam.stages.power import power
+from fishbeam.stages.trial import open_trial
 
 log = setup_logging(snakemake)
 p = snakemake.params

@@ -7,7 +7,7 @@ from _common import setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
 from fishbeam.reduced import ResistiveCoefficients
-from fishbeam.stages import open_trial
+from fishbeam.stages.trial import open_trial
 from fishbeam.uncertainty import TrackingNoise, trial_uncertainty
 
 log = setup_logging(snakemake)

@@ -1,0 +1,38 @@
+"""The fluid-force stage (``fluid_forces.nc``) from a trial's source: IBAMR chunks gathered,
+a precomputed file, or a reduced-order model. Reading IBAMR dumps is :mod:`.ibamr`'s job."""
+
+from __future__ import annotations
+
+from .. import fluid as _fluid
+from ..io import InputError
+from ..reduced import ResistiveCoefficients, reduced_fluid_forces
+
+
+def fluid_forces(
+    source,
+    *,
+    chunks=None,
+    precomputed=None,
+    kin=None,
+    frame=None,
+    morph=None,
+    fluid_density=None,
+    viscosity=None,
+    reduced: ResistiveCoefficients | None = None,
+    derivative_scheme="central",
+):
+    """``fluid_forces.nc`` of a trial from its fluid source (see :mod:`fishbeam.fluid`).
+
+    ``ibamr``: ``chunks`` (datasets from :func:`fishbeam.stages.ibamr.fluid_chunk`);
+    ``precomputed``: the file ``precomputed`` and ``kin``; ``rft``/``ebt``: ``kin``, ``frame``,
+    ``morph``, ``fluid_density``, ``viscosity``, ``reduced`` and the derivative scheme.
+    """
+    if source == "ibamr":
+        return _fluid.gather_ibamr(chunks)
+    if source == "precomputed":
+        return _fluid.precomputed(precomputed, kin)
+    if source in ("rft", "ebt"):
+        return reduced_fluid_forces(
+            kin, frame, morph, source, fluid_density, viscosity, reduced or ResistiveCoefficients(), derivative_scheme
+        )
+    raise InputError(f"unknown fluid source {source!r}; choose one of {_fluid.SOURCES}")

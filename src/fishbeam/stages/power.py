@@ -1,0 +1,18 @@
+"""The power stage (``power.nc``)."""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from .. import power as _power
+from ..loads import on_kinematics_grid, overlap
+from ..morphology import on_grid
+
+
+def power(kin, morph, fluid: xr.Dataset, derivative_scheme="central", smoothing=0.0) -> xr.Dataset:
+    """``power.nc`` (S17-S19) at the kinematics times the fluid forces cover."""
+    mask = overlap(kin.time.values, fluid.time.values)
+    k = kin.isel(time=np.flatnonzero(mask))
+    loads = on_kinematics_grid(fluid, k.time.values, k.s.values)
+    return _power.power(k, on_grid(morph, k.s.values), loads["force_world"], derivative_scheme, smoothing)

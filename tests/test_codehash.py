@@ -1,0 +1,86 @@
+"""The workflow's code hash (workflow/scripts/_codehash.py) on the project's own source."""
+
+import ast
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
+import _codehash  # noqa: E402
+
+MODULES = sorted((ROOT / "src" / "fishbeam").rglob("*.py"))
+
+
+def _decorate(source):
+    """The same code with a comment on every statement's line, docstrings reworded and blank
+    lines added (what a comment-only edit does)."""
+    tree = ast.parse(source)
+    lines = source.splitlines()
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)):
+            body = node.body
+            if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant):
+                doc = body[0]
+                if isinstance(doc.value.value, str) and doc.lineno == doc.end_lineno:
+                    line = lines[doc.lineno - 1]
+                    lines[doc.lineno - 1] = line.replace('"""', '"""Reworded: ', 1)
+    out = []
+    for line in lines:
+        out.append(line)
+        if line.strip() and not line.rstrip().endswith(("\\", ",", "(", "[", "{")) and '"""' not in line:
+            out.append("")
+    return "\n".join(out) + "\n# a trailing comment\n"
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(ROOT / "src")))
+def test_comments_docstrings_and_layout_do_not_change_the_fingerprint(path):
+    source = path.read_text()
+    decorated = _decorate(source)
+    assert decorated != source
+    assert _codehash.code_fingerprint(decorated) == _codehash.code_fingerprint(source)
+
+
+def test_a_code_edit_changes_the_fingerprint():
+    source = (ROOT / "src/fishbeam/power.py").read_text()
+    for edited in (source + "\nX = 1\n", source.replace(" * ", " / ", 1), source.replace("axis=", "axis=-1 + ", 1)):
+        assert edited != source
+        assert _codehash.code_fingerprint(edited) != _codehash.code_fingerprint(source)
+
+
+def test_a_string_that_is_not_a_docstring_is_code():
+    a = 'def f():\n    x = 1\n    "not a docstring"\n    return x\n'
+    b = 'def f():\n    x = 1\n    "changed"\n    return x\n'
+    assert _codehash.code_fingerprint(a) != _codehash.code_fingerprint(b)
+    c = 'def f():\n    return "a"\n'
+    d = 'def f():\n    return "b"\n'
+    assert _codehash.code_fingerprint(c) != _codehash.code_fingerprint(d)
+
+
+def test_modules_follow_imports_through_the_scripts_helpers():
+    """The head-frame stage uses neither the AMR reader nor the surface; the chunk stage uses
+    both, and the units that only ``_common`` imports reach every script that imports it."""
+    frames = _codehash.library_modules(ROOT, "fictitious_forces.py")
+    chunk = _codehash.library_modules(ROOT, "fluid_forces_chunk.py")
+    assert {"frames.py", "stages/frames.py", "units.py", "__init__.py", "stages/__init__.py"} <= set(frames)
+    assert not {"amr.py", "ibamr.py", "surface.py", "fluidforces.py", "_kernels.py"} & set(frames)
+    assert {"amr.py", "ibamr.py", "surface.py", "fluidforces.py", "_kernels.py", "stages/ibamr.py"} <= set(chunk)
+
+
+def test_every_rule_script_hashes_and_the_hash_follows_the_code(tmp_path):
+    """A copy of the project: editing one module's code changes exactly the hashes of the
+    scripts that import it."""
+    import shutil
+
+    for sub in ("src", "workflow/scripts"):
+        shutil.copytree(ROOT / sub, tmp_path / sub, ignore=shutil.ignore_patterns("__pycache__"))
+    scripts = sorted(p.name for p in (tmp_path / "workflow/scripts").glob("[!_]*.py"))
+    before = {s: _codehash.lib_hash(tmp_path, s) for s in scripts}
+    users = {s for s in scripts if "amr.py" in _codehash.library_modules(tmp_path, s)}
+    assert users and users != set(scripts)
+    _codehash._imports.cache_clear()
+    amr = tmp_path / "src/fishbeam/amr.py"
+    amr.write_text(amr.read_text() + "\n_EDIT = 1\n")
+    after = {s: _codehash.lib_hash(tmp_path, s) for s in scripts}
+    assert {s for s in scripts if after[s] != before[s]} == users
