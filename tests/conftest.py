@@ -26,6 +26,8 @@ SNAKEMAKE = str(Path(sys.executable).parent / "snakemake")
 def smk(cwd, *args, check=True):
     """Run snakemake in ``cwd``; raise with its output if it fails (unless ``check`` is False)."""
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(Path(cwd) / "src"), os.environ.get("PYTHONPATH", "")]))
+    if not any("slurm" in str(a) for a in args):  # a local run: no 9 s wait on a stopped SLURM (tests/bin)
+        env["PATH"] = os.pathsep.join([str(ROOT / "tests" / "bin"), env.get("PATH", "")])
     r = subprocess.run([SNAKEMAKE, *args], cwd=cwd, capture_output=True, text=True, env=env)
     if check and r.returncode != 0:
         raise AssertionError(

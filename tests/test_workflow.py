@@ -3,13 +3,23 @@
 import json
 import os
 import re
+import subprocess
+import time
 from pathlib import Path
 
 import pytest
+import xarray as xr
 
-from conftest import copy_project, planned_rules, smk
+from conftest import ROOT, copy_project, planned_rules, smk
 
 pytestmark = pytest.mark.slow
+# The workflow tests that use the default run (the `ran` fixture) live in this one file:
+# pytest-xdist's --dist loadfile then gives them one worker, and the default run is made once
+# (its outputs cannot be copied to another folder: Snakemake's code record holds the folder).
+# The SLURM tests are here too: they compare with the default run, and one worker owns the
+# test cluster.
+TOOL = ROOT / "tools" / "slurm-local.sh"
+JOBCOMP = Path("/var/log/slurm/jobcomp.log")
 
 
 def test_dry_run_plans_the_whole_dag(tmp_path):
@@ -89,7 +99,6 @@ def test_full_default_run_within_time_and_bars(ran):
     assert inner["passed"] == {"m_max": True, "m_rms": True, "q_max": True}
     # what the correction does: the inverse on the raw traction is far from the flow's M
     assert inner["largest_inverse_raw_traction_M_max_over_peak"] > 2 * inner["largest_inverse_M_max_over_peak"]
-    import xarray as xr
 
     for trial in ("larva", "larva-truth", "larva-rft", "larva-ebt", "eel3d"):
         with xr.open_dataset(res / trial / "uncertainty.nc") as u:
@@ -445,7 +454,6 @@ def test_yaml_exponent_numbers_are_numbers(project, tmp_path):
 
 def test_every_output_variable_is_documented(ran):
     """docs/data-formats.md names every variable of every per-trial output of the default run."""
-    import xarray as xr
 
     project, _ = ran
     text = (Path(__file__).parents[1] / "docs" / "data-formats.md").read_text()
@@ -470,7 +478,6 @@ def test_every_output_variable_is_documented(ran):
 
 def test_uncertainty_refuses_a_nominal_result_its_inputs_do_not_give(ran):
     """uncertainty.nc starts from internal_forces.nc: a file that its inputs no longer give is named."""
-    import xarray as xr
 
     from fishbeam.reduced import ResistiveCoefficients
     from fishbeam.stages.trial import open_trial
@@ -497,3 +504,187 @@ def test_uncertainty_refuses_a_nominal_result_its_inputs_do_not_give(ran):
     bad["bending_moment"] = bad.bending_moment * 1.01
     with pytest.raises(Exception, match="internal_forces.nc: 'bending_moment' differs"):
         trial_uncertainty(kin, morph, fluid, bad, **kw)
+
+
+# -- a tracker's file through every stage --------------------------------------------------
+def test_a_deeplabcut_trial_runs_through_every_stage(ran, tmp_path):
+    """A manifest row whose kinematics are a DeepLabCut CSV (with gaps and low-likelihood points)
+    and fluid_source rft: imported by the workflow's own rule, then every stage of the trial."""
+    pytest.importorskip("movement")
+    import numpy as np
+    import test_trackers as tt
+
+    KEYS, SCALE = tt.KEYS, tt.SCALE
+    project, _ = ran
+    length, tt.L = tt.L, 3.8e-3  # the bundled larva's body, so its morphology fits
+    try:
+        t = np.arange(300) / 2000.0
+        keys = tt.midline(np.linspace(0.0, tt.L, len(KEYS)), t)
+    finally:
+        tt.L = length
+    pixels = keys / SCALE
+    pixels[..., 1] = 600.0 - pixels[..., 1]
+    lik = np.full(pixels.shape[:2], 0.97)
+    lik[100:103, 5] = 0.2
+    pixels[200:202, 3] = np.nan
+    tt.write_dlc_csv(tmp_path / "larvaDLC.csv", pixels, lik)
+    (tmp_path / "larvaDLC.yaml").write_text(
+        f"fps: 2000\nscale: {SCALE}\nlength: 3.8e-3\ny_down: true\nkeypoints: [{', '.join(KEYS)}]\n"
+    )
+    morph = project / "results/bundled/larva/morphology.nc"
+    header = (project / "config/trials.tsv").read_text().splitlines()[0].split("\t")
+    row = dict.fromkeys(header, "")
+    row.update(
+        trial="larva-dlc",
+        kinematics=str(tmp_path / "larvaDLC.csv"),
+        morphology=str(morph),
+        fluid_source="rft",
+        fluid_density="1000",
+        viscosity="0.0008301",
+        cfd_length_unit="1",
+        cfd_time_unit="1",
+        cfd_mass_unit="1",
+        nondimensional="false",
+        kinematics_format="dlc",
+        kinematics_import=str(tmp_path / "larvaDLC.yaml"),
+    )
+    manifest = tmp_path / "trials.tsv"
+    manifest.write_text("\t".join(row) + "\n" + "\t".join(row.values()) + "\n")
+    outputs = [f"results/larva-dlc/{f}" for f in ("internal_forces.nc", "power.nc", "maps.png", "uncertainty.nc")]
+    smk(project, *outputs, "--cores", "2", "--config", f"trials={manifest}")
+    with xr.open_dataset(project / "results/imported/larva-dlc/kinematics.nc") as kin:
+        assert "DeepLabCut" in kin.attrs["source"]
+        assert kin.attrs["points_filled"] == 5 and kin.attrs["points_below_likelihood"] == 3
+    with xr.open_dataset(project / outputs[0]) as inv:
+        assert np.isfinite(inv.bending_moment.values).all() and float(abs(inv.bending_moment).max()) > 0
+
+
+# -- the workflow through a real one-node SLURM cluster (Debian's slurm-wlm and munge), installed
+# and started by the test, against the local run -----------------------------------------------
+
+
+@pytest.fixture(scope="session")
+def cluster():
+    """The one-node cluster, up until the session ends: with SLURM installed but its controller
+    down, every later snakemake call (local ones too) would wait 9 s on the SLURM plugin's
+    `scontrol show config` at start-up."""
+    if os.geteuid() != 0:
+        pytest.skip("the SLURM tests install and start daemons: they need root (CI runs as root)")
+    running_before = {
+        d
+        for d in ("munged", "slurmctld", "slurmd")
+        if subprocess.run(["pgrep", "-x", d], capture_output=True).returncode == 0
+    }
+    subprocess.run([str(TOOL), "install"], check=True)
+    subprocess.run([str(TOOL), "start"], check=True)
+    yield
+    if not running_before:  # stop only what this test started
+        subprocess.run([str(TOOL), "stop"], check=True)
+
+
+def _completed_jobs(name):
+    if not JOBCOMP.exists():
+        return []
+    return [l for l in JOBCOMP.read_text().splitlines() if f"Name={name} " in l and "JobState=COMPLETED" in l]
+
+
+def _submitted(log):
+    """(rule, SLURM job id) of every job the SLURM executor submitted, from Snakemake's console."""
+    return re.findall(r"Job \d+ has been submitted with SLURM jobid (\d+) \(log: [^)]*rule_(\w+?)/", log)
+
+
+def test_larva_trial_through_slurm_equals_local_run(cluster, ran, tmp_path):
+    """The bundled larva's stages through SLURM, its dumps in 5 fluid-force jobs (the local run has
+    2): every job completes in SLURM's own records and the outputs equal the local run's bytes."""
+    local, _ = ran
+    project = copy_project(tmp_path)
+    targets = ["larva/fluid_forces.nc", "larva/internal_forces.nc", "larva/power.nc", "larva-truth/internal_forces.nc"]
+    extra = tmp_path / "chunks.yaml"
+    extra.write_text("fluid:\n  dumps_per_chunk: 6\n")  # 5 fluid-force jobs of the 29 dumps
+    t0 = time.time()
+    r = smk(
+        project,
+        "--profile",
+        "profiles/slurm",
+        *[f"results/{t}" for t in targets],
+        "--configfile",
+        "config/config.yaml",
+        str(extra),
+    )
+    log = r.stdout + r.stderr
+    run_id = re.search(r"SLURM run ID: ([0-9a-f-]{36})", log)
+    assert run_id, log[-3000:]
+    jobs = _submitted(log)
+    assert sum(rule == "fluid_forces_chunk" for _, rule in jobs) == 5, log[-3000:]
+    time.sleep(2)
+    assert len(_completed_jobs(run_id.group(1))) == len(jobs)
+    assert subprocess.run(["squeue", "-h"], capture_output=True, text=True).stdout.strip() == ""
+    for rel in targets + ["larva/fictitious_forces.nc"]:
+        with xr.open_dataset(local / "results" / rel) as a, xr.open_dataset(project / "results" / rel) as b:
+            assert a.identical(b), rel
+    assert (project / "results/larva/fluid_forces.nc").read_bytes() == (
+        local / "results/larva/fluid_forces.nc"
+    ).read_bytes()
+    print(f"SLURM run: {len(jobs)} jobs in {time.time() - t0:.0f} s")
+
+
+def test_production_size_chunk_within_its_memory_request(cluster, tmp_path):
+    """One fluid-force job of a production-size trial (the larva at l/250: 4 levels, 602 patches of
+    at most 32^3 cells over 8 processor files; two dumps, P and U) through SLURM with the
+    control volume: SLURM gives it the rule's mem_mb, and the job's own peak memory (Snakemake's
+    benchmark of it) stays within that request."""
+    import yaml
+
+    from fishbeam.reference.larva import LarvaTrial
+    from fishbeam.reference.production import write_production_dumps
+
+    project = copy_project(tmp_path)
+    data = project / "data" / "production"
+    levels, _ = write_production_dumps(data / "viz", n_dumps=2, extra=False)
+    assert sum(len(L.boxes) for L in levels) > 500
+    larva = LarvaTrial()
+    larva.kinematics().to_netcdf(data / "kinematics.nc")
+    larva.morphology().to_netcdf(data / "morphology.nc")
+    header = (project / "config" / "trials.tsv").read_text().splitlines()[0].split("\t")
+    row = dict.fromkeys(header, "")
+    row.update(
+        trial="production",
+        kinematics="../data/production/kinematics.nc",
+        morphology="../data/production/morphology.nc",
+        fluid_source="ibamr",
+        dumps="../data/production/viz",
+        fluid_density="1000",
+        viscosity="0.0008301",
+        cfd_length_unit="0.001",
+        cfd_time_unit="0.001",
+        cfd_mass_unit="0.000001",
+        nondimensional="false",
+        control_volume="true",
+    )
+    manifest = project / "config" / "production.tsv"
+    manifest.write_text("\t".join(header) + "\n" + "\t".join(row[c] for c in header) + "\n")
+    mem_mb = yaml.safe_load((project / "config" / "config.yaml").read_text())["fluid"]["job"]["mem_mb"]
+    r = smk(
+        project,
+        "--profile",
+        "profiles/slurm",
+        "results/production/fluid_chunks/chunk0.nc",
+        "--config",
+        f"trials={manifest}",
+        "validation={comparisons: {}}",
+    )
+    log = r.stdout + r.stderr
+    (job,) = [j for j, rule in _submitted(log) if rule == "fluid_forces_chunk"]
+    time.sleep(2)
+    record = [l for l in JOBCOMP.read_text().splitlines() if f"JobId={job} " in l]
+    assert record and "JobState=COMPLETED" in record[0], record
+    tres = re.search(r"Tres=\S*mem=(\d+)M", record[0])
+    assert tres and int(tres.group(1)) == mem_mb, record[0]  # SLURM was asked for the rule's mem_mb
+    bench = (project / "logs/production/benchmarks/fluid_chunk0.tsv").read_text().splitlines()
+    cols = dict(zip(bench[0].split("\t"), bench[1].split("\t")))
+    peak = float(cols["max_rss"])
+    assert 0 < peak <= mem_mb, cols
+    with xr.open_dataset(project / "results/production/fluid_chunks/chunk0.nc") as ds:
+        assert ds.sizes["time"] == 2 and ds.attrs["control_volume"] == 1
+        assert ds.attrs["quadrature_points_per_dump"] > 100_000 and ds.patches_read.values.min() > 20
+    print(f"production chunk: peak {peak:.0f} MB of {mem_mb} MB requested, {cols['s']} s")

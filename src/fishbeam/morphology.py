@@ -118,7 +118,24 @@ def on_grid(morph: xr.Dataset, s) -> xr.Dataset:
             f"morphology covers s in [{lo:.6g}, {hi:.6g}] m but values are needed on [{s.min():.6g}, {s.max():.6g}] m"
         )
     s_clip = np.clip(s, lo, hi)
-    return morph.interp(s=s_clip).assign_coords(s=s)
+    grid = morph.s.values
+    if grid.shape == s.shape and np.array_equal(grid, s):
+        return morph.copy()
+    # linear weights once for every variable (what xarray's interp does, without its per-call cost:
+    # the uncertainty stage calls this for every Monte Carlo sample)
+    i = np.clip(np.searchsorted(grid, s_clip, side="right") - 1, 0, grid.size - 2)
+    w = (s_clip - grid[i]) / (grid[i + 1] - grid[i])
+    out = {}
+    for name, da in morph.data_vars.items():
+        if "s" not in da.dims:
+            out[name] = da
+            continue
+        v = np.moveaxis(da.values, da.dims.index("s"), -1)
+        new = v[..., i] + (v[..., i + 1] - v[..., i]) * w
+        dims = tuple(d for d in da.dims if d != "s") + ("s",)
+        out[name] = xr.DataArray(new, dims=dims, attrs=da.attrs).transpose(*da.dims)
+    coords = {k: c for k, c in morph.coords.items() if "s" not in c.dims}
+    return xr.Dataset(out, coords={**coords, "s": ("s", s, morph.s.attrs)}, attrs=morph.attrs)
 
 
 def larva_profile(u, tip_fraction=0.1, widest=0.2, snout_fraction=0.5):

@@ -102,6 +102,13 @@ def code_fingerprint(source: str) -> str:
     return ast.dump(tree)
 
 
+@functools.lru_cache(maxsize=None)
+def _file_fingerprint(path: str, stamp: tuple) -> str:
+    """:func:`code_fingerprint` of a file, computed once per version of it (``stamp``: its
+    modification time and size) however many rules' scripts import it."""
+    return code_fingerprint(Path(path).read_text())
+
+
 def lib_hash(base: Path, script: str) -> str:
     """Hash (16 hex digits) of the names and code fingerprints of the library modules the
     workflow script ``script`` imports."""
@@ -109,5 +116,6 @@ def lib_hash(base: Path, script: str) -> str:
     h = hashlib.sha256()
     for m in library_modules(base, script):
         h.update(m.encode())
-        h.update(code_fingerprint((lib / m).read_text()).encode())
+        st = (lib / m).stat()
+        h.update(_file_fingerprint(str(lib / m), (st.st_mtime_ns, st.st_size)).encode())
     return h.hexdigest()[:16]
