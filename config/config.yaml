@@ -11,6 +11,7 @@ checks:
   min_body_cells: 20.0           # ibamr trials: body length in finest cells, at least (else refused)
   min_width_cells: 2.0           # ibamr trials: largest section width in finest cells, at least
   finest_level_fraction: 1.0     # ibamr trials: share of surface faces that must lie in the finest level
+  fluid_coverage_tolerance: 0.05 # precomputed fluid forces must reach within this many body lengths of each end
   max_offset_cells: 4.0          # ibamr trials: offsets beyond the studied 0-4 cells are warned about
 
 # kinematics from tracker files (manifest column kinematics_format; per recording: kinematics_import)

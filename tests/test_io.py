@@ -119,6 +119,11 @@ def test_precomputed_file_units_are_converted_and_checked(tmp_path):
     # s in mm labelled as m: a body 1000 times too long is refused, not used
     with pytest.raises(InputError, match=r"mislabelled.nc: coordinate 's' spans .* outside the body"):
         precomputed(_forces_file(tmp_path / "mislabelled.nc", s_scale=1e3), kin)
+    # forces on half the body only: refused (they would be the end value on the other half)
+    half = _forces_file(tmp_path / "half.nc", s_scale=float(kin.s[-1]) / 2e-3)
+    with pytest.raises(InputError, match=r"half.nc: coordinate 's' spans 0 .. .*0 .. 0.5 of the body.*short of an end"):
+        precomputed(half, kin)
+    precomputed(half, kin, coverage_tolerance=0.5)  # unless the tolerance allows it
     whole = (tmp_path / "si.nc").read_bytes()
     (tmp_path / "cut.nc").write_bytes(whole[: len(whole) // 2])
     with pytest.raises(InputError, match=r"cut.nc: cannot be read as NetCDF, truncated or corrupt"):

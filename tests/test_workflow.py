@@ -306,6 +306,31 @@ def test_single_stage_single_trial_is_one_command(ran):
     assert "power" in r.stdout and "larva-truth" not in r.stdout
 
 
+def test_summary_reports_only_what_this_run_made(ran):
+    """After the default run, a targeted run of another manifest: its summary names only that
+    manifest's trial, no validation verdict (none of its targets), and no warning of a log an
+    earlier run left (one is planted in an old log)."""
+    project, _ = ran
+    rows = (project / "config/trials.tsv").read_text().splitlines()
+    row = next(r for r in rows[1:] if r.startswith("larva-rft\t")).replace("larva-rft\t", "other-rft\t", 1)
+    manifest = project / "config" / "other_trials.tsv"
+    manifest.write_text(rows[0] + "\n" + row + "\n")
+    old_log = project / "logs/larva/power.log"
+    text, st = old_log.read_text(), old_log.stat()
+    old_log.write_text(text + "2026-01-01 00:00:00,000 WARNING planted by the test\n")
+    os.utime(old_log, ns=(st.st_atime_ns, st.st_mtime_ns))
+    try:
+        r = smk(project, "--cores", "2", "results/other-rft/power.nc", "--config", f"trials={manifest}")
+    finally:
+        manifest.unlink()
+        old_log.write_text(text)
+        os.utime(old_log, ns=(st.st_atime_ns, st.st_mtime_ns))
+    out = r.stdout + r.stderr
+    assert "fishbeam: results in results/<trial>/ for other-rft; validation" in out, out[-2000:]
+    assert "no validation target ran in this run" in out and "PASS" not in out and "FAIL" not in out
+    assert "planted by the test" not in out and "warnings raised: none" in out, out[-2000:]
+
+
 def test_manifest_elsewhere_with_relative_paths(project, tmp_path):
     other = tmp_path / "elsewhere"
     other.mkdir()

@@ -82,13 +82,14 @@ def fluid_forces_dataset(
     return ds
 
 
-def precomputed(path, kin: xr.Dataset) -> xr.Dataset:
+def precomputed(path, kin: xr.Dataset, coverage_tolerance: float = 0.05) -> xr.Dataset:
     """A ``precomputed`` fluid-force file in the ``fluid_forces.nc`` layout.
 
     The file holds ``force_world`` (time, s, component x,y,z) [N m-1] and ``moment`` (time, s)
     [N]; units that say how to convert (``mm``, ``ms``, ``mN m-1``, ...) are converted to SI.
     Its times must lie inside the kinematics' (within the data's precision) and its ``s`` inside
-    the body.
+    the body, reaching within ``coverage_tolerance`` body lengths of snout and tail (forces are
+    never extrapolated: a file covering part of the body is refused, not filled with end values).
     """
     src = str(path)
     ds = read_netcdf(path)
@@ -117,6 +118,13 @@ def precomputed(path, kin: xr.Dataset) -> xr.Dataset:
         raise InputError(
             f"{src}: coordinate 's' spans {s[0]:.6g} .. {s[-1]:.6g} m, outside the body of the "
             f"kinematics (0 .. {length:.6g} m): are the units right?"
+        )
+    if s[0] > coverage_tolerance * length or s[-1] < (1 - coverage_tolerance) * length:
+        raise InputError(
+            f"{src}: coordinate 's' spans {s[0]:.6g} .. {s[-1]:.6g} m, {s[0] / length:.3g} .. "
+            f"{s[-1] / length:.3g} of the body (0 .. {length:.6g} m): forces on the rest of the body would be "
+            f"the end values (more than checks.fluid_coverage_tolerance = {coverage_tolerance:g} body lengths "
+            "short of an end)"
         )
     return fluid_forces_dataset(
         t,

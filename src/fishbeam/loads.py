@@ -31,6 +31,14 @@ def overlap(times, window_times, source="fluid forces"):
     return mask
 
 
+def times_used(mask, times, window_times) -> str:
+    """What :func:`overlap` kept, in words (recorded in the outputs and logged by the stages)."""
+    return (
+        f"{int(mask.sum())} of {mask.size} kinematics times ({times[0]:.6g} .. {times[-1]:.6g} s): those the "
+        f"fluid forces cover ({float(window_times[0]):.6g} .. {float(window_times[-1]):.6g} s)"
+    )
+
+
 def _interp_time(values, t_src, t_dst):
     k = 3 if t_src.size >= 4 else 1
     return make_interp_spline(t_src, values, k=k, axis=0)(np.clip(t_dst, t_src[0], t_src[-1]))

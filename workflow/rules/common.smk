@@ -6,6 +6,7 @@ import math
 import os
 import re
 import sys
+import time
 from pathlib import Path
 
 import jsonschema
@@ -306,11 +307,27 @@ def trial_targets():
     return out
 
 
-def validation_verdicts(folder="results/validation"):
-    """(target, verdict) for every validation summary that exists: which passed their bars."""
+RUN_STARTED = time.time()  # this invocation's start: the summary reports what it wrote since
+
+
+def _written_this_run(path):
+    """Whether ``path`` exists and was written by this invocation of Snakemake."""
+    path = Path(path)
+    return path.exists() and path.stat().st_mtime >= RUN_STARTED - 1.0
+
+
+def validation_verdicts(folder="results/validation", this_run=False):
+    """(target, passed, text) for every validation summary that exists (``this_run``: only those
+    this invocation wrote, and only of its own targets): which passed their bars."""
     out = []
     folder = Path(folder)
-    if (folder / "cantilever.json").exists():
+    wanted = {str(Path(t)) for t in validation_targets()} if this_run else None
+
+    def exists(name):
+        p = folder / name
+        return p.exists() and (wanted is None or (str(p) in wanted and _written_this_run(p)))
+
+    if exists("cantilever.json"):
         c = json.loads((folder / "cantilever.json").read_text())
         ok = c["error_fraction_of_length"] <= c["bar_fraction_of_length"]
         out.append(
@@ -321,7 +338,7 @@ def validation_verdicts(folder="results/validation"):
                 f"(bar {100 * c['bar_fraction_of_length']:g} %)",
             )
         )
-    if (folder / "reconstruction.json").exists():
+    if exists("reconstruction.json"):
         r = json.loads((folder / "reconstruction.json").read_text())
         parts = [
             (q, r[q]["max_error_percent_of_peak"], r[q]["bar_percent"])
@@ -334,7 +351,7 @@ def validation_verdicts(folder="results/validation"):
                 ", ".join(f"{q} {e:.2f} % (bar {b:g} %)" for q, e, b in parts),
             )
         )
-    if (folder / "offset.json").exists():
+    if exists("offset.json"):
         o = json.loads((folder / "offset.json").read_text())
         out.append(
             (
@@ -344,7 +361,7 @@ def validation_verdicts(folder="results/validation"):
                 f"({o['chosen_offset_in_cells']:.2f} cells; bar 1 %)",
             )
         )
-    if (folder / "ibamr_eel3d.json").exists():
+    if exists("ibamr_eel3d.json"):
         e = json.loads((folder / "ibamr_eel3d.json").read_text())
         rows = {str(r["offset_cells"]): r["max_corrected_error_over_peak"] for r in e["offsets"]}
         out.append(
@@ -356,7 +373,7 @@ def validation_verdicts(folder="results/validation"):
                 ),
             )
         )
-    if (folder / "ibamr_eel3d_internal.json").exists():
+    if exists("ibamr_eel3d_internal.json"):
         e = json.loads((folder / "ibamr_eel3d_internal.json").read_text())
         bars = ", ".join(
             f"{k.replace('_', ' ')} {e[f'largest_inverse_{k}_over_peak']:.3f} (bar {e['bars'][k.lower()]:g})"
@@ -372,16 +389,27 @@ def validation_verdicts(folder="results/validation"):
 
 
 def run_summary(log_folder="logs"):
-    """Where the results are, which validation targets passed their bars, which warnings the
-    stages raised (printed when a run finishes)."""
+    """What this invocation made (printed when it finishes): where the results are, the verdicts
+    of the validation targets it wrote, and the warnings of the jobs it ran (their logs), read from
+    the files it wrote; nothing another run or manifest left behind."""
     lines = [
         "",
         "fishbeam: results in results/<trial>/ for " + ", ".join(TRIALS) + "; validation in results/validation/",
     ]
-    for name, ok, text in validation_verdicts():
+    verdicts = validation_verdicts(this_run=True)
+    for name, ok, text in verdicts:
         lines.append(f"  {'PASS' if ok else 'FAIL'} {name}: {text}")
+    if not verdicts:
+        lines.append("  no validation target ran in this run")
+    if any(not ok for _, ok, _ in verdicts):
+        lines.append(
+            "  a validation target missed its bar: its files are written (to be looked at), so Snakemake "
+            "counts the job as done; the bars are in config/config.yaml"
+        )
     warned = []
     for log in sorted(Path(log_folder).rglob("*.log")):
+        if not _written_this_run(log):
+            continue
         for line in log.read_text(errors="replace").splitlines():
             if " WARNING " in line:
                 warned.append(f"  {log}: {line.split(' WARNING ', 1)[1]}")

@@ -49,6 +49,12 @@ properties:
         maximum: 1
         default: 1.0
         description: ibamr trials, share of the offset surface's faces that must sample the finest level
+      fluid_coverage_tolerance:
+        type: number
+        minimum: 0
+        maximum: 0.5
+        default: 0.05
+        description: precomputed fluid forces must cover the body to within this many body lengths of each end
       max_offset_cells:
         type: number
         exclusiveMinimum: 0

@@ -39,6 +39,7 @@ ds = fluid_forces(
     if r
     else None,
     derivative_scheme=p.derivative_scheme,
+    coverage_tolerance=c["fluid_coverage_tolerance"],
 )
 ds.attrs.update(unit_attributes(p))
 log.info("fluid forces at %d times", ds.sizes["time"])

@@ -21,4 +21,5 @@ with xr.open_dataset(snakemake.input.fictitious) as fr, xr.open_dataset(snakemak
     )
 ds.attrs.update(unit_attributes(snakemake.params))
 log.info("reconstructed %d time steps; max |M| = %.3g N m", ds.sizes["time"], float(abs(ds.bending_moment).max()))
+log.info("%s", ds.attrs["kinematics_times_used"])
 save_dataset(ds, snakemake.output[0], "internal_forces", inv)

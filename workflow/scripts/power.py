@@ -23,4 +23,5 @@ with xr.open_dataset(snakemake.input.fluid) as fl:
     )
 ds.attrs.update(unit_attributes(p))
 log.info("mean power to the fluid: %.3g W", float(ds.total_fluid_power.mean()))
+log.info("%s", ds.attrs["kinematics_times_used"])
 save_dataset(ds, snakemake.output[0], "power", {"derivative_scheme": p.derivative_scheme, "smoothing": p.smoothing})

@@ -20,17 +20,19 @@ def fluid_forces(
     viscosity=None,
     reduced: ResistiveCoefficients | None = None,
     derivative_scheme="central",
+    coverage_tolerance=0.05,
 ):
     """``fluid_forces.nc`` of a trial from its fluid source (see :mod:`fishbeam.fluid`).
 
     ``ibamr``: ``chunks`` (datasets from :func:`fishbeam.stages.ibamr.fluid_chunk`);
-    ``precomputed``: the file ``precomputed`` and ``kin``; ``rft``/``ebt``: ``kin``, ``frame``,
-    ``morph``, ``fluid_density``, ``viscosity``, ``reduced`` and the derivative scheme.
+    ``precomputed``: the file ``precomputed``, ``kin`` and ``coverage_tolerance`` (body lengths);
+    ``rft``/``ebt``: ``kin``, ``frame``, ``morph``, ``fluid_density`` [kg m-3], ``viscosity``
+    [Pa s], ``reduced`` and the derivative scheme.
     """
     if source == "ibamr":
         return _fluid.gather_ibamr(chunks)
     if source == "precomputed":
-        return _fluid.precomputed(precomputed, kin)
+        return _fluid.precomputed(precomputed, kin, coverage_tolerance)
     if source in ("rft", "ebt"):
         return reduced_fluid_forces(
             kin, frame, morph, source, fluid_density, viscosity, reduced or ResistiveCoefficients(), derivative_scheme

@@ -7,7 +7,7 @@ import xarray as xr
 
 from .. import inverse as _inverse
 from ..io import attrs
-from ..loads import on_kinematics_grid, overlap
+from ..loads import on_kinematics_grid, overlap, times_used
 from ..morphology import on_grid
 
 
@@ -39,6 +39,7 @@ def internal_forces(
         attrs("N m-1", "fluid force used (interpolated, head frame)", frame="head"),
     )
     out["curvature"] = fr.curvature
+    out.attrs["kinematics_times_used"] = times_used(mask, frame.time.values, fluid.time.values)
     out.attrs["fluid_force_interpolation"] = (
         "cubic spline in time from the fluid-force times, linear in s from "
         "segment centres (end values held), then rotated into the head frame "

@@ -6,7 +6,7 @@ import numpy as np
 import xarray as xr
 
 from .. import power as _power
-from ..loads import on_kinematics_grid, overlap
+from ..loads import on_kinematics_grid, overlap, times_used
 from ..morphology import on_grid
 
 
@@ -15,4 +15,6 @@ def power(kin, morph, fluid: xr.Dataset, derivative_scheme="central", smoothing=
     mask = overlap(kin.time.values, fluid.time.values)
     k = kin.isel(time=np.flatnonzero(mask))
     loads = on_kinematics_grid(fluid, k.time.values, k.s.values)
-    return _power.power(k, on_grid(morph, k.s.values), loads["force_world"], derivative_scheme, smoothing)
+    out = _power.power(k, on_grid(morph, k.s.values), loads["force_world"], derivative_scheme, smoothing)
+    out.attrs["kinematics_times_used"] = times_used(mask, kin.time.values, fluid.time.values)
+    return out
