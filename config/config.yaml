@@ -8,6 +8,7 @@ trials: config/trials.tsv
 checks:
   arc_length_tolerance: 0.05     # the centreline's own length against its s coordinate
   morphology_extent_tolerance: 0.02  # the morphology's s range against the body's length
+  time_step_tolerance: 0.01      # every time step of the kinematics against their median (gaps refused)
   min_body_cells: 20.0           # ibamr trials: body length in finest cells, at least (else refused)
   min_width_cells: 2.0           # ibamr trials: largest section width in finest cells, at least
   finest_level_fraction: 1.0     # ibamr trials: share of surface faces that must lie in the finest level

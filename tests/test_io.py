@@ -182,3 +182,30 @@ def test_outputs_have_the_umask_permissions(tmp_path):
     assert oct((tmp_path / "f.pdf").stat().st_mode & 0o777) == "0o644"
     assert oct(js.stat().st_mode & 0o777) == "0o640"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.nc", "f.pdf", "f.png", "s.json"]  # no temporaries
+
+
+def test_kinematics_with_a_hole_in_time_are_refused(tmp_path):
+    """A 20 ms block missing from a 1 ms record (the times themselves right): refused, naming
+    the times, instead of differentiating across the hole."""
+    from fishbeam.stages.trial import TrialChecks, open_kinematics_checked
+
+    t = np.round(np.concatenate([np.arange(0, 50), np.arange(70, 120)]) * 1e-3, 9)
+    s = np.linspace(0, 1e-3, 4)
+    c = np.zeros((t.size, s.size, 3))
+    c[..., 0] = s
+    kin = xr.Dataset(
+        {"centreline": (("time", "s", "component"), c, {"units": "m"})},
+        coords={
+            "time": ("time", t, attrs("s", "time")),
+            "s": ("s", s, attrs("m", "arc length")),
+            "component": ["x", "y", "z"],
+        },
+    )
+    kin.to_netcdf(tmp_path / "hole.nc")
+    with pytest.raises(
+        InputError, match=r"hole.nc: coordinate 'time' is not evenly spaced: 0.049 s is followed by 0.07 s"
+    ):
+        open_kinematics_checked(tmp_path / "hole.nc")
+    kin.isel(time=slice(0, 50)).to_netcdf(tmp_path / "even.nc")
+    open_kinematics_checked(tmp_path / "even.nc")
+    open_kinematics_checked(tmp_path / "hole.nc", TrialChecks(time_step_tolerance=25.0))  # allowed by the config

@@ -200,8 +200,9 @@ def provenance(stage: str, params: Mapping | None = None) -> dict:
 def save_dataset(ds: xr.Dataset, path: str | os.PathLike, stage: str, params: Mapping | None = None) -> Path:
     """Write ``ds`` to NetCDF-4 atomically, with provenance attributes.
 
-    The output is deterministic (no timestamps), so re-running a stage on the same input gives
-    byte-identical files and Snakemake's checksums do not trigger needless downstream runs.
+    The output is deterministic (no timestamps): re-running a stage on the same input gives a
+    byte-identical file (the tests compare runs byte for byte). Snakemake itself still re-runs the
+    jobs that use a re-made file: it compares modification times, not contents.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

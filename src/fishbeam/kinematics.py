@@ -65,6 +65,25 @@ def check_arc_length(kin: xr.Dataset, tolerance: float, source: str):
         )
 
 
+def check_time_steps(kin: xr.Dataset, tolerance: float, source: str):
+    """Every time step within ``tolerance`` (relative) of the median step: the time derivatives
+    assume evenly spaced samples, so a hole in the record (frames missing with their times) or a
+    duplicated frame is refused, naming the times."""
+    t = kin.time.values
+    if t.size < 3:
+        return
+    dt = np.diff(t)
+    step = float(np.median(dt))
+    bad = np.flatnonzero(np.abs(dt / step - 1.0) > tolerance)
+    if bad.size:
+        i = int(bad[0])
+        raise InputError(
+            f"{source}: coordinate 'time' is not evenly spaced: {t[i]:.6g} s is followed by {t[i + 1]:.6g} s, a step "
+            f"of {dt[i]:.4g} s against the median {step:.4g} s ({bad.size} such step(s); tolerance "
+            f"{100 * tolerance:g} %, checks.time_step_tolerance): a gap or a repeated frame in the record?"
+        )
+
+
 def time_precision(times) -> float:
     """Half a unit in the last significant digit with which ``times`` are written [s].
 

@@ -33,6 +33,11 @@ properties:
         type: number
         exclusiveMinimum: 0
         description: relative tolerance of the morphology's s range against the body's length
+      time_step_tolerance:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.01
+        description: relative tolerance of every time step of the kinematics against their median (a hole in the record is refused)
       min_body_cells:
         type: number
         minimum: 0

@@ -4,13 +4,11 @@ from _common import setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
 from fishbeam.stages.frames import fictitious
-from fishbeam.stages.trial import open_trial
+from fishbeam.stages.trial import TrialChecks, open_trial
 
 log = setup_logging(snakemake)
 f, c = snakemake.params.frames, snakemake.params.checks
-kin, morph = open_trial(
-    snakemake.input.kinematics, snakemake.input.morphology, c["arc_length_tolerance"], c["morphology_extent_tolerance"]
-)
+kin, morph = open_trial(snakemake.input.kinematics, snakemake.input.morphology, TrialChecks.from_config(c))
 ds = fictitious(kin, morph, f["head_fraction"], f["plane"], f["derivative_scheme"], f["smoothing"])
 ds.attrs.update(unit_attributes(snakemake.params))
 log.info("max distance from the deformation plane: %.3g m", float(abs(ds.out_of_plane).max()))

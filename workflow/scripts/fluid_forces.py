@@ -5,9 +5,8 @@ from _common import setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
 from fishbeam.reduced import ResistiveCoefficients
-from fishbeam.kinematics import check_arc_length, open_kinematics
 from fishbeam.stages.fluid import fluid_forces
-from fishbeam.stages.trial import open_trial
+from fishbeam.stages.trial import TrialChecks, open_kinematics_checked, open_trial
 
 log = setup_logging(snakemake)
 p, i = snakemake.params, snakemake.input
@@ -21,10 +20,9 @@ def load(path):
 c = p.checks
 kin = morph = None
 if "morphology" in i.keys():
-    kin, morph = open_trial(i.kinematics, i.morphology, c["arc_length_tolerance"], c["morphology_extent_tolerance"])
+    kin, morph = open_trial(i.kinematics, i.morphology, TrialChecks.from_config(c))
 elif "kinematics" in i.keys():
-    kin = open_kinematics(i.kinematics)
-    check_arc_length(kin, c["arc_length_tolerance"], i.kinematics)
+    kin = open_kinematics_checked(i.kinematics, TrialChecks.from_config(c))
 r = p.reduced
 ds = fluid_forces(
     p.source,

@@ -8,12 +8,12 @@ from _common import cfd_units, setup_logging
 from fishbeam.fluidforces import ControlVolume, GridChecks, PressureReference, SurfaceParameters
 from fishbeam.io import save_dataset
 from fishbeam.stages.ibamr import fluid_chunk
-from fishbeam.stages.trial import open_trial
+from fishbeam.stages.trial import TrialChecks, open_trial
 
 log = setup_logging(snakemake)
 i, p = snakemake.input, snakemake.params
 c = p.checks
-kin, morph = open_trial(i.kinematics, i.morphology, c["arc_length_tolerance"], c["morphology_extent_tolerance"])
+kin, morph = open_trial(i.kinematics, i.morphology, TrialChecks.from_config(c))
 with xr.open_dataset(i.frame) as fr:
     frame = fr.load()
 ds = fluid_chunk(

@@ -5,14 +5,12 @@ from _common import setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
 from fishbeam.stages.power import power
-from fishbeam.stages.trial import open_trial
+from fishbeam.stages.trial import TrialChecks, open_trial
 
 log = setup_logging(snakemake)
 p = snakemake.params
 c = p.checks
-kin, morph = open_trial(
-    snakemake.input.kinematics, snakemake.input.morphology, c["arc_length_tolerance"], c["morphology_extent_tolerance"]
-)
+kin, morph = open_trial(snakemake.input.kinematics, snakemake.input.morphology, TrialChecks.from_config(c))
 with xr.open_dataset(snakemake.input.fluid) as fl:
     ds = power(
         kin,

@@ -7,13 +7,13 @@ from _common import setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
 from fishbeam.reduced import ResistiveCoefficients
-from fishbeam.stages.trial import open_trial
+from fishbeam.stages.trial import TrialChecks, open_trial
 from fishbeam.uncertainty import TrackingNoise, trial_uncertainty
 
 log = setup_logging(snakemake)
 p, i = snakemake.params, snakemake.input
 c = p.checks
-kin, morph = open_trial(i.kinematics, i.morphology, c["arc_length_tolerance"], c["morphology_extent_tolerance"])
+kin, morph = open_trial(i.kinematics, i.morphology, TrialChecks.from_config(c))
 
 
 def load(path):
