@@ -281,3 +281,33 @@ def test_smoothing_longer_than_a_tenth_of_the_beat_warns():
     with _w.catch_warnings():
         _w.simplefilter("error")
         clean(tr, settings(smoothing=0.05 * period))
+
+
+def test_deeplabcut_frame_index_is_used(motion, tmp_path):
+    """DeepLabCut's own frame index, not the row number, gives the times: a repeated frame and
+    rows out of order are refused naming the frames; skipped frames become gaps, filled like any
+    other (up to max_gap), so the import equals the complete record to the filling's accuracy."""
+    pytest.importorskip("movement")
+    t, keys, pixels, lik = motion
+    whole = write_dlc_csv(tmp_path / "whole.csv", pixels, lik)
+    ref = import_kinematics(tmp_path / "whole.csv", "dlc", settings())
+    skipped = whole.drop(index=[20, 21])  # two frames the tracker skipped: the index says 19, 22
+    skipped.to_csv(tmp_path / "skipped.csv")
+    kin = import_kinematics(tmp_path / "skipped.csv", "dlc", settings())
+    assert kin.sizes["time"] == len(t) and kin.attrs["points_filled"] == 2 * len(KEYS)
+    np.testing.assert_array_equal(kin.time.values, ref.time.values)
+    err = np.abs(kin.centreline.values - ref.centreline.values).max() / L
+    assert 0 < err < 1e-3, err
+    with pytest.raises(InputError, match="skipped.csv: keypoint 'k0' is missing .* frames 20-21 .*more than max_gap"):
+        import_kinematics(tmp_path / "skipped.csv", "dlc", settings(max_gap=1))
+    repeated = pd.concat([whole.iloc[:31], whole.iloc[30:]])
+    repeated.to_csv(tmp_path / "repeated.csv")
+    with pytest.raises(InputError, match=r"repeated.csv: frame 30 appears twice \(data rows 31 and 32\)"):
+        import_kinematics(tmp_path / "repeated.csv", "dlc", settings())
+    swapped = whole.iloc[[*range(10), 11, 10, *range(12, len(t))]]
+    swapped.to_csv(tmp_path / "swapped.csv")
+    with pytest.raises(InputError, match=r"swapped.csv: frames out of order: frame 10 \(data row 12\) follows frame 11"):
+        import_kinematics(tmp_path / "swapped.csv", "dlc", settings())
+    skipped.to_hdf(tmp_path / "skipped.h5", key="df_with_missing", mode="w")
+    h5 = import_kinematics(tmp_path / "skipped.h5", "dlc", settings())
+    np.testing.assert_array_equal(h5.centreline.values, kin.centreline.values)

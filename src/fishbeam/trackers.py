@@ -27,6 +27,7 @@ module turns them into a ``kinematics.nc`` (:mod:`fishbeam.kinematics`):
 
 from __future__ import annotations
 
+import re
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -154,14 +155,71 @@ def _read_movement(path, fmt, settings):
     conf = one.confidence.transpose("time", "keypoints").values.astype(float) if "confidence" in one else None
     if conf is not None and np.all(np.isnan(conf)):
         conf = None
+    times = one.time.values.astype(float)
+    if fmt == "dlc":  # movement numbers the rows; DeepLabCut's own frame index says which frame each is
+        frames = _dlc_frames(path, len(times))
+        times, pts, conf = _on_frame_grid(frames, pts, conf, settings.fps, path)
     return Tracks(
-        one.time.values.astype(float),
+        times,
         pts,
         conf,
         [str(k) for k in one.keypoints.values],
         f"{_MOVEMENT_SOFTWARE[fmt]} ({path.name}, read by movement)",
         who,
     )
+
+
+def _dlc_frames(path, n_rows):
+    """The frame number of every row of a DeepLabCut file, from its index: frame numbers, or
+    image paths ending in a number (``labeled-data/.../img0042.png``)."""
+    try:
+        if path.suffix.lower() == ".csv":
+            first = pd.read_csv(path, header=None, usecols=[0], dtype=str, keep_default_na=False).iloc[:, 0]
+            header = 0
+            while header < len(first) and first.iloc[header].strip().lower() in (
+                "scorer",
+                "individuals",
+                "bodyparts",
+                "coords",
+            ):
+                header += 1
+            index = list(first.iloc[header:])
+        else:
+            index = list(pd.read_hdf(path).index)
+    except Exception as exc:  # pandas raises many kinds for a file it cannot read
+        raise InputError(f"{path}: the DeepLabCut frame index cannot be read ({type(exc).__name__}: {exc})") from exc
+    if len(index) != n_rows:
+        raise InputError(f"{path}: {len(index)} index entries for {n_rows} rows of keypoints")
+    frames = []
+    for row, v in enumerate(index):
+        digits = re.search(r"(\d+)(?!.*\d)", str(v))
+        if digits is None:
+            raise InputError(f"{path}: data row {row + 1}: index '{v}' holds no frame number")
+        frames.append(int(digits.group(1)))
+    return np.array(frames)
+
+
+def _on_frame_grid(frames, pts, conf, fps, path):
+    """Rows put on their frames: a repeated or out-of-order frame is refused, naming it; missing
+    frames become gaps (NaN points), filled within ``max_gap`` or refused by :func:`clean`."""
+    step = np.diff(frames)
+    if np.any(step == 0):
+        k = int(np.flatnonzero(step == 0)[0])
+        raise InputError(f"{path}: frame {frames[k]} appears twice (data rows {k + 1} and {k + 2})")
+    if np.any(step < 0):
+        k = int(np.flatnonzero(step < 0)[0])
+        raise InputError(
+            f"{path}: frames out of order: frame {frames[k + 1]} (data row {k + 2}) follows frame {frames[k]}"
+        )
+    full = np.arange(frames[0], frames[-1] + 1)
+    at = frames - frames[0]
+    grid = np.full((full.size,) + pts.shape[1:], np.nan)
+    grid[at] = pts
+    if conf is not None:
+        c = np.full((full.size,) + conf.shape[1:], np.nan)
+        c[at] = conf
+        conf = c
+    return full / float(fps), grid, conf
 
 
 def _numeric_column(df, col, path):
