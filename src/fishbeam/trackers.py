@@ -209,7 +209,7 @@ def _on_frame_grid(frames, pts, conf, fps, path):
     if np.any(step < 0):
         k = int(np.flatnonzero(step < 0)[0])
         raise InputError(
-            f"{path}: frames out of order: frame {frames[k + 1]} (data row {k + 2}) follows frame {frames[k]}"
+            f"{path}: frames out of order: frame {frames[k + 1]} (data row {k + 2}) follows {frames[k]}"
         )
     full = np.arange(frames[0], frames[-1] + 1)
     at = frames - frames[0]
