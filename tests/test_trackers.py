@@ -306,9 +306,7 @@ def test_deeplabcut_frame_index_is_used(motion, tmp_path):
         import_kinematics(tmp_path / "repeated.csv", "dlc", settings())
     swapped = whole.iloc[[*range(10), 11, 10, *range(12, len(t))]]
     swapped.to_csv(tmp_path / "swapped.csv")
-    with pytest.raises(
-        InputError, match=r"swapped.csv: frames out of order: frame 10 \(data row 12\) follows frame 11"
-    ):
+    with pytest.raises(InputError, match=r"swapped.csv: frames out of order: frame 10 \(data row 12\) follows 11"):
         import_kinematics(tmp_path / "swapped.csv", "dlc", settings())
     skipped.to_hdf(tmp_path / "skipped.h5", key="df_with_missing", mode="w")
     h5 = import_kinematics(tmp_path / "skipped.h5", "dlc", settings())

@@ -208,9 +208,7 @@ def _on_frame_grid(frames, pts, conf, fps, path):
         raise InputError(f"{path}: frame {frames[k]} appears twice (data rows {k + 1} and {k + 2})")
     if np.any(step < 0):
         k = int(np.flatnonzero(step < 0)[0])
-        raise InputError(
-            f"{path}: frames out of order: frame {frames[k + 1]} (data row {k + 2}) follows {frames[k]}"
-        )
+        raise InputError(f"{path}: frames out of order: frame {frames[k + 1]} (data row {k + 2}) follows {frames[k]}")
     full = np.arange(frames[0], frames[-1] + 1)
     at = frames - frames[0]
     grid = np.full((full.size,) + pts.shape[1:], np.nan)
