@@ -9,7 +9,7 @@ rule fluid_forces_offset_chunk:
         morphology=trial_file("morphology"),
         frame=rules.fictitious_forces.output[0],
     output:
-        temp("results/{trial}/uncertainty/offset{offset}/chunk{chunk}.nc"),
+        "results/{trial}/uncertainty/offset{offset}/chunk{chunk}.nc",
     log:
         "logs/{trial}/fluid_offset{offset}_chunk{chunk}.log",
     benchmark:
