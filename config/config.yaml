@@ -5,7 +5,7 @@
 trials: config/trials.tsv
 
 # consistency of each trial's files with one another (relative tolerances)
-checks:
+checks:  # acceptance checks: a changed value re-runs nothing (jobs read it when they run)
   arc_length_tolerance: 0.05     # the centreline's own length against its s coordinate
   morphology_extent_tolerance: 0.02  # the morphology's s range against the body's length
   time_step_tolerance: 0.01      # every time step of the kinematics against their median (gaps refused)

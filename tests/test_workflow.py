@@ -172,6 +172,11 @@ def test_parameter_edit_reruns_only_its_dependents(ran):
             "ibamr_eel3d_internal",
             "all",
         }
+        # an acceptance check changes no number: nothing re-runs (it applies when a job next runs)
+        edited = text.replace("arc_length_tolerance: 0.05 ", "arc_length_tolerance: 0.06 ")
+        assert edited != text
+        cfg.write_text(edited)
+        assert planned_rules(project) == set()
         cfg.write_text(text.replace("normal_drag: 1.0 ", "normal_drag: 1.2 "))  # only the rft/ebt trials use it
         assert planned_rules(project) == {
             "fluid_forces",

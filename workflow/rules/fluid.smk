@@ -23,7 +23,6 @@ rule fluid_forces_chunk:
         mem_mb=config["fluid"]["job"]["mem_mb"],
         runtime=chunk_runtime,
     params:
-        checks=config["checks"],
         dumps=trial_file("dumps"),
         chunk=lambda w: int(w.chunk),
         dumps_per_chunk=DUMPS_PER_CHUNK,
@@ -53,7 +52,6 @@ rule fluid_forces:
         mem_mb=2000,
         runtime=20,
     params:
-        checks=config["checks"],
         source=lambda w: TRIALS[w.trial]["fluid_source"],
         fluid=lambda w: {k: TRIALS[w.trial][k] for k in ("fluid_density", "viscosity")},
         reduced=lambda w: (config["reduced_order"] if TRIALS[w.trial]["fluid_source"] in ("rft", "ebt") else {}),

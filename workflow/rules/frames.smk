@@ -17,7 +17,6 @@ rule fictitious_forces:
         mem_mb=2000,
         runtime=20,
     params:
-        checks=config["checks"],
         frames=config["frames"],
         units=trial_units,
         lib=lib_hash("fictitious_forces.py"),

@@ -18,7 +18,6 @@ rule power:
         mem_mb=1000,
         runtime=10,
     params:
-        checks=config["checks"],
         derivative_scheme=config["frames"]["derivative_scheme"],
         smoothing=config["frames"]["smoothing"],
         units=trial_units,

@@ -20,7 +20,6 @@ rule fluid_forces_offset_chunk:
         mem_mb=config["fluid"]["job"]["mem_mb"],
         runtime=chunk_runtime,
     params:
-        checks=config["checks"],
         dumps=trial_file("dumps"),
         chunk=lambda w: int(w.chunk),
         dumps_per_chunk=DUMPS_PER_CHUNK,
@@ -79,7 +78,6 @@ rule uncertainty:
         mem_mb=4000,
         runtime=60,
     params:
-        checks=config["checks"],
         frames=config["frames"],
         inverse=config["inverse"],
         level=config["uncertainty"]["level"],

@@ -7,7 +7,8 @@ from fishbeam.stages.frames import fictitious
 from fishbeam.stages.trial import TrialChecks, open_trial
 
 log = setup_logging(snakemake)
-f, c = snakemake.params.frames, snakemake.params.checks
+f = snakemake.params.frames
+c = snakemake.config["checks"]  # acceptance checks: not a param, so changing one re-runs nothing
 kin, morph = open_trial(snakemake.input.kinematics, snakemake.input.morphology, TrialChecks.from_config(c))
 ds = fictitious(kin, morph, f["head_fraction"], f["plane"], f["derivative_scheme"], f["smoothing"])
 ds.attrs.update(unit_attributes(snakemake.params))

@@ -17,7 +17,7 @@ def load(path):
         return ds.load()
 
 
-c = p.checks
+c = snakemake.config["checks"]  # acceptance checks: not a param, so changing one re-runs nothing
 kin = morph = None
 if "morphology" in i.keys():
     kin, morph = open_trial(i.kinematics, i.morphology, TrialChecks.from_config(c))

@@ -12,7 +12,7 @@ from fishbeam.stages.trial import TrialChecks, open_trial
 
 log = setup_logging(snakemake)
 i, p = snakemake.input, snakemake.params
-c = p.checks
+c = snakemake.config["checks"]  # acceptance checks: not a param, so changing one re-runs nothing
 kin, morph = open_trial(i.kinematics, i.morphology, TrialChecks.from_config(c))
 with xr.open_dataset(i.frame) as fr:
     frame = fr.load()

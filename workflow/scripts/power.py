@@ -9,7 +9,7 @@ from fishbeam.stages.trial import TrialChecks, open_trial
 
 log = setup_logging(snakemake)
 p = snakemake.params
-c = p.checks
+c = snakemake.config["checks"]  # acceptance checks: not a param, so changing one re-runs nothing
 kin, morph = open_trial(snakemake.input.kinematics, snakemake.input.morphology, TrialChecks.from_config(c))
 with xr.open_dataset(snakemake.input.fluid) as fl:
     ds = power(

@@ -12,7 +12,7 @@ from fishbeam.uncertainty import TrackingNoise, trial_uncertainty
 
 log = setup_logging(snakemake)
 p, i = snakemake.params, snakemake.input
-c = p.checks
+c = snakemake.config["checks"]  # acceptance checks: not a param, so changing one re-runs nothing
 kin, morph = open_trial(i.kinematics, i.morphology, TrialChecks.from_config(c))
 
 
