@@ -212,9 +212,10 @@ def _imported_modules(project, script):
     return {os.path.relpath(f, project / "src/fishbeam") for f in out.split() if f}
 
 
-def _job_graph(project):
-    """(rule of each job, job -> jobs that take its outputs), from snakemake --dag --forceall."""
-    dot = smk(project, "--dag", "--forceall").stdout
+def _job_graph(project, *how):
+    """(rule of each job, job -> jobs that take its outputs), from snakemake --dag (``how``:
+    --forceall by default)."""
+    dot = smk(project, "--dag", *(how or ("--forceall",))).stdout
     rule_of = {j: label.split("\\n")[0] for j, label in re.findall(r'^\s*(\d+)\[label = "([^"]+)"', dot, re.M)}
     edges = {}
     for a, b in re.findall(r"^\s*(\d+) -> (\d+)", dot, re.M):
@@ -236,17 +237,27 @@ def test_library_edit_reruns_exactly_the_rules_that_import_it(ran):
         if "script:" in block
     }
     imports = {r: _imported_modules(project, sc) for r, sc in scripts.items()}
-    rule_of, graph = _job_graph(project)
+    # two job graphs: with --forceall the checkpoint (the bundled larva) is planned, and the jobs
+    # whose inputs it decides (the larva's fluid-force chunks) are not in the graph; forcing every
+    # other rule instead keeps the checkpoint's outputs, so those jobs are. Every edge of either
+    # is a real dependency, and every path is in one of them.
+    rules_text = "\n".join(p.read_text() for p in sorted((project / "workflow/rules").glob("*.smk")))
+    checkpoints = set(re.findall(r"^checkpoint (\w+):", rules_text, re.M))
+    others = sorted(set(scripts) - checkpoints)
+    graphs = [_job_graph(project), _job_graph(project, "--forcerun", *others)]
 
     def downstream(rules):
-        jobs = {j for j, r in rule_of.items() if r in rules}
-        out, todo = set(jobs), list(jobs)
-        while todo:
-            for nxt in graph.get(todo.pop(), ()):
-                if nxt not in out:
-                    out.add(nxt)
-                    todo.append(nxt)
-        return {rule_of[j] for j in out}
+        found = set()
+        for rule_of, graph in graphs:
+            jobs = {j for j, r in rule_of.items() if r in rules}
+            out, todo = set(jobs), list(jobs)
+            while todo:
+                for nxt in graph.get(todo.pop(), ()):
+                    if nxt not in out:
+                        out.add(nxt)
+                        todo.append(nxt)
+            found |= {rule_of[j] for j in out}
+        return found
 
     modules = sorted(set().union(*imports.values()))
     assert {"kinematics.py", "controlvolume.py", "fluid.py", "stages/frames.py", "eel3d.py"} <= set(modules)
