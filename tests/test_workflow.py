@@ -237,27 +237,24 @@ def test_library_edit_reruns_exactly_the_rules_that_import_it(ran):
         if "script:" in block
     }
     imports = {r: _imported_modules(project, sc) for r, sc in scripts.items()}
-    # two job graphs: with --forceall the checkpoint (the bundled larva) is planned, and the jobs
-    # whose inputs it decides (the larva's fluid-force chunks) are not in the graph; forcing every
-    # other rule instead keeps the checkpoint's outputs, so those jobs are. Every edge of either
-    # is a real dependency, and every path is in one of them.
+    # two job graphs, as a dry run plans: when the checkpoint (the bundled larva) is to run, the
+    # jobs whose inputs it decides (the larva's fluid-force chunks) cannot be planned yet, as in
+    # the --forceall graph; when it is not, they are, as in the graph with every other rule forced.
     rules_text = "\n".join(p.read_text() for p in sorted((project / "workflow/rules").glob("*.smk")))
     checkpoints = set(re.findall(r"^checkpoint (\w+):", rules_text, re.M))
     others = sorted(set(scripts) - checkpoints)
     graphs = [_job_graph(project), _job_graph(project, "--forcerun", *others)]
 
     def downstream(rules):
-        found = set()
-        for rule_of, graph in graphs:
-            jobs = {j for j, r in rule_of.items() if r in rules}
-            out, todo = set(jobs), list(jobs)
-            while todo:
-                for nxt in graph.get(todo.pop(), ()):
-                    if nxt not in out:
-                        out.add(nxt)
-                        todo.append(nxt)
-            found |= {rule_of[j] for j in out}
-        return found
+        rule_of, graph = graphs[0] if rules & checkpoints else graphs[1]
+        jobs = {j for j, r in rule_of.items() if r in rules}
+        out, todo = set(jobs), list(jobs)
+        while todo:
+            for nxt in graph.get(todo.pop(), ()):
+                if nxt not in out:
+                    out.add(nxt)
+                    todo.append(nxt)
+        return {rule_of[j] for j in out}
 
     modules = sorted(set().union(*imports.values()))
     assert {"kinematics.py", "controlvolume.py", "fluid.py", "stages/frames.py", "eel3d.py"} <= set(modules)
