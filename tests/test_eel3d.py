@@ -169,7 +169,7 @@ def test_eel3d_inputs_command_names_what_is_wrong(tmp_path, capsys):
 
 
 def test_a_body_the_grid_cannot_resolve_is_refused(eel):
-    """The eel's dumps read with a wrong length unit (1 CFD unit = 1 km: the body is 6.4e-5
+    """The eel's dumps read with a wrong length unit (1 CFD unit = 1 km: the body is 0.064
     finest cells long) are refused before any dump is read, with the numbers."""
     from fishbeam.frames import head_frame
     from fishbeam.stages.ibamr import fluid_chunk

@@ -1,8 +1,8 @@
 # Fluid forces per trial: IBAMR dumps in chunks (one job each) gathered into one file, or another
 # fluid source (precomputed, rft, ebt). World frame only: the head frame comes from the
-# fictitious-force stage and is applied once, by the inverse stage. The chunk files are kept (a
-# few kB per dump): re-running the gather (an edit of its code) then re-reads them instead of
-# re-extracting every dump.
+# fictitious-force stage and is applied once, by the inverse stage. The chunk files are kept
+# (about 10 kB per dump here): re-running the gather (an edit of its code) then re-reads them
+# instead of re-extracting every dump.
 
 
 rule fluid_forces_chunk:
