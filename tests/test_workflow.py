@@ -193,6 +193,32 @@ def test_parameter_edit_reruns_only_its_dependents(ran):
     assert planned_rules(project) == set()
 
 
+def _executed_rules(result):
+    """Rule names of the jobs a (real) snakemake run executed, from its console."""
+    return set(re.findall(r"^(?:local)?(?:rule|checkpoint) (\w+):", result.stdout + result.stderr, re.M))
+
+
+def test_chunking_change_reruns_only_the_chunks_and_their_gathers(ran, tmp_path):
+    """fluid.dumps_per_chunk changes how the dumps are split into jobs, not a number: the chunks
+    and gathers re-run (their gathered files byte-identical), nothing after them (the gathers
+    are checkpoints). Run, not dry-run: only after a gather has run can Snakemake compare its
+    file's checksum, so a dry run still lists the jobs downstream."""
+    project, _ = ran
+    eel = ["results/eel3d/maps.png", "results/eel3d/uncertainty.png", "results/validation/ibamr_eel3d.json"]
+    gathered = sorted(project.glob("results/eel3d/**/fluid_forces*.nc"))
+    before = {f: f.read_bytes() for f in gathered}
+    after = {f: f.stat().st_mtime for f in (project / p for p in eel)}
+    extraction = {"fluid_forces_chunk", "fluid_forces", "fluid_forces_offset_chunk", "fluid_forces_offset"}
+    chunks = tmp_path / "chunks.yaml"
+    chunks.write_text("fluid:\n  dumps_per_chunk: 7\n")
+    for how in (["--configfile", str(chunks)], []):  # changed, then back (the state other tests expect)
+        r = smk(project, "--cores", "2", *eel, *how)  # targets first: --configfile takes the rest
+        assert _executed_rules(r) == extraction, r.stdout[-2000:]
+        assert {f: f.read_bytes() for f in gathered} == before
+        assert {f: f.stat().st_mtime for f in after} == after
+    assert planned_rules(project, *eel) == set()
+
+
 def _imported_modules(project, script):
     """fishbeam modules a workflow script really imports: its import statements executed in a
     fresh interpreter (an independent measurement of what the workflow derives from the source)."""

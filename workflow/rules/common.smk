@@ -426,33 +426,67 @@ def offset_label(value):
     return f"{float(value):g}"
 
 
+def gathered_fluid_forces(trial, offset=None):
+    """A trial's gathered fluid forces (``offset``: the offset stage's at that offset, cells).
+
+    Through the gathers' checkpoints: the jobs that read a gather's file are planned once it has
+    run, so a gather that re-runs with a byte-identical file (a ``fluid.dumps_per_chunk`` change,
+    a re-extracted chunk) re-runs nothing after it (Snakemake compares the checksum of files up to
+    ``--max-checksum-file-size``)."""
+    if offset is None:
+        return checkpoints.fluid_forces.get(trial=trial).output[0]
+    return checkpoints.fluid_forces_offset.get(trial=trial, offset=offset_label(offset)).output[0]
+
+
+def fluid_forces_of(w):
+    return gathered_fluid_forces(w.trial)
+
+
+def gathers_of(*trials):
+    """An input function: the gathered fluid forces (nominal and other offsets) of ``trials`` (the
+    job's trial if none), for a job that reads files made from them but not them. Listed as inputs,
+    they make the job depend on the gathers' checkpoints, so that Snakemake plans it anew once a
+    gather has run: a gather that rewrote a byte-identical file then re-runs nothing after it (a
+    job planned before the gather ran would keep "input updated by another job")."""
+
+    def inputs(w):
+        files = []
+        for t in trials or (w.trial,):
+            files.append(gathered_fluid_forces(t))
+            files += [gathered_fluid_forces(t, o) for o in _other_offsets(t)]
+        return files
+
+    return inputs
+
+
 def eel3d_offset_sources(w=None):
-    """The eel trial's fluid forces the ibamr_eel3d target can reuse, offset (cells) -> file: the
-    trial's own at fluid.offset, the offset stage's at uncertainty.offsets (offsets in cells only).
-    The target extracts the other offsets it compares itself."""
+    """The eel trial's fluid forces the ibamr_eel3d target can reuse, offset (cells) -> the offset
+    of the offset stage that holds it (None: the trial's own, at fluid.offset; else the offset
+    stage's at uncertainty.offsets). Offsets in cells only; the target extracts the others itself."""
     if config["fluid"]["offset_unit"] != "cells":
         return {}
     nominal = float(config["fluid"]["offset"])
-    stages = {nominal: rules.fluid_forces.output[0].format(trial=EEL["trial"])}
+    stages = {nominal: None}
     for o in config["uncertainty"]["offsets"]:
-        stages.setdefault(float(o), f"results/{EEL['trial']}/uncertainty/fluid_forces_offset{offset_label(o)}.nc")
+        stages.setdefault(float(o), float(o))
     return {o: stages[float(o)] for o in map(float, EEL["offsets"]) if float(o) in stages}
 
 
 def eel3d_offset_files(w):
-    return list(eel3d_offset_sources().values())
+    return [gathered_fluid_forces(EEL["trial"], o) for o in eel3d_offset_sources().values()]
+
+
+def _other_offsets(trial):
+    """The offsets (cells) of uncertainty.offsets other than fluid.offset (ibamr trials; none for others)."""
+    if TRIALS[trial]["fluid_source"] != "ibamr":
+        return []
+    nominal = float(config["fluid"]["offset"])
+    return [float(o) for o in config["uncertainty"]["offsets"] if float(o) != nominal]
 
 
 def uncertainty_offsets(w):
     """Fluid forces at the other offsets of uncertainty.offsets (ibamr trials; none for others)."""
-    if TRIALS[w.trial]["fluid_source"] != "ibamr":
-        return []
-    nominal = float(config["fluid"]["offset"])
-    return [
-        f"results/{w.trial}/uncertainty/fluid_forces_offset{offset_label(o)}.nc"
-        for o in config["uncertainty"]["offsets"]
-        if float(o) != nominal
-    ]
+    return [gathered_fluid_forces(w.trial, o) for o in _other_offsets(w.trial)]
 
 
 def tracking_noise_params(w):

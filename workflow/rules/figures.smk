@@ -6,7 +6,7 @@ rule trial_maps:
         fictitious=rules.fictitious_forces.output[0],
         internal=rules.internal_forces.output[0],
         power=rules.power.output[0],
-        fluid=rules.fluid_forces.output[0],
+        fluid=fluid_forces_of,
     output:
         png=report(
             "results/{trial}/maps.png",

@@ -37,7 +37,7 @@ rule fluid_forces_chunk:
         "../scripts/fluid_forces_chunk.py"
 
 
-rule fluid_forces:
+checkpoint fluid_forces:
     input:
         unpack(fluid_inputs),
     output:

@@ -4,7 +4,7 @@
 rule internal_forces:
     input:
         fictitious=rules.fictitious_forces.output[0],
-        fluid=rules.fluid_forces.output[0],
+        fluid=fluid_forces_of,
         morphology=trial_file("morphology"),
     output:
         "results/{trial}/internal_forces.nc",

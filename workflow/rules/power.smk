@@ -5,7 +5,7 @@ rule power:
     input:
         kinematics=trial_file("kinematics"),
         morphology=trial_file("morphology"),
-        fluid=rules.fluid_forces.output[0],
+        fluid=fluid_forces_of,
     output:
         "results/{trial}/power.nc",
     log:

@@ -80,6 +80,7 @@ rule larva_comparison:
     input:
         cfd=rules.internal_forces.output[0].format(trial=COMPARE["larva_comparison"]["cfd"]),
         truth=rules.internal_forces.output[0].format(trial=COMPARE["larva_comparison"]["truth"]),
+        gathered=gathers_of(*COMPARE["larva_comparison"].values()),
     output:
         json="results/validation/larva_comparison.json",
         png=report(
@@ -106,6 +107,7 @@ rule reduced_comparison:
         cfd=rules.internal_forces.output[0].format(trial=COMPARE["reduced_comparison"]["cfd"]),
         rft=rules.internal_forces.output[0].format(trial=COMPARE["reduced_comparison"]["rft"]),
         ebt=rules.internal_forces.output[0].format(trial=COMPARE["reduced_comparison"]["ebt"]),
+        gathered=gathers_of(*COMPARE["reduced_comparison"].values()),
     output:
         json="results/validation/reduced_comparison.json",
         png=report(
@@ -135,7 +137,7 @@ rule ibamr_eel3d:
         kinematics=rules.eel3d_inputs.output.kinematics,
         morphology=rules.eel3d_inputs.output.morphology,
         frame=rules.fictitious_forces.output[0].format(trial=EEL["trial"]),
-        fluid=rules.fluid_forces.output[0].format(trial=EEL["trial"]),
+        fluid=lambda w: gathered_fluid_forces(EEL["trial"]),
         offsets=eel3d_offset_files,
         power=rules.power.output[0].format(trial=EEL["trial"]),
         drag=f"{EEL['run']}/Eel3d/Eel3d_Drag_force_struct_no_0",
@@ -175,7 +177,7 @@ rule ibamr_eel3d_internal:
         kinematics=rules.eel3d_inputs.output.kinematics,
         morphology=rules.eel3d_inputs.output.morphology,
         frame=rules.fictitious_forces.output[0].format(trial=EEL["trial"]),
-        fluid=rules.fluid_forces.output[0].format(trial=EEL["trial"]),
+        fluid=lambda w: gathered_fluid_forces(EEL["trial"]),
         internal=rules.internal_forces.output[0].format(trial=EEL["trial"]),
     output:
         json="results/validation/ibamr_eel3d_internal.json",

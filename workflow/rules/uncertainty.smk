@@ -34,7 +34,7 @@ rule fluid_forces_offset_chunk:
         "../scripts/fluid_forces_chunk.py"
 
 
-rule fluid_forces_offset:
+checkpoint fluid_forces_offset:
     input:
         chunks=lambda w: chunk_files(rules.fluid_forces_offset_chunk.output[0], w.trial, offset=w.offset),
     output:
@@ -63,7 +63,7 @@ rule uncertainty:
     input:
         kinematics=trial_file("kinematics"),
         morphology=trial_file("morphology"),
-        fluid=rules.fluid_forces.output[0],
+        fluid=fluid_forces_of,
         internal=rules.internal_forces.output[0],
         offsets=uncertainty_offsets,
     output:
@@ -95,6 +95,7 @@ rule uncertainty:
 rule uncertainty_figure:
     input:
         uncertainty=rules.uncertainty.output[0],
+        gathered=gathers_of(),
     output:
         png=report(
             "results/{trial}/uncertainty.png",
