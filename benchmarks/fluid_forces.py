@@ -17,9 +17,9 @@ from pathlib import Path
 
 import numpy as np
 
-from fishbeam.fluidforces import CFDUnits, SurfaceParameters, fluid_forces
-from fishbeam.ibamr import VisItDump
-from fishbeam.reference.stokeslet_body import StokesletBody
+from fishbeam.fluid.ibamr.extraction import CFDUnits, SurfaceParameters, fluid_forces
+from fishbeam.fluid.ibamr.reader import VisItDump
+from fishbeam.validation.reference.stokeslet_body import StokesletBody
 
 
 def main():
@@ -38,7 +38,9 @@ def main():
         best = np.inf
         for _ in range(3):
             t0 = time.process_time()
-            ff = fluid_forces([folder], kin, morph, CFDUnits(), body.viscosity, surface, read_all=read_all)
+            ff = fluid_forces(
+                [folder], kin, morph, units=CFDUnits(), viscosity=body.viscosity, surface=surface, read_all=read_all
+            )
             best = min(best, time.process_time() - t0)
         runs[name] = (best, ff)
     t_lazy, lazy = runs["lazy"]

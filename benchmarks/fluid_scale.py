@@ -17,7 +17,7 @@ median over the dumps after each process's first (the first also pays the proces
 costs, printed on its own).
 
 On h1 the method's own whole-field algorithm (every patch read, gradient fields formed on whole
-levels, :class:`fishbeam.amr.WholeFieldSampler`) runs once on one dump, without the correction,
+levels, :class:`fishbeam.fluid.ibamr.sampler.WholeFieldSampler`) runs once on one dump, without the correction,
 for comparison. Last line: ``ratio <stage with the correction / raw read of the touched
 patches>`` on h1.
 Run: .venv/bin/python benchmarks/fluid_scale.py [--dumps 4]   (about 5 minutes here)
@@ -41,8 +41,8 @@ HIERARCHIES = {"h1": (32, 8), "h2": (22, 16)}  # largest patch (cells per axis),
 
 def write_trial(folder, n_dumps):
     """Kinematics, morphology, head frame and the dumps of both hierarchies under ``folder``."""
-    from fishbeam.frames import orientation_dataset
-    from fishbeam.reference.larva import LarvaTrial
+    from fishbeam.body.frames import orientation_dataset
+    from fishbeam.validation.reference.larva import LarvaTrial
 
     larva = LarvaTrial()
     kin = larva.kinematics()
@@ -56,7 +56,7 @@ def write_trial(folder, n_dumps):
 
 
 def _write_hierarchy(folder, name, n_dumps):
-    from fishbeam.reference.production import write_production_dumps
+    from fishbeam.validation.reference.production import write_production_dumps
 
     size, files = HIERARCHIES[name]
     t0 = time.time()
@@ -77,7 +77,7 @@ def run_one(folder, hierarchy, dumps_wanted, control, read_all=False):
     import h5py
     import xarray as xr
 
-    from fishbeam.fluidforces import (
+    from fishbeam.fluid.ibamr.extraction import (
         CFDUnits,
         ControlVolume,
         SurfaceParameters,
@@ -85,9 +85,9 @@ def run_one(folder, hierarchy, dumps_wanted, control, read_all=False):
         finest_cell,
         quadrature_points,
     )
-    from fishbeam.ibamr import VisItDump, list_dumps
-    from fishbeam.kinematics import FrameInterpolator, KinematicsInterpolator
-    from fishbeam.morphology import on_grid
+    from fishbeam.fluid.ibamr.reader import VisItDump, list_dumps
+    from fishbeam.body.kinematics import FrameInterpolator, KinematicsInterpolator
+    from fishbeam.body.morphology import on_grid
 
     def load(name):
         with xr.open_dataset(folder / name) as ds:
@@ -98,7 +98,7 @@ def run_one(folder, hierarchy, dumps_wanted, control, read_all=False):
     units = CFDUnits(1e-3, 1e-3, 1e-6)
     finest = finest_cell(dumps, units)
     surface, cvol = SurfaceParameters(), ControlVolume(enabled=control)
-    # what fishbeam.fluidforces.ibamr_chunk does once per chunk ...
+    # what fishbeam.fluid.ibamr.extraction.ibamr_chunk does once per chunk ...
     ki = KinematicsInterpolator(kin)
     morph = on_grid(morph, ki.s)
     offset = surface.offset_m(finest)
@@ -114,13 +114,13 @@ def run_one(folder, hierarchy, dumps_wanted, control, read_all=False):
                 ki,
                 FrameInterpolator(frame),
                 morph,
-                units,
-                1000.0,
-                0.8301e-3,
-                surface,
-                offset,
-                cvol,
-                counts,
+                units=units,
+                fluid_density=1000.0,
+                viscosity=0.8301e-3,
+                surface=surface,
+                offset=offset,
+                control=cvol,
+                counts=counts,
                 read_all=read_all,
             )
             wall, cpu = time.perf_counter() - w0, time.process_time() - c0

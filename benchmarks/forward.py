@@ -30,9 +30,9 @@ from pathlib import Path
 
 import numpy as np
 
-from fishbeam.forward import simulate
-from fishbeam.reference.beams import Cantilever
-from fishbeam.reference.swimmer import SwimmerParameters
+from fishbeam.mechanics.forward import simulate
+from fishbeam.validation.reference.beams import Cantilever
+from fishbeam.validation.reference.swimmer import SwimmerParameters
 
 sys.path.insert(0, str(Path(__file__).parent))
 import peers  # noqa: E402

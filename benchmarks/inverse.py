@@ -9,9 +9,9 @@ import time
 
 import numpy as np
 
-from fishbeam.frames import head_frame, world_to_head
-from fishbeam.inverse import reconstruct
-from fishbeam.reference.swimmer import SwimmerParameters, reference_dataset, simulate_swimmer
+from fishbeam.body.frames import head_frame, world_to_head
+from fishbeam.mechanics.inverse import reconstruct
+from fishbeam.validation.reference.swimmer import SwimmerParameters, reference_dataset, simulate_swimmer
 
 
 def main():

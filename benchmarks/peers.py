@@ -2,7 +2,7 @@
 
 Exudyn (ANCF cable, implicit generalised-alpha) and PyElastica (Cosserat rod, explicit position
 Verlet) are optional (``pip install -e .[peers]``); :func:`available` says which are installed.
-Both runners set up the same steel ruler as :class:`fishbeam.reference.beams.Cantilever`: clamped
+Both runners set up the same steel ruler as :class:`fishbeam.validation.reference.beams.Cantilever`: clamped
 at s = 0, a distributed load and a tip force, both downward, ramped by the same half-cosine over
 5 s and held 5 s. They return the tip position at the end and the wall time of the solve alone.
 """

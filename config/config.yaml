@@ -83,6 +83,7 @@ validation:
     n: 41
     refinement: [11, 21, 41, 81]
     time_step: 0.05           # s
+    bar_fraction_of_length: 0.002  # the tip's distance from the elastica's, accepted (fraction of l)
   swimmer:
     length: 3.8e-3            # m
     n_nodes: 81
@@ -98,10 +99,15 @@ validation:
     spinup_steps_per_cycle: 50
     steps_per_cycle: 1000
     derivative_scheme: backward  # consistent with the backward-Euler reference data
+    bars_percent:             # largest reconstruction error accepted, % of the reference's peak
+      normal_force: 2.0
+      shear_force: 2.0
+      bending_moment: 0.3
   offset_study:
     cells_across: 10.0        # finest cells across the Stokeslet body's width
     offsets_in_cells: [0, 0.25, 0.5, 1.0, 1.5, 2.0, 3.0]
     grid_cells_across: [4, 8, 16]
+    bar_percent: 1.0          # net-force error accepted at the configured offset, %
   comparisons:                # trials compared by the validation targets (manifest names)
     larva_comparison: {cfd: larva, truth: larva-truth}
     reduced_comparison: {cfd: larva, rft: larva-rft, ebt: larva-ebt}

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from fishbeam.reference.swimmer import SwimmerParameters, reference_dataset, simulate_swimmer
+from fishbeam.validation.reference.swimmer import SwimmerParameters, reference_dataset, simulate_swimmer
 
 
 @pytest.fixture(scope="session")

@@ -43,7 +43,7 @@ def test_comments_docstrings_and_layout_do_not_change_the_fingerprint(path):
 
 
 def test_a_code_edit_changes_the_fingerprint():
-    source = (ROOT / "src/fishbeam/power.py").read_text()
+    source = (ROOT / "src/fishbeam/mechanics/power.py").read_text()
     for edited in (source + "\nX = 1\n", source.replace(" * ", " / ", 1), source.replace("axis=", "axis=-1 + ", 1)):
         assert edited != source
         assert _codehash.code_fingerprint(edited) != _codehash.code_fingerprint(source)
@@ -63,9 +63,12 @@ def test_modules_follow_imports_through_the_scripts_helpers():
     both, and the units that only ``_common`` imports reach every script that imports it."""
     frames = _codehash.library_modules(ROOT, "fictitious_forces.py")
     chunk = _codehash.library_modules(ROOT, "fluid_forces_chunk.py")
-    assert {"frames.py", "stages/frames.py", "units.py", "__init__.py", "stages/__init__.py"} <= set(frames)
-    assert not {"amr.py", "ibamr.py", "surface.py", "fluidforces.py", "_kernels.py"} & set(frames)
-    assert {"amr.py", "ibamr.py", "surface.py", "fluidforces.py", "_kernels.py", "stages/ibamr.py"} <= set(chunk)
+    ibamr = {f"fluid/ibamr/{m}.py" for m in ("sampler", "reader", "surface", "extraction", "_kernels")}
+    assert {"body/frames.py", "stages/frames.py", "units.py", "__init__.py", "stages/__init__.py"} <= set(frames)
+    assert {"body/__init__.py"} <= set(frames)  # a submodule's package runs first
+    assert not ibamr & set(frames)
+    assert not any(f.startswith("fluid/") for f in frames)
+    assert ibamr | {"stages/ibamr.py", "fluid/__init__.py", "fluid/ibamr/__init__.py"} <= set(chunk)
 
 
 def test_every_rule_script_hashes_and_the_hash_follows_the_code(tmp_path):
@@ -77,10 +80,10 @@ def test_every_rule_script_hashes_and_the_hash_follows_the_code(tmp_path):
         shutil.copytree(ROOT / sub, tmp_path / sub, ignore=shutil.ignore_patterns("__pycache__"))
     scripts = sorted(p.name for p in (tmp_path / "workflow/scripts").glob("[!_]*.py"))
     before = {s: _codehash.lib_hash(tmp_path, s) for s in scripts}
-    users = {s for s in scripts if "amr.py" in _codehash.library_modules(tmp_path, s)}
+    users = {s for s in scripts if "fluid/ibamr/sampler.py" in _codehash.library_modules(tmp_path, s)}
     assert users and users != set(scripts)
     _codehash._imports.cache_clear()
-    amr = tmp_path / "src/fishbeam/amr.py"
+    amr = tmp_path / "src/fishbeam/fluid/ibamr/sampler.py"
     amr.write_text(amr.read_text() + "\n_EDIT = 1\n")
     after = {s: _codehash.lib_hash(tmp_path, s) for s in scripts}
     assert {s for s in scripts if after[s] != before[s]} == users

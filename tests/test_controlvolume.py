@@ -5,16 +5,17 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from fishbeam import controlvolume as cv
-from fishbeam.fluid import gather_ibamr
-from fishbeam.fluidforces import ControlVolume, SurfaceParameters, ibamr_chunk
+from fishbeam.fluid.ibamr import controlvolume as cv
+from fishbeam.fluid.dataset import segment_lengths
+from fishbeam.fluid.ibamr.gather import gather_ibamr
+from fishbeam.fluid.ibamr.extraction import ControlVolume, SurfaceParameters, ibamr_chunk
 from fishbeam.units import CFDUnits
-from fishbeam.ibamr import list_dumps
+from fishbeam.fluid.ibamr.reader import list_dumps
 from fishbeam.io import InputError, save_dataset
-from fishbeam.morphology import larva_morphology, make_morphology
-from fishbeam.reference.accelerated_spindle import AcceleratedSpindle
-from fishbeam.reference.accelerating_sphere import AcceleratingSphere
-from fishbeam.surface import body_surface
+from fishbeam.body.morphology import larva_morphology, make_morphology
+from fishbeam.validation.reference.accelerated_spindle import AcceleratedSpindle
+from fishbeam.validation.reference.accelerating_sphere import AcceleratingSphere
+from fishbeam.fluid.ibamr.surface import body_surface
 
 Z = np.array([0.0, 0.0, 1.0])
 
@@ -23,7 +24,14 @@ def _larva_surface(offset, amplitude=2e-4):
     m = larva_morphology()
     s = m.s.values
     cl = np.stack([s, amplitude * np.sin(2 * np.pi * s / s[-1]), 0 * s], 1)
-    return body_surface(cl, s, m.width.values, m.height.values, Z, 40, 6, 48, offset), cl, s, m
+    return (
+        body_surface(
+            cl, s, m.width.values, m.height.values, Z, 40, rings_per_segment=6, points_per_ring=48, offset=offset
+        ),
+        cl,
+        s,
+        m,
+    )
 
 
 @pytest.mark.parametrize("offset", [0.0, 2e-5, 1e-4])
@@ -43,7 +51,9 @@ def test_offset_surface_is_at_the_offset_from_a_sphere():
     a, d = 1.0, 0.2
     s = np.linspace(0, 2 * a, 201)
     w = 2 * np.sqrt(np.maximum(s * (2 * a - s), 0))
-    surf = body_surface(np.stack([s - a, 0 * s, 0 * s], 1), s, w, w, Z, 20, 6, 48, d)
+    surf = body_surface(
+        np.stack([s - a, 0 * s, 0 * s], 1), s, w, w, Z, 20, rings_per_segment=6, points_per_ring=48, offset=d
+    )
     r = np.linalg.norm(surf.mesh.vertices, axis=1)
     assert r.min() > (a + d) * (1 - 1e-3) and r.max() < (a + d) * (1 + 1e-9)
     assert surf.mesh.is_watertight
@@ -58,15 +68,19 @@ def test_offset_surface_stays_at_the_offset_around_a_tail_edge_and_a_snout(offse
     to 0.68 of the offset."""
     from scipy.spatial import cKDTree
 
-    from fishbeam.eel3d import half_height, half_width
+    from fishbeam.body.eel3d import half_height, half_width
 
     s = np.linspace(0, 1, 65)
     w, h = 2 * half_width(s), 2 * half_height(s)
     cl = np.stack([s, 0.08 * s * np.sin(2 * np.pi * s), 0 * s], 1)
     axis = None if axis is None else np.array(axis)
-    skin = body_surface(cl, s, w, h, Z, 40, 24, 384, 0.0, section_axis=axis).mesh
+    skin = body_surface(
+        cl, s, w, h, Z, 40, rings_per_segment=24, points_per_ring=384, offset=0.0, section_axis=axis
+    ).mesh
     tree = cKDTree(np.concatenate([skin.sample(300000), skin.vertices]))
-    mesh = body_surface(cl, s, w, h, Z, 40, 6, 48, offset, section_axis=axis).mesh
+    mesh = body_surface(
+        cl, s, w, h, Z, 40, rings_per_segment=6, points_per_ring=48, offset=offset, section_axis=axis
+    ).mesh
     at_vertices, _ = tree.query(mesh.vertices)
     at_faces, _ = tree.query(mesh.triangles_center)
     assert mesh.is_watertight
@@ -75,21 +89,24 @@ def test_offset_surface_stays_at_the_offset_around_a_tail_edge_and_a_snout(offse
 
 
 def test_enclosed_momentum_of_a_linear_field():
-    """int rho (U0 + G x) dV = rho (U0 V + G int x dV), with V and int x from trimesh."""
+    """int rho (U0 + G x) dV = rho (U0 V + G int x dV), with V and int x from trimesh; the
+    transport term of reference points moving at a uniform velocity is that velocity's part
+    across the centreline dotted with P x n, per segment (the part along it drops out)."""
     surf, cl, s, _ = _larva_surface(1e-4)
     q = cv.enclosed_quadrature(surf, 2, 4, 2)
     U0, G, rho = np.array([0.1, -0.2, 0.05]), np.array([[1.0, 2.0, 0.0], [0.0, -1.0, 3.0], [0.5, 0.0, 0.0]]), 1000.0
     u = U0 + q["points"] @ G.T
     station = (
         lambda x: np.interp(x, s, cl[:, 0])[:, None] * [1, 0, 0] + np.interp(x, s, cl[:, 1])[:, None] * [0, 1, 0],
-        lambda x: np.zeros((len(x), 3)),
+        lambda x: np.tile([0.3, -0.2, 0.0], (len(x), 1)),  # along the (x) centreline and across it
         lambda x: np.tile([1.0, 0, 0], (len(x), 1)),
     )
-    P, L, T = cv.enclosed_momentum(q, u, rho, *station, Z, 40)
+    P, L, T = cv.enclosed_momentum(q, u, rho=rho, stations=station, normal=Z, n_seg=40)
     V, xbar = surf.mesh.volume, surf.mesh.center_mass
     # the quadrature spans bilinear quads, the mesh their two triangles: equal to ~1e-8
     np.testing.assert_allclose(P.sum(0), rho * (U0 * V + G @ xbar * V), rtol=1e-7)
-    assert np.all(T == 0)  # reference points at rest
+    np.testing.assert_allclose(T, np.cross(P, Z) @ [0.0, -0.2, 0.0], rtol=1e-12, atol=1e-15 * np.abs(P).max())
+    assert np.abs(T).max() > 0.1 * np.abs(P).max() * 0.2
 
 
 def test_angular_momentum_of_a_rotating_straight_body():
@@ -99,7 +116,7 @@ def test_angular_momentum_of_a_rotating_straight_body():
     s = np.linspace(0, 1.0, n)
     width, height = np.full(n, 0.2), np.full(n, 0.1)
     cl = np.stack([s, 0 * s, 0 * s], 1)
-    surf = body_surface(cl, s, width, height, Z, 10, 4, 64, 0.0)
+    surf = body_surface(cl, s, width, height, Z, 10, rings_per_segment=4, points_per_ring=64, offset=0.0)
     q = cv.enclosed_quadrature(surf, 2, 4, 2)
     w, rho = 0.7, 2.0
     x = q["points"]
@@ -109,7 +126,7 @@ def test_angular_momentum_of_a_rotating_straight_body():
         lambda v: w * np.stack([0 * v, v, 0 * v], 1),
         lambda v: np.tile([1.0, 0, 0], (len(v), 1)),
     )
-    _, L, _ = cv.enclosed_momentum(q, u, rho, *station, Z, 10)
+    _, L, _ = cv.enclosed_momentum(q, u, rho=rho, stations=station, normal=Z, n_seg=10)
     I = surf.mesh.moment_inertia  # about the centre of mass, unit density
     int_y2 = 0.5 * (I[0, 0] + I[2, 2] - I[1, 1])
     assert L.sum() == pytest.approx(rho * w * int_y2, rel=1e-9)
@@ -122,7 +139,7 @@ def test_angular_momentum_of_a_rotating_straight_body():
         (morph.density * morph.area).values,
         (morph.density * morph.second_moment).values,
         Z,
-        surf.segment_edges,
+        edges=surf.segment_edges,
     )
     assert L_b.sum() == pytest.approx(rho * w * np.pi * 0.2**3 * 0.1 / 64, rel=1e-9)
     np.testing.assert_allclose(P_b.sum(0), [0, rho * np.pi * 0.2 * 0.1 / 4 * w * 0.5, 0], rtol=1e-9, atol=1e-15)
@@ -154,7 +171,9 @@ def test_surface_velocity_of_rigid_motions():
 
     def build(t):
         x = cl @ rot(t).T + U * t
-        return body_surface(x, s, m.width.values, m.height.values, Z, 40, 6, 48, 5e-5)
+        return body_surface(
+            x, s, m.width.values, m.height.values, Z, 40, rings_per_segment=6, points_per_ring=48, offset=5e-5
+        )
 
     v = cv.surface_velocity(build, 0.0, 1e-6)
     x = build(0.0).mesh.triangles_center
@@ -210,11 +229,11 @@ def test_accelerating_sphere_force_on_the_body_is_exact(sphere, cells):
         kin,
         frame,
         morph,
-        CFDUnits(),
-        sp.rho,
-        sp.mu,
-        SurfaceParameters(cells, "cells", 20, 6, 48),
-        ControlVolume(True, 2.0),
+        units=CFDUnits(),
+        fluid_density=sp.rho,
+        viscosity=sp.mu,
+        surface=SurfaceParameters(cells, "cells", 20, 6, 48),
+        control=ControlVolume(True, 2.0),
     )
     ff = gather_ibamr([ch])
     exact = np.array([sp.exact_force(t) for t in times])
@@ -245,11 +264,11 @@ def test_chunking_gives_byte_identical_output(sphere, tmp_path):
                 kin,
                 frame,
                 morph,
-                CFDUnits(),
-                sp.rho,
-                sp.mu,
-                SurfaceParameters(2.0, "cells", 10, 4, 24),
-                ControlVolume(True, 1.0),
+                units=CFDUnits(),
+                fluid_density=sp.rho,
+                viscosity=sp.mu,
+                surface=SurfaceParameters(2.0, "cells", 10, 4, 24),
+                control=ControlVolume(True, 1.0),
                 finest=sp.cell,
             )
             p = tmp_path / f"c{n}_{len(chunks)}.nc"
@@ -271,9 +290,9 @@ def test_balance_of_a_known_field_around_the_real_eel_motion(tmp_path):
     and the gather leaves it out of the forces and of every time derivative."""
     from pathlib import Path
 
-    from fishbeam.eel3d import eel_inputs, table_names
-    from fishbeam.frames import head_frame
-    from fishbeam.reference.dumps import uniform_hierarchy, write_dumps
+    from fishbeam.body.eel3d import eel_inputs, table_names
+    from fishbeam.body.frames import head_frame
+    from fishbeam.validation.reference.dumps import uniform_hierarchy, write_dumps
 
     run = Path(__file__).parents[1] / "data" / "ibamr-eel3d"
     n = table_names(run)
@@ -284,7 +303,7 @@ def test_balance_of_a_known_field_around_the_real_eel_motion(tmp_path):
         n["rot"],
         n["trans"],
         run / "viz_eel3d" / "visit_dump.00040",
-        run / "console.log",
+        console_log=run / "console.log",
     )
     frame = head_frame(kin, morph)
     times = np.array([0.0, 0.04, 0.08, 0.12, 0.16, 0.2])
@@ -308,11 +327,11 @@ def test_balance_of_a_known_field_around_the_real_eel_motion(tmp_path):
         kin,
         frame,
         morph,
-        CFDUnits(nondimensional=True),
-        1.0,
-        1e-12,
-        SurfaceParameters(2.0, "cells"),
-        ControlVolume(True, 2.0),
+        units=CFDUnits(nondimensional=True),
+        fluid_density=1.0,
+        viscosity=1e-12,
+        surface=SurfaceParameters(2.0, "cells"),
+        control=ControlVolume(True, 2.0),
         finest=0.015625,
     )
     assert list(ch.impulsive_start.values) == [1, 0, 0, 0, 0, 0]
@@ -323,14 +342,18 @@ def test_balance_of_a_known_field_around_the_real_eel_motion(tmp_path):
     with pytest.raises(InputError, match="impulsive start"):  # one dump left: nothing to differentiate
         gather_ibamr([ch.isel(time=[0, 1])])
     ch, times = ch.isel(time=slice(1, None)), times[1:]
-    seg = 2 * ch.s.values[0]
-    P_in = ch.enclosed_momentum.values.sum(1) * seg
-    closure = (ch.surface_force.values.sum(1) - ch.momentum_flux.values.sum(1)) * seg - cv.time_rate(P_in, times)[0]
-    P_b = ch.body_momentum.values.sum(1) * seg
+    seg = segment_lengths(ch)[None, :, None]  # per segment, from the stored edges
+
+    def total(v):
+        return (v * seg).sum(1)
+
+    P_in = total(ch.enclosed_momentum.values)
+    closure = total(ch.surface_force.values - ch.momentum_flux.values) - cv.time_rate(P_in, times)[0]
+    P_b = total(ch.body_momentum.values)
     rate = cv.time_rate(P_in - P_b, times)[0]
-    np.testing.assert_allclose(ff.momentum_rate.values.sum(1) * seg, rate, rtol=1e-9, atol=1e-12 * np.abs(rate).max())
+    np.testing.assert_allclose(total(ff.momentum_rate.values), rate, rtol=1e-9, atol=1e-12 * np.abs(rate).max())
     exact = -(P_in @ G.T)
-    flux = np.abs(ch.momentum_flux.values.sum(1) * seg).max()
+    flux = np.abs(total(ch.momentum_flux.values)).max()
     err = np.linalg.norm(closure - exact, axis=1) / np.linalg.norm(exact, axis=1)
     assert err[1:-1].max() < 0.03 and err.max() < 0.06  # second order inside, one-sided at the ends
     assert flux > 10 * np.abs(closure - exact).max()  # the terms themselves are far larger
@@ -350,7 +373,7 @@ def accelerated(tmp_path_factory):
 
 
 def _accelerated_forces(accelerated, folder, reference):
-    from fishbeam.fluidforces import PressureReference
+    from fishbeam.fluid.ibamr.extraction import PressureReference
 
     flow, times, root, kin, morph, frame = accelerated
     ch = ibamr_chunk(
@@ -358,11 +381,11 @@ def _accelerated_forces(accelerated, folder, reference):
         kin,
         frame,
         morph,
-        CFDUnits(nondimensional=True),
-        flow.rho,
-        1e-6,
-        SurfaceParameters(3.0, "cells", 20, 6, 48),
-        ControlVolume(True, 1.5),
+        units=CFDUnits(nondimensional=True),
+        fluid_density=flow.rho,
+        viscosity=1e-6,
+        surface=SurfaceParameters(3.0, "cells", 20, 6, 48),
+        control=ControlVolume(True, 1.5),
         finest=flow.cell,
         pressure_reference=PressureReference(*reference),
     )
@@ -376,7 +399,8 @@ def test_segment_balances_are_closed_in_a_uniformly_accelerating_flow(accelerate
     exact answer is computed with the same constant); without the annular faces it is not."""
     flow, times = accelerated[:2]
     ch, ff = _accelerated_forces(accelerated, "viz", reference)
-    edges = ff.s.values[0] * 2 * np.arange(ff.sizes["s"] + 1)
+    edges = np.append(ff.s_bounds.values[:, 0], ff.s_bounds.values[-1, 1])
+    np.testing.assert_allclose(edges, np.linspace(0.0, edges[-1], ff.sizes["s"] + 1), rtol=1e-12)  # uniform
     seg = np.diff(edges)
     p_ref = ch.pressure_reference.values
     if reference[0] == "far_field":  # the median over the box's faces: the pressure at its centre
@@ -410,16 +434,23 @@ def test_a_constant_added_to_the_pressure_changes_nothing(accelerated):
 
 
 def test_flow_route_gives_the_internal_forces_of_a_body_carried_by_the_flow(accelerated):
-    """The flow route (fishbeam.flowroute) on the same flow: the body needs no force to follow
+    """The flow route (fishbeam.fluid.ibamr.flowroute) on the same flow: the body needs no force to follow
     it (f = rho Du/Dt + grad p - mu lap u vanishes at every grid point, to round-off), and what it
     transmits across each section is the pressure there: N = p A, Q = 0, and M the couple of the
     pressure's variation across the section, all exact."""
-    from fishbeam.flowroute import flow_internal_forces
+    from fishbeam.fluid.ibamr.flowroute import flow_internal_forces
 
     flow, times, root, kin, morph, frame = accelerated
     stations = np.linspace(0.0, flow.length, 21)
     fl = flow_internal_forces(
-        list_dumps(root / "viz"), kin, frame, morph, CFDUnits(nondimensional=True), flow.rho, 1e-6, stations
+        list_dumps(root / "viz"),
+        kin,
+        frame,
+        morph,
+        units=CFDUnits(nondimensional=True),
+        fluid_density=flow.rho,
+        viscosity=1e-6,
+        stations=stations,
     )
     assert fl.sizes["time"] == 3 and fl.region_points.values.min() > 1000
     for k, t in enumerate(fl.time.values):

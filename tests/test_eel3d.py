@@ -6,13 +6,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fishbeam.eel3d import EelRun, eel_inputs, read_vertex, structure_volume, table_names
-from fishbeam.fluidforces import SurfaceParameters, finest_cell
+from fishbeam.body.eel3d import EelRun, eel_inputs, read_vertex, structure_volume, table_names
+from fishbeam.fluid.ibamr.extraction import SurfaceParameters, finest_cell
 from fishbeam.units import CFDUnits
-from fishbeam.ibamr import list_dumps
+from fishbeam.fluid.ibamr.reader import list_dumps
 from fishbeam.io import InputError
-from fishbeam.kinematics import KinematicsInterpolator, time_precision
-from fishbeam.validation import interior_velocity_check
+from fishbeam.body.kinematics import KinematicsInterpolator, time_precision
+from fishbeam.validation.eel3d import interior_velocity_check
 
 RUN = Path(__file__).parents[1] / "data" / "ibamr-eel3d"
 
@@ -27,7 +27,7 @@ def eel():
         n["rot"],
         n["trans"],
         RUN / "viz_eel3d" / "visit_dump.00040",
-        RUN / "console.log",
+        console_log=RUN / "console.log",
     )
     return kin, morph, info
 
@@ -118,8 +118,8 @@ def test_bad_eel_files_are_refused(tmp_path):
 
 def test_eel3d_inputs_command_writes_files_the_stages_accept(tmp_path):
     from fishbeam.cli import main
-    from fishbeam.kinematics import open_kinematics
-    from fishbeam.morphology import open_morphology
+    from fishbeam.body.kinematics import open_kinematics
+    from fishbeam.body.morphology import open_morphology
 
     assert main(["eel3d-inputs", str(RUN), str(tmp_path)]) == 0
     kin, morph = open_kinematics(tmp_path / "kinematics.nc"), open_morphology(tmp_path / "morphology.nc")
@@ -171,7 +171,7 @@ def test_eel3d_inputs_command_names_what_is_wrong(tmp_path, capsys):
 def test_a_body_the_grid_cannot_resolve_is_refused(eel):
     """The eel's dumps read with a wrong length unit (1 CFD unit = 1 km: the body is 0.064
     finest cells long) are refused before any dump is read, with the numbers."""
-    from fishbeam.frames import head_frame
+    from fishbeam.body.frames import head_frame
     from fishbeam.stages.ibamr import fluid_chunk
 
     kin, morph, _ = eel
@@ -186,8 +186,8 @@ def test_an_offset_whose_surface_overlaps_in_the_bend_is_refused_and_a_large_one
     4.5 cells, past the studied 2-4 cells, runs with a warning; 3 cells runs silently."""
     import warnings
 
-    from fishbeam.fluidforces import GridChecks, bend_overlap, ibamr_chunk
-    from fishbeam.frames import head_frame
+    from fishbeam.fluid.ibamr.extraction import GridChecks, bend_overlap, ibamr_chunk
+    from fishbeam.body.frames import head_frame
 
     kin, morph, _ = eel
     frame = head_frame(kin, morph)
@@ -196,7 +196,16 @@ def test_an_offset_whose_surface_overlaps_in_the_bend_is_refused_and_a_large_one
 
     def run(cells, checks=GridChecks()):
         return ibamr_chunk(
-            dump, kin, frame, morph, units, 1.0, 1e-3, SurfaceParameters(cells, "cells"), _cv(False), checks=checks
+            dump,
+            kin,
+            frame,
+            morph,
+            units=units,
+            fluid_density=1.0,
+            viscosity=1e-3,
+            surface=SurfaceParameters(cells, "cells"),
+            control=_cv(False),
+            checks=checks,
         )
 
     with pytest.raises(InputError, match=r"offset surface of neighbouring sections overlaps \(curvature"):
@@ -214,7 +223,7 @@ def test_an_offset_whose_surface_overlaps_in_the_bend_is_refused_and_a_large_one
 
 
 def test_a_surface_outside_the_finest_level_is_refused():
-    from fishbeam.fluidforces import GridChecks
+    from fishbeam.fluid.ibamr.extraction import GridChecks
 
     checks = GridChecks()
     checks.levels(np.full(100, 2), 2, "dump")  # every face on the finest level: accepted
@@ -226,6 +235,6 @@ def test_a_surface_outside_the_finest_level_is_refused():
 
 
 def _cv(enabled):
-    from fishbeam.fluidforces import ControlVolume
+    from fishbeam.fluid.ibamr.extraction import ControlVolume
 
     return ControlVolume(enabled)

@@ -8,15 +8,15 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from fishbeam.amr import Sampler
-from fishbeam.fluidforces import SurfaceParameters, fluid_forces
+from fishbeam.fluid.ibamr.sampler import Sampler
+from fishbeam.fluid.ibamr.extraction import SurfaceParameters, fluid_forces
 from fishbeam.units import CFDUnits
-from fishbeam.ibamr import VisItDump, list_dumps
+from fishbeam.fluid.ibamr.reader import VisItDump, list_dumps
 from fishbeam.io import InputError
-from fishbeam.morphology import make_morphology
-from fishbeam.reference import flows
-from fishbeam.reference.dumps import uniform_hierarchy, write_visit_dump
-from fishbeam.reference.stokeslet_body import StokesletBody
+from fishbeam.body.morphology import make_morphology
+from fishbeam.validation.reference import flows
+from fishbeam.validation.reference.dumps import uniform_hierarchy, write_visit_dump
+from fishbeam.validation.reference.stokeslet_body import StokesletBody
 
 REAL = Path(__file__).parents[1] / "data" / "ibamr-eel3d" / "viz_eel3d"
 FINE = SurfaceParameters(offset=2e-5, offset_unit="m", n_segments=80, rings_per_segment=6, points_per_ring=96)
@@ -144,16 +144,18 @@ def _sphere_case(tmp_path, flow, ncell_coarse=(10, 6, 6)):
 
 def test_uniform_pressure_gives_zero_force(tmp_path):
     a, kin, morph, folder = _sphere_case(tmp_path, lambda x: flows.uniform(x, 1e3))
-    ff = fluid_forces([folder], kin, morph, CFDUnits(), 1e-3, SurfaceParameters(offset=1e-4, offset_unit="m"))
+    ff = fluid_forces(
+        [folder], kin, morph, units=CFDUnits(), viscosity=1e-3, surface=SurfaceParameters(offset=1e-4, offset_unit="m")
+    )
     assert np.abs(ff.total_force.values).max() < 1e-12 * 1e3 * 4 * np.pi * a**2
 
 
 def test_hydrostatic_pressure_gives_buoyancy_of_mesh_volume(tmp_path):
-    from fishbeam.surface import body_surface
+    from fishbeam.fluid.ibamr.surface import body_surface
 
     a, kin, morph, folder = _sphere_case(tmp_path, lambda x: flows.hydrostatic(x, 1000.0, 9.81))
     sp = SurfaceParameters(offset=1e-4, offset_unit="m")
-    ff = fluid_forces([folder], kin, morph, CFDUnits(), 1e-3, sp)
+    ff = fluid_forces([folder], kin, morph, units=CFDUnits(), viscosity=1e-3, surface=sp)
     surf = body_surface(
         kin.centreline.values[0],
         kin.s.values,
@@ -161,9 +163,9 @@ def test_hydrostatic_pressure_gives_buoyancy_of_mesh_volume(tmp_path):
         morph.height.values,
         [0, 0, 1],
         sp.n_segments,
-        sp.rings_per_segment,
-        sp.points_per_ring,
-        sp.offset,
+        rings_per_segment=sp.rings_per_segment,
+        points_per_ring=sp.points_per_ring,
+        offset=sp.offset,
     )
     assert surf.mesh.is_watertight
     F = ff.total_force.values[0]
@@ -184,9 +186,9 @@ def test_stokes_sphere_drag_and_its_split(tmp_path):
         [folder],
         kin,
         morph,
-        CFDUnits(),
-        mu,
-        SurfaceParameters(offset=0.0, offset_unit="m", n_segments=20, rings_per_segment=4, points_per_ring=48),
+        units=CFDUnits(),
+        viscosity=mu,
+        surface=SurfaceParameters(offset=0.0, offset_unit="m", n_segments=20, rings_per_segment=4, points_per_ring=48),
     )
     assert skin.total_force.values[0, 0] == pytest.approx(drag, rel=0.01)
     assert skin.pressure_force.values[0, 0] / drag == pytest.approx(1 / 3, abs=0.01)
@@ -195,9 +197,9 @@ def test_stokes_sphere_drag_and_its_split(tmp_path):
         [folder],
         kin,
         morph,
-        CFDUnits(),
-        mu,
-        SurfaceParameters(offset=1e-4, offset_unit="m", n_segments=20, rings_per_segment=4, points_per_ring=48),
+        units=CFDUnits(),
+        viscosity=mu,
+        surface=SurfaceParameters(offset=1e-4, offset_unit="m", n_segments=20, rings_per_segment=4, points_per_ring=48),
     )
     assert off.total_force.values[0, 0] == pytest.approx(drag, rel=0.01)  # any enclosing surface
 
@@ -213,7 +215,14 @@ def stokeslet_dumps(tmp_path_factory):
 
 
 def _err(b, folder, surface=FINE, units=None):
-    ff = fluid_forces([folder], b.kinematics([-1e-3, 1e-3]), b.morphology(), units or CFDUnits(), b.viscosity, surface)
+    ff = fluid_forces(
+        [folder],
+        b.kinematics([-1e-3, 1e-3]),
+        b.morphology(),
+        units=units or CFDUnits(),
+        viscosity=b.viscosity,
+        surface=surface,
+    )
     F, ex = ff.total_force.values[0], b.net_force()
     return np.linalg.norm(F - ex) / np.linalg.norm(ex), ff
 
@@ -223,6 +232,8 @@ def test_stokeslet_body_net_force_and_segments(stokeslet_dumps):
     err, ff = _err(b, folder, SurfaceParameters())  # the workflow's default surface
     assert err < 0.01
     ds = np.diff(np.linspace(0, b.length, ff.sizes["s"] + 1))
+    np.testing.assert_allclose(np.diff(ff.s_bounds.values, axis=1)[:, 0], ds, rtol=1e-12)  # the edges stored
+    assert ff.s.attrs["bounds"] == "s_bounds"
     np.testing.assert_allclose(
         (ff.force_world.values[0] * ds[:, None]).sum(0),
         ff.total_force.values[0],
@@ -253,12 +264,14 @@ def test_cfd_units_are_converted(tmp_path):
     e_si, f_si = _err(b, si, SurfaceParameters())
     e_mm, f_mm = _err(b, mm, SurfaceParameters(), CFDUnits(1e-3, 1e-3, 1e-6))
     np.testing.assert_allclose(f_mm.total_force.values, f_si.total_force.values, rtol=1e-5)
+    assert e_mm == pytest.approx(e_si, rel=1e-4, abs=1e-9)  # the same error against the exact force
+    np.testing.assert_allclose(f_mm.s.values, f_si.s.values, rtol=1e-12)  # s in metres from both
 
 
 def test_dump_time_outside_kinematics_is_refused(stokeslet_dumps):
     b, folder = stokeslet_dumps[4]
     with pytest.raises(InputError, match="outside the kinematics"):
-        fluid_forces([folder], b.kinematics([1.0, 2.0]), b.morphology(), CFDUnits(), b.viscosity)
+        fluid_forces([folder], b.kinematics([1.0, 2.0]), b.morphology(), units=CFDUnits(), viscosity=b.viscosity)
 
 
 def test_surface_leaving_the_hierarchy_is_refused(stokeslet_dumps):
@@ -266,7 +279,7 @@ def test_surface_leaving_the_hierarchy_is_refused(stokeslet_dumps):
     kin = b.kinematics([-1e-3, 1e-3])
     kin["centreline"] = kin.centreline + xr.DataArray([0.1, 0, 0], dims="component")
     with pytest.raises(InputError, match="outside every patch"):
-        fluid_forces([folder], kin, b.morphology(), CFDUnits(), b.viscosity)
+        fluid_forces([folder], kin, b.morphology(), units=CFDUnits(), viscosity=b.viscosity)
 
 
 @pytest.mark.parametrize("dim, cell", [(2, False), (2, True), (3, True)])
@@ -312,9 +325,9 @@ def test_offset_below_one_and_a_half_cells_warns(stokeslet_dumps):
             [folder],
             b.kinematics([-1e-3, 1e-3]),
             b.morphology(),
-            CFDUnits(),
-            b.viscosity,
-            SurfaceParameters(offset=2e-5, offset_unit="m"),
+            units=CFDUnits(),
+            viscosity=b.viscosity,
+            surface=SurfaceParameters(offset=2e-5, offset_unit="m"),
         )
     assert ff.attrs["surface_offset_in_finest_cells"] == pytest.approx(2e-5 / (b.max_width / 16))
 
@@ -323,24 +336,25 @@ def test_interior_velocity_is_reported_and_a_stokeslet_interior_warns_with_the_c
     """The bundled larva's flow (regularised Stokeslets) does not move with the body inside it:
     every dump reports a misfit far above the immersed-boundary eel's (0.04-0.08 measured), and
     with the control volume switched on the gather says that the correction does not apply."""
-    from fishbeam.fluid import INTERIOR_MISFIT, gather_ibamr
-    from fishbeam.fluidforces import ControlVolume, ibamr_chunk
-    from fishbeam.frames import orientation_dataset
-    from fishbeam.ibamr import list_dumps
-    from fishbeam.reference.larva import LarvaTrial
+    from fishbeam.fluid.ibamr.gather import INTERIOR_MISFIT, gather_ibamr
+    from fishbeam.fluid.ibamr.extraction import ControlVolume, ibamr_chunk
+    from fishbeam.body.frames import orientation_dataset
+    from fishbeam.fluid.ibamr.reader import list_dumps
+    from fishbeam.validation.reference.larva import LarvaTrial
 
     larva = LarvaTrial(cycles=0.15, cells_across=4.0, n_stokeslets=40)
     larva.write_dumps(tmp_path / "viz")
     dumps = list_dumps(tmp_path / "viz")
     kin = larva.kinematics()
     units = CFDUnits(larva.cfd_length_unit, larva.cfd_time_unit, larva.cfd_mass_unit)
-    args = (dumps, kin, orientation_dataset(kin), larva.morphology(), units, 1000.0, larva.viscosity)
+    args = (dumps, kin, orientation_dataset(kin), larva.morphology())
+    fluid = {"units": units, "fluid_density": 1000.0, "viscosity": larva.viscosity}
     surface = SurfaceParameters(2.0, "cells", 20, 4, 24)
-    off = ibamr_chunk(*args, surface, ControlVolume(False))
+    off = ibamr_chunk(*args, **fluid, surface=surface, control=ControlVolume(False))
     assert off.sizes["time"] >= 3 and np.all(off.interior_velocity_misfit.values > 2 * INTERIOR_MISFIT)
     with warnings.catch_warnings():  # the correction off: nothing to warn about
         warnings.simplefilter("error", UserWarning)
         gather_ibamr([off])
-    on = ibamr_chunk(*args, surface, ControlVolume(True, 0.5))
+    on = ibamr_chunk(*args, **fluid, surface=surface, control=ControlVolume(True, 0.5))
     with pytest.warns(UserWarning, match="does not move with it"):
         gather_ibamr([on])

@@ -3,10 +3,15 @@
 import numpy as np
 import pytest
 
-from fishbeam import beam
-from fishbeam.forward import BeamModel, ConvergenceError, Loads, ReducedStepper, State, Stepper, simulate
-from fishbeam.reference.swimmer import SwimmerParameters
-from fishbeam.reference.beams import Cantilever, clamped_free_frequency, clamped_free_mode, elastica_cantilever
+from fishbeam.mechanics import beam
+from fishbeam.mechanics.forward import BeamModel, ConvergenceError, Loads, CondensedStepper, State, Stepper, simulate
+from fishbeam.validation.reference.swimmer import SwimmerParameters
+from fishbeam.validation.reference.beams import (
+    Cantilever,
+    clamped_free_frequency,
+    clamped_free_mode,
+    elastica_cantilever,
+)
 
 
 def test_elastica_solver_against_small_load_linear_theory():
@@ -114,7 +119,7 @@ def test_reduced_jacobian_is_the_derivative_of_its_residual():
     """The reduced system's banded Jacobian (15 column groups) against central differences of
     every column: no coupling outside the band it assumes, same entries."""
     for model, loads in (_driven_free_free(13), (Cantilever().model(12), Cantilever().loads(12))):
-        st = ReducedStepper(model, 1e-3)
+        st = CondensedStepper(model, 1e-3)
         old = State.at_rest(model.n)
         x = st.pack(old) + 1e-3 * np.random.default_rng(1).standard_normal(st.size)
         ld = loads(1e-3)
@@ -149,7 +154,7 @@ def test_reduced_and_method_solutions_agree(case):
 
 def test_reduced_newton_failure_names_step_and_residual():
     model, loads = _driven_free_free(10)
-    st = ReducedStepper(model, 1e-4, max_iter=1, tol=1e-30)
+    st = CondensedStepper(model, 1e-4, max_iter=1, tol=1e-30)
     with pytest.raises(ConvergenceError, match=r"step 3 .*residual"):
         st.step(State.at_rest(model.n), loads(3e-4), 3e-4, 3)
 

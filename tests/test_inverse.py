@@ -4,13 +4,13 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from fishbeam.derivatives import time_derivatives
-from fishbeam.frames import head_frame, world_to_head
-from fishbeam.inverse import reconstruct
-from fishbeam.morphology import make_morphology
-from fishbeam.power import power
-from fishbeam.splines import ControlSpline
-from fishbeam.validation import cycle_mask, max_error_percent, reconstruct_reference
+from fishbeam.body.derivatives import time_derivatives
+from fishbeam.body.frames import head_frame, world_to_head
+from fishbeam.mechanics.inverse import reconstruct
+from fishbeam.body.morphology import make_morphology
+from fishbeam.mechanics.power import power
+from fishbeam.mechanics.splines import ControlSpline
+from fishbeam.validation.beams import cycle_mask, max_error_percent, reconstruct_reference
 
 
 def _rotation(axis, angle):
@@ -175,7 +175,7 @@ def test_per_frame_plane_equals_global_for_planar_motion(swimmer):
 
 
 def test_dominant_period_of_a_beat_and_of_a_partial_cycle():
-    from fishbeam.signals import dominant_period
+    from fishbeam.body.signals import dominant_period
 
     t = np.linspace(0, 1.0, 201)[:-1]
     beat = np.sin(2 * np.pi * 5 * t)[:, None] * np.ones((1, 3))

@@ -5,8 +5,8 @@ import pytest
 import xarray as xr
 
 from fishbeam.io import InputError, attrs, open_checked, save_dataset, stage_parameters
-from fishbeam.morphology import make_morphology, open_morphology
-from fishbeam.kinematics import open_kinematics
+from fishbeam.body.morphology import make_morphology, open_morphology
+from fishbeam.body.kinematics import open_kinematics
 
 
 def _kin(values=None, units="m"):
@@ -71,7 +71,7 @@ def test_failed_write_leaves_nothing_behind(tmp_path):
 
 
 def test_resampling_matches_np_interp_and_refuses_disjoint_times():
-    from fishbeam.loads import _interp_s, overlap
+    from fishbeam.fluid.regrid import _interp_s, overlap
 
     rng = np.random.default_rng(0)
     s_src, s_dst = np.sort(rng.uniform(0, 1, 9)), np.linspace(-0.1, 1.1, 37)
@@ -104,7 +104,7 @@ def _forces_file(path, s_scale=1.0, t_scale=1.0, s_units="m", t_units="s", times
 
 
 def test_precomputed_file_units_are_converted_and_checked(tmp_path):
-    from fishbeam.fluid import precomputed
+    from fishbeam.fluid.precomputed import precomputed
 
     kin = _kin()
     si = precomputed(_forces_file(tmp_path / "si.nc"), kin)

@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from fishbeam.frames import orientation_dataset
+from fishbeam.body.frames import orientation_dataset
 from fishbeam.io import InputError
-from fishbeam.morphology import make_morphology
-from fishbeam.reduced import ResistiveCoefficients, added_mass, ellipse_perimeter, reduced_fluid_forces
-from fishbeam.reference.larva import LarvaTrial
+from fishbeam.body.morphology import make_morphology
+from fishbeam.fluid.reduced_order import ResistiveCoefficients, added_mass, ellipse_perimeter, reduced_fluid_forces
+from fishbeam.validation.reference.larva import LarvaTrial
 
 L, W, H = 4e-3, 4e-4, 5e-4
 RHO, MU = 1000.0, 1e-3
@@ -17,7 +17,9 @@ RHO, MU = 1000.0, 1e-3
 def reduced(kin, morph, model, rho, mu, c=ResistiveCoefficients()):
     """The reduced-order source with the head frame of the kinematics (as the workflow's
     fictitious stage gives it)."""
-    return reduced_fluid_forces(kin, orientation_dataset(kin), morph, model, rho, mu, c)
+    return reduced_fluid_forces(
+        kin, orientation_dataset(kin), morph, model, fluid_density=rho, viscosity=mu, coefficients=c
+    )
 
 
 def straight(motion, t):

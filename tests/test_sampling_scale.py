@@ -7,13 +7,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fishbeam import amr
-from fishbeam import controlvolume as cv
-from fishbeam.amr import Sampler, WholeFieldSampler
-from fishbeam.ibamr import VisItDump
-from fishbeam.morphology import larva_morphology
-from fishbeam.reference.dumps import tiled_hierarchy, write_visit_dump
-from fishbeam.surface import body_surface
+from fishbeam.fluid.ibamr import sampler as amr
+from fishbeam.fluid.ibamr import controlvolume as cv
+from fishbeam.fluid.ibamr.sampler import Sampler, WholeFieldSampler
+from fishbeam.fluid.ibamr.reader import VisItDump
+from fishbeam.body.morphology import larva_morphology
+from fishbeam.validation.reference.dumps import tiled_hierarchy, write_visit_dump
+from fishbeam.fluid.ibamr.surface import body_surface
 
 REAL = Path(__file__).parents[1] / "data" / "ibamr-eel3d" / "viz_eel3d"
 
@@ -130,7 +130,17 @@ def _larva_surface(offset):
     m = larva_morphology()
     s = m.s.values
     cl = np.stack([s, 2e-4 * np.sin(2 * np.pi * s / s[-1]), 0 * s], 1)
-    return body_surface(cl, s, m.width.values, m.height.values, np.array([0.0, 0, 1]), 40, 6, 48, offset)
+    return body_surface(
+        cl,
+        s,
+        m.width.values,
+        m.height.values,
+        np.array([0.0, 0, 1]),
+        40,
+        rings_per_segment=6,
+        points_per_ring=48,
+        offset=offset,
+    )
 
 
 def test_zoned_quadrature_is_exact_for_volume_and_linear_fields():
@@ -173,7 +183,7 @@ def test_quadrature_counts_follow_the_cells():
 def test_memory_error_names_the_dump_and_the_point_set(monkeypatch):
     """Out of memory while sampling: the message names the dump folder, the variable, what was being
     sampled and what to change."""
-    from fishbeam.fluidforces import _sample
+    from fishbeam.fluid.ibamr.extraction import _sample
 
     d = VisItDump.open(REAL / "visit_dump.00040")
     s = Sampler(d, "U")

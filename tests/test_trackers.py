@@ -9,8 +9,8 @@ import pandas as pd
 import pytest
 
 from fishbeam.io import InputError
-from fishbeam.kinematics import check_arc_length
-from fishbeam.trackers import ImportSettings, Tracks, clean, import_kinematics, resample
+from fishbeam.body.kinematics import check_arc_length
+from fishbeam.body.trackers import ImportSettings, Tracks, clean, import_kinematics, resample
 
 L = 4e-3  # body length [m]
 FPS = 500.0
@@ -202,7 +202,7 @@ def test_multi_animal_dlc_csv_names_its_individual(motion, tmp_path):
 
 def test_command_line_import(motion, tmp_path):
     from fishbeam.cli import main
-    from fishbeam.kinematics import open_kinematics
+    from fishbeam.body.kinematics import open_kinematics
 
     t, keys, pixels, lik = motion
     np.save(tmp_path / "k.npy", pixels)

@@ -5,11 +5,11 @@ import pytest
 import xarray as xr
 from scipy.special import ndtri
 
-from fishbeam import uncertainty as unc
-from fishbeam.frames import head_frame, world_to_head
-from fishbeam.inverse import reconstruct
+from fishbeam.mechanics import uncertainty as unc
+from fishbeam.body.frames import head_frame, world_to_head
+from fishbeam.mechanics.inverse import reconstruct
 from fishbeam.io import InputError
-from fishbeam.validation import cycle_mask
+from fishbeam.validation.beams import cycle_mask
 
 
 def test_noise_has_the_stated_size_and_time_correlation():
@@ -32,7 +32,7 @@ def test_noise_has_the_stated_size_and_time_correlation():
 def test_keypoint_noise_is_a_smooth_midline_through_independent_keypoint_errors():
     t = np.arange(4000) * 1e-3
     s = np.linspace(0.0, 2.0, 81)  # keypoints at every 10th node
-    e = unc.TrackingNoise(0.5, keypoints=9).sample(t, s, np.random.default_rng(5))[..., 1]
+    e = unc.TrackingNoise(0.5, keypoints=9, correlation_time=0.0).sample(t, s, np.random.default_rng(5))[..., 1]
     at_keys = e[:, ::10]
     assert abs(at_keys.std() / 0.5 - 1.0) < 0.02
     c = np.corrcoef(at_keys.T)

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 import xarray as xr
+import yaml
 
 from conftest import ROOT, copy_project, planned_rules, smk
 
@@ -73,29 +74,36 @@ def test_full_default_run_within_time_and_bars(ran):
             "uncertainty.pdf",
         ):
             assert (res / trial / f).stat().st_size > 0
+    # the bars: config/config.yaml is their one statement; every summary records the one it used
+    bars = yaml.safe_load((project / "config/config.yaml").read_text())["validation"]
     cant = json.loads((res / "validation/cantilever.json").read_text())
-    assert cant["error_fraction_of_length"] < 0.002 and len(cant["refinement"]) >= 3
+    assert cant["bar_fraction_of_length"] == bars["cantilever"]["bar_fraction_of_length"]
+    assert cant["error_fraction_of_length"] < cant["bar_fraction_of_length"] and len(cant["refinement"]) >= 3
     rec = json.loads((res / "validation/reconstruction.json").read_text())
-    assert rec["normal_force"]["max_error_percent_of_peak"] < 2.0
-    assert rec["shear_force"]["max_error_percent_of_peak"] < 2.0
-    assert rec["bending_moment"]["max_error_percent_of_peak"] < 0.3
+    for q, bar in bars["swimmer"]["bars_percent"].items():
+        assert rec[q]["bar_percent"] == bar and rec[q]["max_error_percent_of_peak"] < bar, q
     off = json.loads((res / "validation/offset.json").read_text())
-    assert off["smallest_offset_below_1_percent"] is not None
+    assert off["bar_percent"] == bars["offset_study"]["bar_percent"]
+    assert off["chosen_error_percent"] < off["bar_percent"]
+    assert off["smallest_offset_below_bar"] <= off["chosen_offset"]  # the configured offset is among those below
     cmp_ = json.loads((res / "validation/larva_comparison.json").read_text())
     assert cmp_["bending_moment"]["rms_difference_percent_of_reference_peak"] < 5.0
     red = json.loads((res / "validation/reduced_comparison.json").read_text())
     assert set(red) == {"RFT", "EBT"}
     eel = json.loads((res / "validation/ibamr_eel3d.json").read_text())
     by_offset = {r["offset_cells"]: r for r in eel["offsets"]}
-    assert by_offset[2.0]["max_corrected_error_over_peak"] <= 0.4
-    assert by_offset[3.0]["max_corrected_error_over_peak"] <= 0.35  # the trial's configured offset
+    for o, bar in bars["ibamr_eel3d"]["bars"].items():  # 3 cells: the trial's configured offset
+        assert eel["bars"][str(float(o))] == bar and by_offset[float(o)]["max_corrected_error_over_peak"] <= bar
     assert eel["passed"] == {"2.0": True, "3.0": True}
     assert min(by_offset[3.0]["raw_over_ibamr_magnitude"]) > 1.4  # the raw traction is far off: the point
     # the second route: N, Q, M straight from the flow, against the inverse at every dump
     inner = json.loads((res / "validation/ibamr_eel3d_internal.json").read_text())
     assert [round(d["time"], 6) for d in inner["dumps"]] == [0.04, 0.08, 0.12, 0.16, 0.2]
-    assert inner["largest_inverse_M_max_over_peak"] <= 0.05 and inner["largest_inverse_M_rms_over_peak"] <= 0.03
-    assert inner["largest_inverse_Q_max_over_peak"] <= 0.05
+    ib = bars["ibamr_eel3d"]["internal_bars"]
+    assert inner["bars"] == ib
+    assert inner["largest_inverse_M_max_over_peak"] <= ib["m_max"]
+    assert inner["largest_inverse_M_rms_over_peak"] <= ib["m_rms"]
+    assert inner["largest_inverse_Q_max_over_peak"] <= ib["q_max"]
     assert inner["passed"] == {"m_max": True, "m_rms": True, "q_max": True}
     # what the correction does: the inverse on the raw traction is far from the flow's M
     assert inner["largest_inverse_raw_traction_M_max_over_peak"] > 2 * inner["largest_inverse_M_max_over_peak"]
@@ -198,27 +206,6 @@ def _executed_rules(result):
     return set(re.findall(r"^(?:local)?(?:rule|checkpoint) (\w+):", result.stdout + result.stderr, re.M))
 
 
-def test_chunking_change_reruns_only_the_chunks_and_their_gathers(ran, tmp_path):
-    """fluid.dumps_per_chunk changes how the dumps are split into jobs, not a number: the chunks
-    and gathers re-run (their gathered files byte-identical), nothing after them (the gathers
-    are checkpoints). Run, not dry-run: only after a gather has run can Snakemake compare its
-    file's checksum, so a dry run still lists the jobs downstream."""
-    project, _ = ran
-    eel = ["results/eel3d/maps.png", "results/eel3d/uncertainty.png", "results/validation/ibamr_eel3d.json"]
-    gathered = sorted(project.glob("results/eel3d/**/fluid_forces*.nc"))
-    before = {f: f.read_bytes() for f in gathered}
-    after = {f: f.stat().st_mtime for f in (project / p for p in eel)}
-    extraction = {"fluid_forces_chunk", "fluid_forces", "fluid_forces_offset_chunk", "fluid_forces_offset"}
-    chunks = tmp_path / "chunks.yaml"
-    chunks.write_text("fluid:\n  dumps_per_chunk: 7\n")
-    for how in (["--configfile", str(chunks)], []):  # changed, then back (the state other tests expect)
-        r = smk(project, "--cores", "2", *eel, *how)  # targets first: --configfile takes the rest
-        assert _executed_rules(r) == extraction, r.stdout[-2000:]
-        assert {f: f.read_bytes() for f in gathered} == before
-        assert {f: f.stat().st_mtime for f in after} == after
-    assert planned_rules(project, *eel) == set()
-
-
 def _imported_modules(project, script):
     """fishbeam modules a workflow script really imports: its import statements executed in a
     fresh interpreter (an independent measurement of what the workflow derives from the source)."""
@@ -283,9 +270,18 @@ def test_library_edit_reruns_exactly_the_rules_that_import_it(ran):
         return {rule_of[j] for j in out}
 
     modules = sorted(set().union(*imports.values()))
-    assert {"kinematics.py", "controlvolume.py", "fluid.py", "stages/frames.py", "eel3d.py"} <= set(modules)
-    # the head-frame stage does not run the IBAMR reader, sampler or surface code
-    assert not {"amr.py", "ibamr.py", "surface.py", "fluidforces.py"} & imports["fictitious_forces"]
+    assert {
+        "body/kinematics.py",
+        "fluid/ibamr/controlvolume.py",
+        "fluid/dataset.py",
+        "stages/frames.py",
+        "body/eel3d.py",
+    } <= set(modules)
+    # the head-frame stage runs nothing of the fluid package (IBAMR reader, sampler, surface, ...)
+    assert not any(m.startswith("fluid/") for m in imports["fictitious_forces"])
+    # every package is exercised: each holds a module whose edit is tested below (by its group)
+    packages = {m.rsplit("/", 1)[0] for m in modules if "/" in m}
+    assert {"body", "fluid", "fluid/ibamr", "mechanics", "mechanics/forward", "stages"} <= packages
     # modules imported by the same set of rules must plan the same jobs: edit one of each such
     # group (every rule and every dependency pattern is still exercised), to keep the suite short
     groups = {}
@@ -342,7 +338,9 @@ def test_single_stage_single_trial_is_one_command(ran):
         "power",
         "results/larva/power.nc",
     )
-    assert "power" in r.stdout and "larva-truth" not in r.stdout
+    stats = r.stdout.split("Job stats:")[1].split("total")[0]
+    assert re.findall(r"^(\w+)\s+(\d+)\s*$", stats, re.M) == [("power", "1")], stats
+    assert re.findall(r"^\s+output: (\S+)", r.stdout, re.M) == ["results/larva/power.nc"], r.stdout[-2000:]
 
 
 def test_summary_reports_only_what_this_run_made(ran):
@@ -498,13 +496,10 @@ def test_data_error_reaches_the_console_and_leaves_no_output(project):
     assert not (project / "results/broken/fictitious_forces.nc").exists()
 
 
-def test_empty_manifest_is_named(project):
-    empty = project / "config" / "empty.tsv"
+def test_empty_manifest_is_named(project, tmp_path):
+    empty = tmp_path / "empty.tsv"  # not in the shared project: other tests run there
     empty.write_text("")
-    try:
-        r = smk(project, "-n", "--cores", "1", "--config", f"trials={empty}", check=False)
-    finally:
-        empty.unlink()
+    r = smk(project, "-n", "--cores", "1", "--config", f"trials={empty}", check=False)
     assert r.returncode != 0 and "empty.tsv: the file is empty" in r.stdout + r.stderr
 
 
@@ -543,9 +538,10 @@ def test_every_output_variable_is_documented(ran):
 def test_uncertainty_refuses_a_nominal_result_its_inputs_do_not_give(ran):
     """uncertainty.nc starts from internal_forces.nc: a file that its inputs no longer give is named."""
 
-    from fishbeam.reduced import ResistiveCoefficients
+    from fishbeam.fluid.reduced_order import ResistiveCoefficients
     from fishbeam.stages.trial import open_trial
-    from fishbeam.uncertainty import TrackingNoise, trial_uncertainty
+    from fishbeam.mechanics.uncertainty import TrackingNoise, trial_uncertainty
+    from fishbeam.io import InputError
 
     project, _ = ran
     res = project / "results"
@@ -566,7 +562,7 @@ def test_uncertainty_refuses_a_nominal_result_its_inputs_do_not_give(ran):
     assert ok.identical(again)  # seeded: the same every run
     bad = nominal.copy()
     bad["bending_moment"] = bad.bending_moment * 1.01
-    with pytest.raises(Exception, match="internal_forces.nc: 'bending_moment' differs"):
+    with pytest.raises(InputError, match="internal_forces.nc: 'bending_moment' differs"):
         trial_uncertainty(kin, morph, fluid, bad, **kw)
 
 
@@ -699,8 +695,8 @@ def test_production_size_chunk_within_its_memory_request(cluster, tmp_path):
     benchmark of it) stays within that request."""
     import yaml
 
-    from fishbeam.reference.larva import LarvaTrial
-    from fishbeam.reference.production import write_production_dumps
+    from fishbeam.validation.reference.larva import LarvaTrial
+    from fishbeam.validation.reference.production import write_production_dumps
 
     project = copy_project(tmp_path)
     data = project / "data" / "production"
@@ -752,3 +748,24 @@ def test_production_size_chunk_within_its_memory_request(cluster, tmp_path):
         assert ds.sizes["time"] == 2 and ds.attrs["control_volume"] == 1
         assert ds.attrs["quadrature_points_per_dump"] > 100_000 and ds.patches_read.values.min() > 20
     print(f"production chunk: peak {peak:.0f} MB of {mem_mb} MB requested, {cols['s']} s")
+
+
+# Last in the file: it leaves the eel's chunk files made at another chunking (other tests of the
+# default run would see them planned).
+def test_chunking_change_reruns_only_the_chunks_and_their_gather(ran, tmp_path):
+    """fluid.dumps_per_chunk changes how the dumps are split into jobs, not a number: the chunks
+    and their gather re-run (the gathered file byte-identical), nothing after it (the gather is a
+    checkpoint). A real run: only after the gather has run can Snakemake compare its file's
+    checksum, so a dry run still lists the jobs downstream."""
+    project, _ = ran
+    eel = ["results/eel3d/maps.png", "results/validation/ibamr_eel3d_internal.json"]  # one and two stages on
+    gathered = project / "results/eel3d/fluid_forces.nc"
+    before = gathered.read_bytes()
+    after = {f: f.stat().st_mtime for f in [project / p for p in eel] + [project / "results/eel3d/internal_forces.nc"]}
+    chunks = tmp_path / "chunks.yaml"
+    chunks.write_text("fluid:\n  dumps_per_chunk: 7\n")
+    r = smk(project, "--cores", "2", *eel, "--configfile", str(chunks))  # targets first: --configfile takes the rest
+    assert _executed_rules(r) == {"fluid_forces_chunk", "fluid_forces"}, r.stdout[-2000:]
+    assert gathered.read_bytes() == before
+    assert {f: f.stat().st_mtime for f in after} == after
+    assert planned_rules(project, *eel, "--configfile", str(chunks)) == set()

@@ -8,11 +8,11 @@ is reported.
 
 ``fishbeam import-kinematics FILE --format dlc|sleap|csv|npy [--settings YAML] [options] -o OUT``:
 ``kinematics.nc`` from a tracker's midline keypoints (DeepLabCut, SLEAP, plain CSV or NumPy), see
-:mod:`fishbeam.trackers`; every option is also a key of the settings file.
+:mod:`fishbeam.body.trackers`; every option is also a key of the settings file.
 
 ``fishbeam eel3d-inputs RUN_DIR OUT_DIR``: ``kinematics.nc`` and ``morphology.nc`` of a run of
 IBAMR's ConstraintIB eel3d example (its input file, ``eel3d.vertex``, ``console.log``, the
-``Eel3d/`` tables and a ``viz_*`` dump folder in RUN_DIR), see :mod:`fishbeam.eel3d`.
+``Eel3d/`` tables and a ``viz_*`` dump folder in RUN_DIR), see :mod:`fishbeam.body.eel3d`.
 """
 
 from __future__ import annotations
@@ -21,10 +21,10 @@ import argparse
 import json
 import sys
 
-from .ibamr import VisItDump, list_dumps
-from .eel3d import eel_inputs, table_names
-from .io import InputError, save_dataset
-from .trackers import FORMATS, import_kinematics, settings_from_mapping
+from fishbeam.body.eel3d import eel_inputs, table_names
+from fishbeam.body.trackers import FORMATS, import_kinematics, settings_from_mapping
+from fishbeam.fluid.ibamr.reader import VisItDump, list_dumps
+from fishbeam.io import InputError, save_dataset
 
 
 def _fmt(v):
@@ -89,7 +89,7 @@ def eel3d_inputs(args) -> int:
             names["rot"],
             names["trans"],
             list_dumps(viz[0])[0],
-            run / "console.log",
+            console_log=run / "console.log",
         )
     except InputError as exc:
         sys.stderr.write(f"fishbeam eel3d-inputs: {exc}\n")

@@ -17,7 +17,7 @@ from typing import Mapping
 import numpy as np
 import xarray as xr
 
-from . import __version__
+from fishbeam import __version__
 
 
 class InputError(ValueError):
@@ -51,6 +51,7 @@ def check_variable(
     ds: xr.Dataset,
     name: str,
     dims: tuple[str, ...] | None,
+    *,
     units: str | None,
     source: str,
     optional: bool = False,
@@ -156,10 +157,10 @@ def open_checked(path: str | os.PathLike, spec: Mapping[str, tuple]) -> xr.Datas
     path = Path(path)
     for name, entry in spec.items():
         dims, units, *rest = entry
-        check_variable(ds, name, dims, units, str(path), optional=bool(rest and rest[0]))
+        check_variable(ds, name, dims, units=units, source=str(path), optional=bool(rest and rest[0]))
     for coord in ("time", "s"):
         if coord in ds.coords:
-            check_variable(ds, coord, None, "s" if coord == "time" else "m", str(path))
+            check_variable(ds, coord, None, units="s" if coord == "time" else "m", source=str(path))
             values = ds[coord].values
             if values.size > 1 and not np.all(np.diff(values) > 0):
                 raise InputError(f"{path}: coordinate '{coord}' is not strictly increasing")

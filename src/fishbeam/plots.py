@@ -10,7 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .io import atomic_path, replace  # noqa: E402
+from fishbeam.io import atomic_path, replace  # noqa: E402
 
 
 def save(fig, path_png, path_pdf=None):
@@ -31,7 +31,7 @@ def save(fig, path_png, path_pdf=None):
         plt.close(fig)
 
 
-def _map(ax, t, s, values, title, unit, period, length, cmap="RdBu_r", symmetric=True, vmax=None):
+def _map(ax, t, s, values, title, unit, *, period, length, cmap="RdBu_r", symmetric=True, vmax=None):
     v = np.asarray(values)
     vmax = vmax if vmax is not None else (np.nanmax(np.abs(v)) or 1.0)
     kw = dict(vmin=-vmax, vmax=vmax) if symmetric else {}
@@ -101,8 +101,26 @@ def swimmer_figures(ref, out):
     ax.set_aspect("equal")
     ax.set_title("C: selected cycle, coloured by phase")
     ax.set_xlabel("x [mm]")
-    _map(axs[1, 0], t[mask], ref.s.values, ref.elastic_moment.values[mask] * 1e9, "D: elastic moment", "nN m", T, L)
-    _map(axs[1, 1], t[mask], ref.s.values, ref.muscle_moment.values[mask] * 1e9, "E: muscle moment", "nN m", T, L)
+    _map(
+        axs[1, 0],
+        t[mask],
+        ref.s.values,
+        ref.elastic_moment.values[mask] * 1e9,
+        "D: elastic moment",
+        "nN m",
+        period=T,
+        length=L,
+    )
+    _map(
+        axs[1, 1],
+        t[mask],
+        ref.s.values,
+        ref.muscle_moment.values[mask] * 1e9,
+        "E: muscle moment",
+        "nN m",
+        period=T,
+        length=L,
+    )
     fig.tight_layout()
     return fig
 
@@ -120,10 +138,19 @@ def reconstruction_figure(out, summary):
         ref = out[f"reference_{q}"].values[mask] * k
         rec = out[f"reconstructed_{q}"].values[mask] * k
         vmax = np.abs(ref).max()
-        _map(axs[0, col], t[mask], out.s.values, ref, f"reference {label}", unit, T, L, vmax=vmax)
-        _map(axs[1, col], t[mask], out.s.values, rec, f"reconstructed {label}", unit, T, L, vmax=vmax)
+        _map(axs[0, col], t[mask], out.s.values, ref, f"reference {label}", unit, period=T, length=L, vmax=vmax)
+        _map(axs[1, col], t[mask], out.s.values, rec, f"reconstructed {label}", unit, period=T, length=L, vmax=vmax)
         e = summary[q]["max_error_percent_of_peak"]
-        _map(axs[2, col], t[mask], out.s.values, ref - rec, f"difference {label} (max {e:.2f} % of peak)", unit, T, L)
+        _map(
+            axs[2, col],
+            t[mask],
+            out.s.values,
+            ref - rec,
+            f"difference {label} (max {e:.2f} % of peak)",
+            unit,
+            period=T,
+            length=L,
+        )
     fig.tight_layout()
     return fig
 
@@ -142,11 +169,20 @@ def trial_maps(kin_frame, internal, power, period, length, nondimensional=False)
         kin_frame.curvature.sel(time=internal.time).values * length,
         "curvature",
         "kappa l [-]",
-        period,
-        length,
+        period=period,
+        length=length,
     )
     k, u = scale(1e9, "nN m")
-    _map(axs[0, 1], t, internal.s.values, internal.bending_moment.values * k, "bending moment M", u, period, length)
+    _map(
+        axs[0, 1],
+        t,
+        internal.s.values,
+        internal.bending_moment.values * k,
+        "bending moment M",
+        u,
+        period=period,
+        length=length,
+    )
     k, u = scale(1e6, "uW m-1")
     _map(
         axs[1, 0],
@@ -155,8 +191,8 @@ def trial_maps(kin_frame, internal, power, period, length, nondimensional=False)
         power.fluid_power.values * k,
         "power to the fluid (S17)",
         u,
-        period,
-        length,
+        period=period,
+        length=length,
     )
     k, u = scale(1e3, "mN m-1")
     _map(
@@ -166,8 +202,8 @@ def trial_maps(kin_frame, internal, power, period, length, nondimensional=False)
         internal.fluid_force.sel(component="y").values * k,
         "lateral fluid force (head frame)",
         u,
-        period,
-        length,
+        period=period,
+        length=length,
     )
     if nondimensional:
         fig.suptitle("nondimensional CFD units")
@@ -201,12 +237,12 @@ def offset_figure(table, chosen, grid=None):
     return fig
 
 
-def comparison_figure(a, b, label_a, label_b, period, length, title):
+def comparison_figure(a, b, label_a, label_b, period, length, *, title):
     """Method Fig. S5: two bending-moment maps side by side, and slices at one time and place."""
     fig, axs = plt.subplots(2, 2, figsize=(12, 8))
     vmax = max(np.abs(a.values).max(), np.abs(b.values).max()) * 1e9
-    _map(axs[0, 0], a.time.values, a.s.values, a.values * 1e9, label_a, "nN m", period, length, vmax=vmax)
-    _map(axs[0, 1], b.time.values, b.s.values, b.values * 1e9, label_b, "nN m", period, length, vmax=vmax)
+    _map(axs[0, 0], a.time.values, a.s.values, a.values * 1e9, label_a, "nN m", period=period, length=length, vmax=vmax)
+    _map(axs[0, 1], b.time.values, b.s.values, b.values * 1e9, label_b, "nN m", period=period, length=length, vmax=vmax)
     i = a.sizes["time"] // 2
     j = a.sizes["s"] // 2
     axs[1, 0].plot(a.s / length, a.values[i] * 1e9, "k", label=label_a)
@@ -243,8 +279,8 @@ def model_comparison_figure(datasets, period, length):
             d.fluid_force.sel(component="y").values * 1e3,
             f"{lab}: lateral fluid force",
             "mN m-1",
-            period,
-            length,
+            period=period,
+            length=length,
             vmax=fmax,
         )
         _map(
@@ -254,8 +290,8 @@ def model_comparison_figure(datasets, period, length):
             d.bending_moment.values * 1e9,
             f"{lab}: bending moment",
             "nN m",
-            period,
-            length,
+            period=period,
+            length=length,
             vmax=mmax,
         )
         if i == 0:
@@ -269,8 +305,8 @@ def model_comparison_figure(datasets, period, length):
             (d.bending_moment - r.bending_moment).values * 1e9,
             f"{lab} - {labels[0]}: bending moment",
             "nN m",
-            period,
-            length,
+            period=period,
+            length=length,
             vmax=mmax,
         )
     fig.tight_layout()
@@ -381,8 +417,8 @@ def uncertainty_figure(unc, period, length, nondimensional=False, positions=(0.2
         width,
         f"combined band width / peak |M| ({', '.join(sources)})",
         "[-]",
-        period,
-        length,
+        period=period,
+        length=length,
         cmap="magma",
         symmetric=False,
     )

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from .io import InputError
+from fishbeam.io import InputError
 
 UNITS_ATTRIBUTE = "unit_system"
 

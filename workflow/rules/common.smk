@@ -356,9 +356,9 @@ def validation_verdicts(folder="results/validation", this_run=False):
         out.append(
             (
                 "offset",
-                o["chosen_error_percent"] < 1.0,
+                o["chosen_error_percent"] < o["bar_percent"],
                 f"{o['chosen_error_percent']:.3f} % at the configured offset "
-                f"({o['chosen_offset_in_cells']:.2f} cells; bar 1 %)",
+                f"({o['chosen_offset_in_cells']:.2f} cells; bar {o['bar_percent']:g} %)",
             )
         )
     if exists("ibamr_eel3d.json"):

@@ -1,5 +1,7 @@
-# Validation targets of the method's section 5: the cantilever (Fig. S2A) and the reference
-# swimmer with its reconstruction (Figs. S2B-E, S3).
+# Validation targets: the method's section 5 (the cantilever, Fig. S2A; the reference swimmer and
+# its reconstruction, Figs. S2B-E, S3), the surface-offset study (Fig. S4), the bundled larva's
+# CFD route against its known forces and against RFT/EBT, and IBAMR's eel3d against IBAMR's own
+# force and power and against N, Q, M taken straight from its flow.
 
 
 rule cantilever:

@@ -414,6 +414,11 @@ properties:
               minimum: 0
             minItems: 2
             description: offsets of the study in finest cells
+          bar_percent:
+            type: number
+            exclusiveMinimum: 0
+            default: 1.0
+            description: net-force error accepted at the configured offset, %
           grid_cells_across:
             type: array
             items:
@@ -505,6 +510,11 @@ properties:
             type: number
             exclusiveMinimum: 0
             description: backward-Euler step [s]
+          bar_fraction_of_length:
+            type: number
+            exclusiveMinimum: 0
+            default: 0.002
+            description: tip error accepted, fraction of the length
         description: the cantilever of Fig. S2A
       swimmer:
         type: object
@@ -551,6 +561,15 @@ properties:
             - central
             - spline
             - backward
+          bars_percent:
+            type: object
+            additionalProperties: false
+            required: [normal_force, shear_force, bending_moment]
+            properties:
+              normal_force: {type: number, exclusiveMinimum: 0}
+              shear_force: {type: number, exclusiveMinimum: 0}
+              bending_moment: {type: number, exclusiveMinimum: 0}
+            description: largest reconstruction error accepted per quantity, % of the reference's peak
         description: the reference swimmer of section 5.2 (larva-like parameters)
     description: validation targets (method sections 5 and 6)
   bundled:

@@ -5,7 +5,7 @@ import shutil
 from _common import setup_logging
 
 from fishbeam.io import save_dataset
-from fishbeam.reference.larva import LarvaTrial
+from fishbeam.validation.reference.larva import LarvaTrial
 
 log = setup_logging(snakemake)
 cfg = snakemake.params.cfg

@@ -4,13 +4,18 @@ from _common import setup_logging
 
 from fishbeam import plots
 from fishbeam.io import save_dataset, write_json
-from fishbeam.reference.beams import Cantilever
-from fishbeam.validation import cantilever_study
+from fishbeam.validation.reference.beams import Cantilever
+from fishbeam.validation.beams import cantilever_study
 
 log = setup_logging(snakemake)
 cfg = snakemake.params.cfg
 sim, summary = cantilever_study(
-    Cantilever(), n_default=cfg["n"], refinement=cfg["refinement"], dt=cfg["time_step"], progress=log.info
+    Cantilever(),
+    n_default=cfg["n"],
+    refinement=cfg["refinement"],
+    dt=cfg["time_step"],
+    bar=cfg["bar_fraction_of_length"],
+    progress=log.info,
 )
 log.info("tip error %.3e of the length", summary["error_fraction_of_length"])
 save_dataset(sim, snakemake.output.nc, "cantilever", cfg)

@@ -2,12 +2,12 @@
 
 from _common import setup_logging
 
-from fishbeam.eel3d import eel_inputs
+from fishbeam.body.eel3d import eel_inputs
 from fishbeam.io import save_dataset
 
 log = setup_logging(snakemake)
 i = snakemake.input
-kin, morph, info = eel_inputs(i.input_file, i.vertex, i.com, i.rot, i.trans, i.dump, i.console)
+kin, morph, info = eel_inputs(i.input_file, i.vertex, i.com, i.rot, i.trans, i.dump, console_log=i.console)
 log.info(
     "eel3d: %d times, %d stations; structure volume %.6g; COM table misfit %.2g",
     kin.sizes["time"],

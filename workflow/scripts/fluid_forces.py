@@ -4,7 +4,7 @@ import xarray as xr
 from _common import setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
-from fishbeam.reduced import ResistiveCoefficients
+from fishbeam.fluid.reduced_order import ResistiveCoefficients
 from fishbeam.stages.fluid import fluid_forces
 from fishbeam.stages.trial import TrialChecks, open_kinematics_checked, open_trial
 

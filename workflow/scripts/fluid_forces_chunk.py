@@ -5,7 +5,7 @@ import logging
 import xarray as xr
 from _common import cfd_units, setup_logging
 
-from fishbeam.fluidforces import ControlVolume, GridChecks, PressureReference, SurfaceParameters
+from fishbeam.fluid.ibamr.extraction import ControlVolume, GridChecks, PressureReference, SurfaceParameters
 from fishbeam.io import save_dataset
 from fishbeam.stages.ibamr import fluid_chunk
 from fishbeam.stages.trial import TrialChecks, open_trial

@@ -7,11 +7,12 @@ import xarray as xr
 from _common import setup_logging
 
 from fishbeam import plots
-from fishbeam.ibamr import list_dumps
+from fishbeam.fluid.ibamr.reader import list_dumps
+from fishbeam.fluid.dataset import segment_lengths
 from fishbeam.io import write_json
-from fishbeam.kinematics import open_kinematics
-from fishbeam.morphology import open_morphology
-from fishbeam.validation import eel3d_forces, ibamr_eel3d_study, ibamr_force_table, interior_velocity_check
+from fishbeam.body.kinematics import open_kinematics
+from fishbeam.body.morphology import open_morphology
+from fishbeam.validation.eel3d import eel3d_forces, ibamr_eel3d_study, ibamr_force_table, interior_velocity_check
 
 log = setup_logging(snakemake)
 i, p = snakemake.input, snakemake.params
@@ -27,19 +28,32 @@ for cells, path in zip(p.reused, i.offsets):
         forces[float(cells)] = ds.load()
 missing = [float(c) for c in cfg["offsets"] if float(c) not in forces]
 rho, mu = p.fluid["fluid_density"], p.fluid["viscosity"]
-forces.update(eel3d_forces(dumps, kin, frame, morph, rho, mu, missing, p.surface, p.control, log.info))
+forces.update(
+    eel3d_forces(
+        dumps,
+        kin,
+        frame,
+        morph,
+        fluid_density=rho,
+        viscosity=mu,
+        offsets=missing,
+        surface_kw=p.surface,
+        control_kw=p.control,
+        progress=log.info,
+    )
+)
 summary = ibamr_eel3d_study(
     dumps,
     kin,
     frame,
     morph,
-    p.fluid["fluid_density"],
-    p.fluid["viscosity"],
-    drag,
-    forces,
-    p.surface,
-    p.control,
-    tuple(cfg["window"]),
+    fluid_density=p.fluid["fluid_density"],
+    viscosity=p.fluid["viscosity"],
+    drag_table=drag,
+    forces=forces,
+    surface_kw=p.surface,
+    control_kw=p.control,
+    window=tuple(cfg["window"]),
     progress=log.info,
 )
 for row in summary["offsets"]:
@@ -60,8 +74,7 @@ summary["passed"] = {
 summary["trial_offset_cells"] = trial_fluid.attrs.get("surface_offset_in_finest_cells")
 summary["interior_velocity"] = interior_velocity_check(dumps, kin)
 # body momentum from the kinematics against IBAMR's own (structure volume x rigid velocity)
-seg = 2 * float(trial_fluid.s.values[0])
-pb = trial_fluid.body_momentum.values.sum(axis=1) * seg
+pb = (trial_fluid.body_momentum.values * segment_lengths(trial_fluid)[None, :, None]).sum(axis=1)
 summary["body_momentum"] = {"times": trial_fluid.time.values.tolist(), "kinematics": pb[:, :2].tolist()}
 size = os.path.getsize(i.ibamr_power)
 summary["ibamr_power_file"] = (

@@ -5,13 +5,13 @@ import xarray as xr
 from _common import setup_logging
 
 from fishbeam import plots
-from fishbeam.fluidforces import CFDUnits, PressureReference
-from fishbeam.ibamr import list_dumps
+from fishbeam.fluid.ibamr.extraction import CFDUnits, PressureReference
+from fishbeam.fluid.ibamr.reader import list_dumps
 from fishbeam.io import save_dataset, write_json
-from fishbeam.kinematics import open_kinematics
-from fishbeam.morphology import open_morphology
+from fishbeam.body.kinematics import open_kinematics
+from fishbeam.body.morphology import open_morphology
 from fishbeam.stages.inverse import internal_forces
-from fishbeam.validation import ibamr_eel3d_internal_study
+from fishbeam.validation.eel3d import ibamr_eel3d_internal_study
 
 log = setup_logging(snakemake)
 i, p = snakemake.input, snakemake.params
@@ -23,7 +23,7 @@ raw = fluid.copy()
 raw["force_world"] = fluid.surface_force
 raw["moment"] = fluid.surface_moment
 internal_raw = internal_forces(
-    frame, raw, morph, inv["n_control"], inv["spline_degree"], inv["fixed_ends"], inv["solver"]
+    frame, raw, morph, inv["n_control"], inv["spline_degree"], inv["fixed_ends"], solver=inv["solver"]
 )
 flow, summary = ibamr_eel3d_internal_study(
     list_dumps(p.dumps),
@@ -32,11 +32,11 @@ flow, summary = ibamr_eel3d_internal_study(
     morph,
     fluid,
     internal,
-    internal_raw,
-    p.fluid["fluid_density"],
-    p.fluid["viscosity"],
-    CFDUnits(nondimensional=True),
-    tuple(p.cfg["window"]),
+    internal_raw=internal_raw,
+    fluid_density=p.fluid["fluid_density"],
+    viscosity=p.fluid["viscosity"],
+    units=CFDUnits(nondimensional=True),
+    window=tuple(p.cfg["window"]),
     band_cells=p.cfg["flow_route_band_cells"],
     pressure_reference=PressureReference.from_config(p.pressure_reference),
     progress=log.info,

@@ -4,7 +4,7 @@ import xarray as xr
 from _common import setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
-from fishbeam.morphology import open_morphology
+from fishbeam.body.morphology import open_morphology
 from fishbeam.stages.inverse import internal_forces
 
 log = setup_logging(snakemake)
@@ -17,7 +17,7 @@ with xr.open_dataset(snakemake.input.fictitious) as fr, xr.open_dataset(snakemak
         inv["n_control"],
         inv["spline_degree"],
         inv["fixed_ends"],
-        inv["solver"],
+        solver=inv["solver"],
     )
 ds.attrs.update(unit_attributes(snakemake.params))
 log.info("reconstructed %d time steps; max |M| = %.3g N m", ds.sizes["time"], float(abs(ds.bending_moment).max()))

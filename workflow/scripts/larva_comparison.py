@@ -6,8 +6,8 @@ from _common import setup_logging
 
 from fishbeam import plots
 from fishbeam.io import write_json
-from fishbeam.signals import dominant_period
-from fishbeam.validation import map_differences
+from fishbeam.body.signals import dominant_period
+from fishbeam.validation.comparisons import map_differences
 
 log = setup_logging(snakemake)
 i = snakemake.input
@@ -34,6 +34,6 @@ fig = plots.comparison_figure(
     "from true forces",
     dominant_period(truth.time.values, truth.curvature.values),
     float(cfd.s[-1]),
-    "Bundled larva (Fig. S5)",
+    title="Bundled larva (Fig. S5)",
 )
 plots.save(fig, snakemake.output.png, snakemake.output.pdf)

@@ -5,8 +5,8 @@ from _common import setup_logging
 
 from fishbeam import plots
 from fishbeam.io import write_json
-from fishbeam.signals import dominant_period
-from fishbeam.validation import map_differences
+from fishbeam.body.signals import dominant_period
+from fishbeam.validation.comparisons import map_differences
 
 log = setup_logging(snakemake)
 i = snakemake.input

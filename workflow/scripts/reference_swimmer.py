@@ -4,12 +4,13 @@ from _common import setup_logging
 
 from fishbeam import plots
 from fishbeam.io import save_dataset, write_json
-from fishbeam.reference.swimmer import SwimmerParameters
-from fishbeam.validation import swimmer_study
+from fishbeam.validation.reference.swimmer import SwimmerParameters
+from fishbeam.validation.beams import swimmer_study
 
 log = setup_logging(snakemake)
 cfg = dict(snakemake.params.cfg)
 scheme = cfg.pop("derivative_scheme", "backward")
+bars = cfg.pop("bars_percent")
 head_fraction, spline = snakemake.params.head_fraction, snakemake.params.spline
 p = SwimmerParameters(**cfg)
 ref, rec, summary = swimmer_study(
@@ -18,6 +19,7 @@ ref, rec, summary = swimmer_study(
     head_fraction=head_fraction,
     n_control=spline["n_control"],
     degree=spline["spline_degree"],
+    bars=bars,
     progress=log.info,
 )
 for q in ("normal_force", "shear_force", "bending_moment"):

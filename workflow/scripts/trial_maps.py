@@ -4,7 +4,7 @@ import xarray as xr
 from _common import setup_logging
 
 from fishbeam import plots
-from fishbeam.signals import dominant_period
+from fishbeam.body.signals import dominant_period
 
 log = setup_logging(snakemake)
 i = snakemake.input

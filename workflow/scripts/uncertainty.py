@@ -6,9 +6,9 @@ import xarray as xr
 from _common import setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
-from fishbeam.reduced import ResistiveCoefficients
+from fishbeam.fluid.reduced_order import ResistiveCoefficients
 from fishbeam.stages.trial import TrialChecks, open_trial
-from fishbeam.uncertainty import TrackingNoise, trial_uncertainty
+from fishbeam.mechanics.uncertainty import TrackingNoise, trial_uncertainty
 
 log = setup_logging(snakemake)
 p, i = snakemake.params, snakemake.input

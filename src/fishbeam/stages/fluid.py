@@ -3,9 +3,11 @@ a precomputed file, or a reduced-order model. Reading IBAMR dumps is :mod:`.ibam
 
 from __future__ import annotations
 
-from .. import fluid as _fluid
-from ..io import InputError
-from ..reduced import ResistiveCoefficients, reduced_fluid_forces
+from fishbeam.fluid.dataset import SOURCES
+from fishbeam.fluid.ibamr.gather import gather_ibamr
+from fishbeam.fluid.precomputed import precomputed as read_precomputed
+from fishbeam.fluid.reduced_order import ResistiveCoefficients, reduced_fluid_forces
+from fishbeam.io import InputError
 
 
 def fluid_forces(
@@ -22,7 +24,7 @@ def fluid_forces(
     derivative_scheme="central",
     coverage_tolerance=0.05,
 ):
-    """``fluid_forces.nc`` of a trial from its fluid source (see :mod:`fishbeam.fluid`).
+    """``fluid_forces.nc`` of a trial from its fluid source (see :mod:`fishbeam.fluid.dataset`).
 
     ``ibamr``: ``chunks`` (datasets from :func:`fishbeam.stages.ibamr.fluid_chunk`);
     ``precomputed``: the file ``precomputed``, ``kin`` and ``coverage_tolerance`` (body lengths);
@@ -30,11 +32,18 @@ def fluid_forces(
     [Pa s], ``reduced`` and the derivative scheme.
     """
     if source == "ibamr":
-        return _fluid.gather_ibamr(chunks)
+        return gather_ibamr(chunks)
     if source == "precomputed":
-        return _fluid.precomputed(precomputed, kin, coverage_tolerance)
+        return read_precomputed(precomputed, kin, coverage_tolerance)
     if source in ("rft", "ebt"):
         return reduced_fluid_forces(
-            kin, frame, morph, source, fluid_density, viscosity, reduced or ResistiveCoefficients(), derivative_scheme
+            kin,
+            frame,
+            morph,
+            source,
+            fluid_density=fluid_density,
+            viscosity=viscosity,
+            coefficients=reduced or ResistiveCoefficients(),
+            scheme=derivative_scheme,
         )
-    raise InputError(f"unknown fluid source {source!r}; choose one of {_fluid.SOURCES}")
+    raise InputError(f"unknown fluid source {source!r}; choose one of {SOURCES}")

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from .. import frames as _frames
-from ..morphology import on_grid
+from fishbeam.body import frames as _frames
+from fishbeam.body.morphology import on_grid
 
 
 def fictitious(kin, morph, head_fraction=0.1, plane="global", derivative_scheme="central", smoothing=0.0):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import xarray as xr
 
-from ..fluidforces import (
+from fishbeam.fluid.ibamr.extraction import (
     ControlVolume,
     GridChecks,
     PressureReference,
@@ -13,7 +13,7 @@ from ..fluidforces import (
     ibamr_chunk,
     trial_dumps,
 )
-from ..units import CFDUnits
+from fishbeam.units import CFDUnits
 
 
 def fluid_chunk(
@@ -49,15 +49,15 @@ def fluid_chunk(
         kin,
         frame,
         morph,
-        units,
-        fluid_density,
-        viscosity,
-        surface,
-        control,
-        finest_cell(every, units),
-        pressure,
-        velocity,
-        progress,
+        units=units,
+        fluid_density=fluid_density,
+        viscosity=viscosity,
+        surface=surface,
+        control=control,
+        finest=finest_cell(every, units),
+        pressure=pressure,
+        velocity=velocity,
+        progress=progress,
         pressure_reference=pressure_reference,
         checks=checks,
     )

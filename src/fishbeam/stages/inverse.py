@@ -5,14 +5,14 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from .. import inverse as _inverse
-from ..io import attrs
-from ..loads import on_kinematics_grid, overlap, times_used
-from ..morphology import on_grid
+from fishbeam.body.morphology import on_grid
+from fishbeam.fluid.regrid import on_kinematics_grid, overlap, times_used
+from fishbeam.io import attrs
+from fishbeam.mechanics import inverse as _inverse
 
 
 def internal_forces(
-    frame: xr.Dataset, fluid: xr.Dataset, morph, n_control=12, spline_degree=5, fixed_ends=True, solver="linear"
+    frame: xr.Dataset, fluid: xr.Dataset, morph, n_control=12, spline_degree=5, fixed_ends=True, *, solver="linear"
 ) -> xr.Dataset:
     """Inverse dynamics at the kinematics times the fluid forces cover (``internal_forces.nc``).
 
@@ -30,8 +30,8 @@ def internal_forces(
         loads["moment"] + fr.moment.values,
         n_control,
         spline_degree,
-        fixed_ends,
-        solver,
+        fixed_ends=fixed_ends,
+        solver=solver,
     )
     out["fluid_force"] = (
         ("time", "s", "component"),

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from .. import power as _power
-from ..loads import on_kinematics_grid, overlap, times_used
-from ..morphology import on_grid
+from fishbeam.body.morphology import on_grid
+from fishbeam.fluid.regrid import on_kinematics_grid, overlap, times_used
+from fishbeam.mechanics import power as _power
 
 
 def power(kin, morph, fluid: xr.Dataset, derivative_scheme="central", smoothing=0.0) -> xr.Dataset:

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, fields
 
-from ..kinematics import check_arc_length, check_time_steps, open_kinematics
-from ..morphology import check_against_body, open_morphology
+from fishbeam.body.kinematics import check_arc_length, check_time_steps, open_kinematics
+from fishbeam.body.morphology import check_against_body, open_morphology
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,144 @@
+"""The ``ibamr`` fluid source's last step: its chunks gathered into ``fluid_forces.nc``, with the
+control volume's time derivatives taken across dumps."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import xarray as xr
+
+from fishbeam.fluid.dataset import fluid_forces_dataset, segment_lengths
+from fishbeam.fluid.ibamr import controlvolume as cv
+from fishbeam.io import InputError, attrs
+
+
+def concat_chunks(chunks) -> xr.Dataset:
+    """Per-chunk datasets of :func:`fishbeam.fluid.ibamr.extraction.ibamr_chunk` in one, ordered by time."""
+    chunks = [c for c in chunks if "time" in c.dims and c.sizes["time"]]
+    if not chunks:
+        raise InputError("no fluid-force chunk holds any dump")
+    ds = xr.concat(chunks, dim="time", combine_attrs="override").sortby("time")
+    if np.any(np.diff(ds.time.values) <= 0):
+        raise InputError("fluid-force chunks overlap in time (a dump processed twice?)")
+    return ds
+
+
+INTERIOR_MISFIT = 0.5  # interior-velocity misfit beyond which the control volume is said not to apply
+
+
+def gather_ibamr(chunks, interior_misfit=INTERIOR_MISFIT) -> xr.Dataset:
+    """``fluid_forces.nc`` of an ``ibamr`` trial from its chunks.
+
+    With the control volume (the chunks say whether it was on): the force on the body per unit
+    length is ``surface_force - momentum_flux + annulus_force - d/dt (enclosed_momentum -
+    body_momentum)``, the
+    moment likewise (see :mod:`fishbeam.fluid.ibamr.controlvolume`); every term stays in the dataset as its
+    own variable, with ``total_force`` the force on the body and ``total_surface_traction`` the
+    method's raw offset-surface traction. A dump whose fluid is at rest while the body moves (the
+    dump before an impulsive start, as IBAMR's step 0 of a run whose body starts moving at once) is
+    left out, and the attribute ``dumps_excluded`` says so: the force there is an impulse, and the
+    enclosed momentum jumps just after it, so no time derivative may span it.
+    """
+    ds = concat_chunks(chunks)
+    control = bool(ds.attrs.get("control_volume", 0))
+    excluded = []
+    if control and "impulsive_start" in ds:  # see the docstring
+        start = ds.impulsive_start.values.astype(bool)
+        excluded = [f"{v:.9g}" for v in ds.time.values[start]]
+        ds = ds.isel(time=~start).drop_vars("impulsive_start")
+        if excluded and ds.sizes["time"] < 2:
+            raise InputError(
+                f"the dump(s) at t = {', '.join(excluded)} hold the fluid at rest while the body moves (an "
+                "impulsive start) and are left out; the control volume needs at least 2 other dumps to "
+                f"differentiate across, got {ds.sizes['time']}"
+            )
+    if "interior_velocity_misfit" in ds:
+        worst = float(np.nanmax(ds.interior_velocity_misfit.values, initial=0.0))
+        if control and worst > interior_misfit:
+            warnings.warn(
+                f"the fluid inside the body does not move with it (interior-velocity misfit up to {worst:.2f} "
+                f"of the body's speed, beyond {interior_misfit}): the moving control volume assumes an "
+                "immersed-boundary interior that does, and its correction does not apply to this flow "
+                "(set the trial's control_volume to false)",
+                stacklevel=2,
+            )
+    t, s = ds.time.values, ds.s.values
+    ds_seg = segment_lengths(ds)
+    raw = ds.surface_force.values
+    extra = {name: ds[name] for name in ds.data_vars}
+    total_raw = (raw * ds_seg[None, :, None]).sum(axis=1)
+    extra["total_surface_traction"] = xr.DataArray(
+        total_raw,
+        dims=("time", "component_world"),
+        attrs=attrs("N", "net traction on the offset surface (the method's raw force)", frame="world"),
+    )
+    if control:
+        rate, schemes = cv.time_rate(ds.enclosed_momentum.values - ds.body_momentum.values, t)
+        arate, _ = cv.time_rate(ds.enclosed_angular_momentum.values - ds.body_angular_momentum.values, t)
+        # the annular faces at the segment edges (zero over the body; chunks written before they
+        # were computed hold none)
+        a_force = ds.annulus_force.values if "annulus_force" in ds else 0.0
+        a_moment = ds.annulus_moment.values if "annulus_moment" in ds else 0.0
+        force = raw - ds.momentum_flux.values + a_force - rate
+        moment = (
+            ds.surface_moment.values
+            - ds.flux_moment.values
+            + a_moment
+            - arate
+            - (ds.enclosed_transport.values - ds.body_transport.values)
+        )
+        extra["momentum_rate"] = xr.DataArray(
+            rate,
+            dims=("time", "s", "component_world"),
+            attrs=attrs(
+                "N m-1",
+                "d/dt (enclosed_momentum - body_momentum): the shell's momentum rate per unit length",
+                frame="world",
+            ),
+        )
+        extra["angular_momentum_rate"] = xr.DataArray(
+            arate,
+            dims=("time", "s"),
+            attrs=attrs("N", "d/dt (enclosed_angular_momentum - body_angular_momentum) per unit length"),
+        )
+        extra["rate_scheme"] = xr.DataArray(
+            np.array(schemes, dtype=object),
+            dims=("time",),
+            attrs={"long_name": "finite-difference formula of the time derivative at each dump"},
+        )
+        for name, total_of in (("total_momentum_flux", "momentum_flux"), ("total_momentum_rate", "momentum_rate")):
+            v = extra[total_of].values
+            extra[name] = xr.DataArray(
+                (v * ds_seg[None, :, None]).sum(axis=1),
+                dims=("time", "component_world"),
+                attrs=attrs("N", f"{total_of.replace('_', ' ')} over the whole body", frame="world"),
+            )
+    else:
+        force, moment = raw, ds.surface_moment.values
+    total = (force * ds_seg[None, :, None]).sum(axis=1)
+    out = fluid_forces_dataset(
+        t,
+        s,
+        force,
+        moment,
+        total,
+        "ibamr",
+        extra={k: (v.dims, v.values, v.attrs) for k, v in extra.items()},
+        time_attrs=ds.time.attrs,
+        s_attrs=ds.s.attrs,
+        s_bounds=ds.s_bounds.values,
+        **ds.attrs,
+    )
+    out.attrs["surface_offset_in_finest_cells"] = float(ds.attrs["surface_offset_in_finest_cells"])
+    if excluded:
+        out.attrs["dumps_excluded"] = (
+            f"t = {', '.join(excluded)}: the fluid is at rest while the body moves (an impulsive start); "
+            "the force there is an impulse, and no time derivative spans it"
+        )
+    out.attrs["force_definition"] = (
+        "surface_force - momentum_flux + annulus_force - momentum_rate (moving control volume)"
+        if control
+        else "surface_force (the method's offset-surface traction, no control volume)"
+    )
+    return out

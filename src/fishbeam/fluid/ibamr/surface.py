@@ -1,0 +1,307 @@
+"""The body surface: a closed triangulated mesh from the centreline and elliptical sections,
+offset outward from the skin (spec section 1, section 6.1).
+
+Rings of ``points_per_ring`` vertices are placed at stations along the body. Without an offset
+each ring is the section ellipse (full width ``w`` in the deformation plane, height ``h`` along
+the plane normal) in the plane perpendicular to the centreline tangent (or sliced along a given
+axis), uniform in the ellipse angle. With an offset each ring is the section's offset curve: the
+skin points, sampled both uniformly in the ellipse angle and uniformly in the direction of the
+section's normal, moved by ``offset`` along the body's surface normal and resampled at equal arc
+length (:func:`_offset_rings`), so that the surface stays at the offset where sections are thin
+(a tail that tapers to an edge) or vanish (a snout).
+
+The ends are closed by rolling that offset around the end sections' rims: cap rings at
+``rim + offset (cos b n_rim + sin b t_end)``, the angle ``b`` running from the rim normal's own
+tilt up to the end tangent ``t_end`` (outward), then a flat face. This is the set of points at
+distance ``offset`` from the end of the body, whether the end is a point (a section that vanishes),
+a line (a tail that keeps its height) or a disc (a blunt snout): no part of the surface comes
+closer to the skin than the offset. Without an offset the ends are flat fans.
+
+Every face knows the body segment it belongs to (cap faces belong to the end segments) and its
+arc-length position; the stations, their vertex rings and centres describe the enclosed volume
+station by station (:mod:`fishbeam.fluid.ibamr.controlvolume` integrates over it).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import trimesh
+from scipy.interpolate import make_interp_spline
+
+
+@dataclass
+class BodySurface:
+    """Offset surface mesh with its face-to-segment map and its station structure.
+
+    mesh : trimesh.Trimesh (closed, outward normals)
+    face_segment : (F,) segment index of every face
+    face_s : (F,) arc length of every face (mean of its vertices', clipped to the body) [m]
+    segment_edges : (n_seg + 1,) arc-length edges of the segments [m]
+    centreline : callable s -> (n, 3) centreline position [m]
+    normal : (3,) deformation-plane normal
+    rings : (n_rings, points_per_ring, 3) vertex rings from snout to tail (cap rings included) [m]
+    ring_centres : (n_rings, 3) the point each ring is star-shaped about [m]
+    ring_s : (n_rings,) arc length of each ring (cap rings: 0 or the length) [m]
+    ring_segment : (n_rings - 1,) segment of the volume between consecutive rings
+    end_points : (2, 3) centres of the flat end faces that close the surface [m]
+    edge_rings : (n_seg + 1,) the ring at each segment edge (its centre is the edge's centreline point)
+    edge_axes : (n_seg + 1, 2, 3) the section's in-plane axes there (lateral, dorsal)
+    edge_semi_axes : (n_seg + 1, 2) the skin section's semi-axes along them [m]
+    """
+
+    mesh: trimesh.Trimesh
+    face_segment: np.ndarray
+    face_s: np.ndarray
+    segment_edges: np.ndarray
+    centreline: object
+    normal: np.ndarray
+    rings: np.ndarray = None
+    ring_centres: np.ndarray = None
+    ring_s: np.ndarray = None
+    ring_segment: np.ndarray = None
+    end_points: np.ndarray = None
+    edge_rings: np.ndarray = None
+    edge_axes: np.ndarray = None
+    edge_semi_axes: np.ndarray = None
+
+    @property
+    def segment_centres(self):
+        return 0.5 * (self.segment_edges[1:] + self.segment_edges[:-1])
+
+
+def _unit(v):
+    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    return np.divide(v, n, out=np.zeros_like(v), where=n > 0)
+
+
+OVERSAMPLING = 2  # samples of each section's offset curve per output vertex, before resampling
+
+
+def _support(w, h, psi):
+    """Support function of the ellipse of semi-axes ``w``, ``h`` in the in-plane direction ``psi``."""
+    return np.sqrt((w * np.cos(psi)) ** 2 + (h * np.sin(psi)) ** 2)
+
+
+def _offset_rings(c, dc, L, D, w, h, *, sr, offset, m):
+    """Vertex rings of the surface at ``offset`` outside the skin, with the skin points and normals
+    they come from.
+
+    Each station's section is the ellipse ``c + a L + b D``, ``(a/w)^2 + (b/h)^2 = 1``. Its points
+    are sampled twice over, uniformly in the ellipse angle and uniformly in the direction ``psi``
+    of the section's own normal (``n2 = cos psi L + sin psi D``, whose skin point is
+    ``(w^2 cos psi, h^2 sin psi) / p``, ``p`` the support function): the first resolves long flat
+    sides, the second the rounded rims of thin sections, down to a section that is a line or a point.
+    Each skin point moves by ``offset`` along the body's surface normal, from the gradient of the
+    implicit surface ``g(x; s(x)) = 0`` of the family of section planes:
+
+        n  ~  n2 - tau N,   tau = (n2 . c' - cos psi r . L' - sin psi r . D' + dp/ds) / (c' . N - r . N'),
+
+    ``N = L x D`` the section planes' normal, ``r`` the skin point about ``c``, primes d/ds and
+    ``dp/ds`` the rate at which the section's support in the direction ``psi`` grows along the body
+    (the taper). The offset curve of each section, ordered by its angle about ``c``, is then
+    resampled to ``m`` vertices equally spaced in arc length, starting on the ``+L`` side. Unlike
+    vertex normals of the skin mesh, this stays at the offset where a section is thin (a tail that
+    tapers to an edge) or vanishes (a snout).
+
+    Returns
+    -------
+    skin, normals, inplane, rings : (n_stations, m, 3) skin points [m], unit surface normals,
+    unit in-plane normals and offset vertices [m]
+    """
+    n_st = sr.size
+    K = OVERSAMPLING * m
+    ang = np.linspace(0, 2 * np.pi, K, endpoint=False)
+    W, H = w[:, None], h[:, None]
+    # samples uniform in the ellipse angle ...
+    psi_e = np.where((W > 0) | (H > 0), np.arctan2(W * np.sin(ang), H * np.cos(ang)), ang)
+    a_e, b_e = W * np.cos(ang), H * np.sin(ang)
+    # ... and uniform in the normal's direction
+    psi_n = np.broadcast_to(ang, (n_st, K))
+    p_n = _support(W, H, psi_n)
+    safe = np.where(p_n > 0, p_n, 1.0)
+    a_n = np.where(p_n > 0, W**2 * np.cos(psi_n) / safe, 0.0)
+    b_n = np.where(p_n > 0, H**2 * np.sin(psi_n) / safe, 0.0)
+    psi = np.concatenate([psi_e, psi_n], axis=1)
+    a = np.concatenate([a_e, a_n], axis=1)
+    b = np.concatenate([b_e, b_n], axis=1)
+    # rate of the support along the body at fixed psi (one-sided at the end stations)
+    lo = np.maximum(np.arange(n_st) - 1, 0)
+    hi = np.minimum(np.arange(n_st) + 1, n_st - 1)
+    dp = _support(w[hi, None], h[hi, None], psi) - _support(w[lo, None], h[lo, None], psi)
+    dp = dp / (sr[hi] - sr[lo])[:, None]
+    N = np.cross(L, D)
+    N = np.where((np.sum(N * dc, axis=1) < 0)[:, None], -N, N)
+    dL, dD, dN = (np.gradient(v, sr, axis=0) for v in (L, D, N))
+    cos, sin = np.cos(psi)[..., None], np.sin(psi)[..., None]
+    n2 = cos * L[:, None] + sin * D[:, None]
+    r = a[..., None] * L[:, None] + b[..., None] * D[:, None]
+    numer = (
+        np.sum(n2 * dc[:, None], -1)
+        - np.cos(psi) * np.sum(r * dL[:, None], -1)
+        - np.sin(psi) * np.sum(r * dD[:, None], -1)
+        + dp
+    )
+    denom = np.sum(dc * N, -1)[:, None] - np.sum(r * dN[:, None], -1)
+    normals = _unit(n2 - (numer / denom)[..., None] * N[:, None])
+    skin = c[:, None] + r
+    ring = skin + offset * normals
+    rel = ring - c[:, None]
+    theta = np.arctan2(np.sum(rel * D[:, None], -1), np.sum(rel * L[:, None], -1))
+    theta = np.where(theta < -1e-9, theta + 2 * np.pi, theta)  # the +L point (round-off either side) first
+    order = np.argsort(theta, axis=1, kind="stable")
+    values = np.take_along_axis(np.concatenate([skin, normals, n2, ring], axis=-1), order[..., None], axis=1)
+    values = np.concatenate([values, values[:, :1]], axis=1)  # closed curve
+    steps = np.linalg.norm(np.diff(values[..., 9:], axis=1), axis=-1)
+    arc = np.concatenate([np.zeros((n_st, 1)), np.cumsum(steps, axis=1)], axis=1)
+    # m targets equally spaced in arc length on every station at once: one sorted search over the
+    # stations' arc lengths laid end to end
+    target = np.arange(m)[None] / m * arc[:, -1:]
+    shift = (np.arange(n_st) * (2 * arc[:, -1].max() + 1.0))[:, None]
+    flat = (arc + shift).ravel()
+    k = np.searchsorted(flat, (target + shift).ravel(), side="right").reshape(n_st, m) - 1
+    k = np.clip(k - (np.arange(n_st) * arc.shape[1])[:, None], 0, arc.shape[1] - 2)
+    a0 = np.take_along_axis(arc, k, axis=1)
+    a1 = np.take_along_axis(arc, k + 1, axis=1)
+    frac = np.divide(target - a0, a1 - a0, out=np.zeros_like(target), where=a1 > a0)[..., None]
+    v0 = np.take_along_axis(values, k[..., None], axis=1)
+    v1 = np.take_along_axis(values, k[..., None] + 1, axis=1)
+    out = v0 + frac * (v1 - v0)
+    skin_o, normal_o, inplane_o, ring_o = out[..., 0:3], out[..., 3:6], out[..., 6:9], out[..., 9:12]
+    return skin_o, _unit(normal_o), _unit(inplane_o), ring_o
+
+
+def _cap(rim, rim_normal, centre, t_end, radial, offset, *, n_cap):
+    """Cap rings rolled around an end rim: (n_cap, m, 3) vertices and (n_cap, 3) centres."""
+    n_perp = rim_normal - (rim_normal @ t_end)[:, None] * t_end
+    n_perp = np.where(np.linalg.norm(n_perp, axis=1, keepdims=True) > 1e-9, _unit(n_perp), radial)
+    b0 = np.arcsin(np.clip(rim_normal @ t_end, -1.0, 1.0))
+    frac = np.arange(1, n_cap + 1) / n_cap
+    beta = b0[None, :] + frac[:, None] * (0.5 * np.pi - b0[None, :])  # (n_cap, m)
+    dirs = np.cos(beta)[..., None] * n_perp[None] + np.sin(beta)[..., None] * t_end[None, None]
+    verts = rim[None] + offset * dirs
+    centres = centre[None] + offset * np.sin(frac * 0.5 * np.pi)[:, None] * t_end[None]
+    return verts, centres
+
+
+def section_frames(centreline, normal, s, section_axis=None):
+    """The body's sections at arc lengths ``s``: centreline points, unit tangents and the sections'
+    in-plane axes (lateral, dorsal), each (n, 3).
+
+    ``centreline`` is a spline of the centreline in s (``scipy.interpolate.BSpline``, world frame
+    [m]) and ``normal`` the deformation plane's unit normal. A section is perpendicular to the
+    centreline (its dorsal axis the plane normal made perpendicular to the tangent), or, with
+    ``section_axis``, sliced along that world direction (its in-plane part; IBAMR's eel).
+    """
+    c = centreline(s)
+    t = _unit(centreline.derivative()(s))
+    d = _unit(normal[None] - (t @ normal)[:, None] * t)  # dorsal axis perpendicular to the tangent
+    lat = np.cross(d, t)  # lateral axis: in the plane, perpendicular to the tangent
+    if section_axis is not None:
+        ax = np.asarray(section_axis, float)
+        ax = _unit(ax - (ax @ normal) * normal)
+        lat = np.where((lat @ ax)[:, None] < 0, -ax, ax)[:, :] * np.ones_like(lat)
+        d = np.broadcast_to(normal, lat.shape).copy()
+    return c, t, lat, d
+
+
+def body_surface(
+    centreline,
+    s,
+    width,
+    height,
+    normal,
+    n_segments=40,
+    *,
+    rings_per_segment=6,
+    points_per_ring=48,
+    offset=0.0,
+    cap_rings=6,
+    section_axis=None,
+    with_mesh=True,
+) -> BodySurface:
+    """Build the offset body surface.
+
+    Parameters
+    ----------
+    centreline : (ns, 3) world positions [m] at arc lengths ``s`` (ns,) [m]
+    width, height : (ns,) full section width (in the deformation plane) and height [m]
+    normal : (3,) unit normal of the deformation plane (dorsal direction)
+    n_segments, rings_per_segment, points_per_ring : mesh resolution
+    offset : outward offset of the surface from the skin [m]
+    cap_rings : rings of each rolled end cap (with an offset)
+    section_axis : (3,) world direction along which the body's sections are sliced, for bodies
+        whose sections are not perpendicular to the centreline (IBAMR's eel: slices along its
+        body frame's y axis); default perpendicular to the centreline
+    with_mesh : build the mesh and its face maps; without (``mesh``, ``face_segment`` and ``face_s``
+        None) only the rings, centres and end points: what the surface's motion needs
+    """
+    s = np.asarray(s, float)
+    length = s[-1]
+    spl = make_interp_spline(s, np.asarray(centreline, float), k=3)
+    dspl = spl.derivative()
+    normal = np.asarray(normal, float) / np.linalg.norm(normal)
+    n_body = n_segments * rings_per_segment + 1
+    sr = np.linspace(0.0, length, n_body)
+    c, t, lat, d = section_frames(spl, normal, sr, section_axis)
+    w = np.interp(sr, s, width) / 2
+    h = np.interp(sr, s, height) / 2
+    m = points_per_ring
+    j = np.arange(m)
+    jn = (j + 1) % m
+    seg_body = np.minimum(np.arange(n_body - 1) // rings_per_segment, n_segments - 1)
+
+    def tube_faces(n_rings):
+        rows = []
+        for r in range(n_rings - 1):
+            a, b = r * m + j, r * m + jn
+            a2, b2 = (r + 1) * m + j, (r + 1) * m + jn
+            rows += [np.stack([a, a2, b], 1), np.stack([b, a2, b2], 1)]
+        return np.concatenate(rows)
+
+    if offset:
+        skin_o, normal_o, inplane_o, body = _offset_rings(c, dspl(sr), lat, d, w, h, sr=sr, offset=offset, m=m)
+        cap0, cen0 = _cap(skin_o[0], normal_o[0], c[0], -t[0], inplane_o[0], offset, n_cap=cap_rings)
+        cap1, cen1 = _cap(skin_o[-1], normal_o[-1], c[-1], t[-1], inplane_o[-1], offset, n_cap=cap_rings)
+        rings = np.concatenate([cap0[::-1], body, cap1])
+        centres = np.concatenate([cen0[::-1], c, cen1])
+        ring_s = np.concatenate([np.zeros(cap_rings), sr, np.full(cap_rings, length)])
+        ring_segment = np.concatenate([np.zeros(cap_rings, int), seg_body, np.full(cap_rings, n_segments - 1)])
+    else:  # the skin itself: rings uniform in the ellipse angle
+        phi = np.linspace(0, 2 * np.pi, m, endpoint=False)
+        rings = (
+            c[:, None, :]
+            + w[:, None, None] * np.cos(phi)[None, :, None] * lat[:, None, :]
+            + h[:, None, None] * np.sin(phi)[None, :, None] * d[:, None, :]
+        )
+        centres, ring_s, ring_segment = c, sr, seg_body
+    n_rings = rings.shape[0]
+    ends = np.stack([centres[0], centres[-1]])
+    edges = np.linspace(0.0, length, n_segments + 1)
+    at_edges = np.arange(n_segments + 1) * rings_per_segment  # body stations on the segment edges
+    stations = dict(
+        rings=rings,
+        ring_centres=centres,
+        ring_s=ring_s,
+        ring_segment=ring_segment,
+        end_points=ends,
+        edge_rings=at_edges + (cap_rings if offset else 0),
+        edge_axes=np.stack([lat[at_edges], d[at_edges]], axis=1),
+        edge_semi_axes=np.stack([w[at_edges], h[at_edges]], axis=1),
+    )
+    if not with_mesh:
+        return BodySurface(None, None, None, edges, spl, normal, **stations)
+    verts = np.concatenate([rings.reshape(-1, 3), ends])
+    e0, e1 = n_rings * m, n_rings * m + 1
+    last = (n_rings - 1) * m
+    faces = np.concatenate(
+        [tube_faces(n_rings), np.stack([np.full(m, e0), j, jn], 1), np.stack([np.full(m, e1), last + jn, last + j], 1)]
+    )
+    seg = np.concatenate([np.repeat(ring_segment, 2 * m), np.zeros(m, int), np.full(m, n_segments - 1)])
+    mesh = trimesh.Trimesh(verts, faces, process=False)
+    if mesh.volume < 0:
+        mesh = trimesh.Trimesh(verts, faces[:, ::-1], process=False)
+    v_s = np.concatenate([np.repeat(ring_s, m), [0.0, length]])
+    face_s = v_s[mesh.faces].mean(axis=1)
+    return BodySurface(mesh, seg, face_s, edges, spl, normal, **stations)

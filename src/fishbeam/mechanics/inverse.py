@@ -1,0 +1,224 @@
+"""Inverse dynamics: N, Q, M from kinematics and external forces (spec section 3).
+
+At each time the three distributions are interpolating splines over uniformly spaced control
+points (:class:`fishbeam.mechanics.splines.ControlSpline`; quintic, 12 points, ends fixed at 0 by
+default) chosen to minimise the squared residuals of S10, S11 and S16 at every evaluation point
+along the body. The residuals are the functions of :mod:`fishbeam.mechanics.beam`, the same the forward
+simulator solves.
+
+The problem is made nondimensional so that no balance dominates by its units: control values of
+``N`` and ``Q`` in units of a force scale ``F``, of ``M`` in ``F l``; force residuals in ``F / l``,
+moment residuals in ``F``. Two solvers give the same answer:
+
+``lm``      the method's: Levenberg-Marquardt per time step (``scipy.optimize.least_squares``),
+            treating the residuals as a general non-linear function;
+``linear``  the residuals are affine in the control values, so all time steps are one batched
+            linear least-squares problem, solved through its normal equations.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+from scipy.optimize import least_squares
+
+from fishbeam.io import InputError, attrs
+from fishbeam.mechanics import beam
+from fishbeam.mechanics.splines import ControlSpline
+
+
+@dataclass
+class BodyState:
+    """What the balances need along the body, arrays over (time, s) [SI]."""
+
+    theta: np.ndarray
+    dtheta_ds: np.ndarray
+    acceleration: np.ndarray  # (time, s, 2), relative to the frame of the equations
+    theta_tt: np.ndarray
+    rho_A: np.ndarray  # (s,)
+    rho_I: np.ndarray  # (s,)
+    force: np.ndarray  # (time, s, 2) total external force per unit length
+    moment: np.ndarray  # (time, s) total external moment per unit length
+
+
+def residuals(N, dN, Q, dQ, M, dM, *, b: BodyState, idx=slice(None)):
+    """Residuals of S10-S11 [N m-1] (..., s, 2) and S16 [N] (..., s) for given distributions."""
+    th, dth = b.theta[idx], b.dtheta_ds[idx]
+    dF = beam.internal_force_derivative(N, dN, Q, dQ, th, dth)
+    rf = beam.force_balance_residual(b.rho_A, b.acceleration[idx], dF, b.force[idx])
+    rm = beam.moment_balance_residual(b.rho_I, b.theta_tt[idx], dM, Q, b.moment[idx])
+    return rf, rm
+
+
+class _System:
+    """Nondimensional affine least-squares system r(c) = A c - y for every time step."""
+
+    def __init__(self, body: BodyState, s, spline: ControlSpline):
+        self.body, self.s, self.spline = body, s, spline
+        self.B = spline.basis(s)
+        self.dB = spline.basis(s, 1)
+        self.length = spline.length
+        nt = body.theta.shape[0]
+        inertia = body.rho_A[None, :, None] * body.acceleration
+        scale = np.sqrt(np.mean(np.sum(body.force**2, -1)) + np.mean(np.sum(inertia**2, -1)))
+        self.F = max(scale, 1e-300) * self.length  # force scale [N]; the solution does not depend on it
+        self.nt, self.ns, self.nk = nt, s.size, self.B.shape[1]
+
+    def split(self, c):
+        """Nondimensional unknowns (..., 3 nk) -> physical N, Q, M control values."""
+        k = self.nk
+        return c[..., :k] * self.F, c[..., k : 2 * k] * self.F, c[..., 2 * k :] * self.F * self.length
+
+    def weighted(self, rf, rm):
+        """Stack residuals into the nondimensional vector (..., 3 ns)."""
+        return np.concatenate(
+            [rf[..., 0] * self.length / self.F, rf[..., 1] * self.length / self.F, rm / self.F], axis=-1
+        )
+
+    def evaluate(self, c, idx=slice(None)):
+        """Nondimensional residual vector for nondimensional unknowns ``c``."""
+        cN, cQ, cM = self.split(c)
+        B, dB = self.B, self.dB
+        rf, rm = residuals(cN @ B.T, cN @ dB.T, cQ @ B.T, cQ @ dB.T, cM @ B.T, cM @ dB.T, b=self.body, idx=idx)
+        return self.weighted(rf, rm)
+
+    def matrices(self):
+        """(A, y): A (nt, 3 ns, 3 nk), y (nt, 3 ns) with residual = A c - y.
+
+        The residual is affine in (N, dN/ds, Q, dQ/ds, M, dM/ds); its coefficient fields are
+        taken from the same residual functions at unit inputs, so A is exactly the linearisation
+        of :func:`residuals`, and the LM solver and this one minimise the same function.
+        """
+        nt, ns = self.nt, self.ns
+        zero, one = np.zeros((nt, ns)), np.ones((nt, ns))
+        b = self.body
+        r0f, r0m = residuals(zero, zero, zero, zero, zero, zero, b=b)
+        lin = BodyState(
+            b.theta,
+            b.dtheta_ds,
+            np.zeros_like(b.acceleration),
+            np.zeros_like(b.theta_tt),
+            b.rho_A,
+            b.rho_I,
+            np.zeros_like(b.force),
+            np.zeros_like(b.moment),
+        )
+        args = [zero] * 6
+        coef = []
+        for k in range(6):  # d residual / d (N, dN, Q, dQ, M, dM)
+            unit = list(args)
+            unit[k] = one
+            coef.append(residuals(*unit, b=lin))
+        L, F, nk = self.length, self.F, self.nk
+        B, dB = self.B, self.dB  # (ns, nk)
+        A = np.empty((nt, 3 * ns, 3 * nk))
+        for j, (k_val, k_der, unit) in enumerate(((0, 1, F), (2, 3, F), (4, 5, F * L))):
+            cols = slice(j * nk, (j + 1) * nk)
+            # rows: x-force, y-force (weighted by L/F), moment (weighted by 1/F); columns scaled by unit
+            for r, (w, sel) in enumerate(
+                ((L / F, lambda c: c[0][..., 0]), (L / F, lambda c: c[0][..., 1]), (1.0 / F, lambda c: c[1]))
+            ):
+                a_val = sel(coef[k_val]) * (w * unit)
+                a_der = sel(coef[k_der]) * (w * unit)
+                block = A[:, r * ns : (r + 1) * ns, cols]
+                np.multiply(a_val[..., None], B, out=block)
+                block += a_der[..., None] * dB
+        return A, -self.weighted(r0f, r0m)
+
+
+def solve_linear(system: _System):
+    """All time steps at once: batched normal equations of the nondimensional least-squares
+    problem (well conditioned: cond(A) ~ 20 on the reference swimmer, so forming A^T A loses
+    nothing). Returns nondimensional c (nt, 3 nk)."""
+    A, y = system.matrices()
+    At = np.swapaxes(A, 1, 2)
+    return np.linalg.solve(At @ A, At @ y[..., None])[..., 0]
+
+
+def solve_lm(system: _System, tol=1e-14):
+    """The method's solver: Levenberg-Marquardt per time step, warm-started from the last."""
+    nk3 = 3 * system.nk
+    out = np.empty((system.nt, nk3))
+    c = np.zeros(nk3)
+    for i in range(system.nt):
+        res = least_squares(lambda x: system.evaluate(x, i), c, method="lm", xtol=tol, ftol=tol, gtol=tol)
+        c = res.x
+        out[i] = c
+    return out
+
+
+SOLVERS = {"linear": solve_linear, "lm": solve_lm}
+
+
+def body_state(frame: xr.Dataset, morph: xr.Dataset, force, moment) -> BodyState:
+    """Gather the balances' inputs from a head-frame dataset, morphology and external loads."""
+    return BodyState(
+        theta=frame.theta.values,
+        dtheta_ds=frame.curvature.values,
+        acceleration=frame.acceleration.transpose("time", "s", "component").values,
+        theta_tt=frame.theta_tt.values,
+        rho_A=(morph.density * morph.area).values,
+        rho_I=(morph.density * morph.second_moment).values,
+        force=np.asarray(force),
+        moment=np.asarray(moment),
+    )
+
+
+def reconstruct(
+    frame: xr.Dataset, morph: xr.Dataset, force, moment, n_control=12, degree=5, *, fixed_ends=True, solver="linear"
+) -> xr.Dataset:
+    """Internal forces and moments along the body at every time (``internal_forces.nc``).
+
+    Parameters
+    ----------
+    frame : head-frame dataset from :func:`fishbeam.body.frames.head_frame` (or any frame whose
+        ``theta``, ``curvature``, ``acceleration``, ``theta_tt`` are consistent with the loads)
+    morph : morphology on the same ``s`` grid
+    force : (time, s, 2) total external force per unit length in that frame [N m-1]
+        (fluid + fictitious)
+    moment : (time, s) total external moment per unit length [N]
+    n_control, degree, fixed_ends : the spline (method: 12, 5, True)
+    solver : {"linear", "lm"}
+
+    Returns
+    -------
+    Dataset with ``normal_force``, ``shear_force``, ``bending_moment`` (time, s), the residuals
+    ``residual_force`` (time, s, component) and ``residual_moment`` (time, s), and the control
+    values (time, control).
+    """
+    if solver not in SOLVERS:
+        raise ValueError(f"unknown solver {solver!r}; choose one of {sorted(SOLVERS)}")
+    s = frame.s.values
+    if abs(s[0]) > 1e-12 * s[-1]:
+        raise InputError("inverse dynamics needs the kinematics to start at the snout (s = 0)")
+    spline = ControlSpline(float(s[-1]), n_control, degree, fixed_ends)
+    body = body_state(frame, morph, force, moment)
+    system = _System(body, s, spline)
+    c = SOLVERS[solver](system)
+    cN, cQ, cM = system.split(c)
+    B, dB = system.B, system.dB
+    N, Q, M = cN @ B.T, cQ @ B.T, cM @ B.T
+    rf, rm = residuals(N, cN @ dB.T, Q, cQ @ dB.T, M, cM @ dB.T, b=body)
+    ctrl = spline.full_values
+    out = xr.Dataset(
+        {
+            "normal_force": (("time", "s"), N, attrs("N", "normal force N (positive in compression)")),
+            "shear_force": (("time", "s"), Q, attrs("N", "shear force Q")),
+            "bending_moment": (("time", "s"), M, attrs("N m", "bending moment M* (elastic + muscle, S16)")),
+            "residual_force": (("time", "s", "component"), rf, attrs("N m-1", "residual of S10-S11", frame="head")),
+            "residual_moment": (("time", "s"), rm, attrs("N", "residual of S16")),
+            "normal_force_control": (("time", "control"), ctrl(cN), attrs("N", "control-point values of N")),
+            "shear_force_control": (("time", "control"), ctrl(cQ), attrs("N", "control-point values of Q")),
+            "bending_moment_control": (("time", "control"), ctrl(cM), attrs("N m", "control-point values of M")),
+        },
+        coords={
+            "time": frame.time,
+            "s": frame.s,
+            "component": ["x", "y"],
+            "s_control": ("control", spline.s_control, attrs("m", "control-point positions")),
+        },
+    )
+    out.attrs.update({"solver": solver, "n_control": n_control, "spline_degree": degree, "fixed_ends": int(fixed_ends)})
+    return out
