@@ -1,7 +1,6 @@
 # Config and manifest validation, manifest helpers and the library hash shared by all rules.
 
 import difflib
-import json
 import math
 import os
 import re
@@ -16,6 +15,7 @@ from snakemake.utils import validate
 
 sys.path.insert(0, str(Path(workflow.basedir) / "workflow" / "scripts"))
 import _codehash  # noqa: E402  (the workflow's code hash, importable and tested on its own)
+import _summary  # noqa: E402  (the end-of-run summary and the targets' verdicts, likewise)
 
 FLOAT = __import__("re").compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)$")
 
@@ -310,112 +310,16 @@ def trial_targets():
 RUN_STARTED = time.time()  # this invocation's start: the summary reports what it wrote since
 
 
-def _written_this_run(path):
-    """Whether ``path`` exists and was written by this invocation of Snakemake."""
-    path = Path(path)
-    return path.exists() and path.stat().st_mtime >= RUN_STARTED - 1.0
-
-
 def validation_verdicts(folder="results/validation", this_run=False):
-    """(target, passed, text) for every validation summary that exists (``this_run``: only those
-    this invocation wrote, and only of its own targets): which passed their bars."""
-    out = []
-    folder = Path(folder)
+    """(target, passed, text) of the validation summaries in ``folder`` (``this_run``: only this
+    invocation's targets that it wrote): ``_summary.validation_verdicts``."""
     wanted = {str(Path(t)) for t in validation_targets()} if this_run else None
-
-    def exists(name):
-        p = folder / name
-        return p.exists() and (wanted is None or (str(p) in wanted and _written_this_run(p)))
-
-    if exists("cantilever.json"):
-        c = json.loads((folder / "cantilever.json").read_text())
-        ok = c["error_fraction_of_length"] <= c["bar_fraction_of_length"]
-        out.append(
-            (
-                "cantilever",
-                ok,
-                f"tip error {100 * c['error_fraction_of_length']:.3f} % of l "
-                f"(bar {100 * c['bar_fraction_of_length']:g} %)",
-            )
-        )
-    if exists("reconstruction.json"):
-        r = json.loads((folder / "reconstruction.json").read_text())
-        parts = [
-            (q, r[q]["max_error_percent_of_peak"], r[q]["bar_percent"])
-            for q in ("normal_force", "shear_force", "bending_moment")
-        ]
-        out.append(
-            (
-                "reconstruction",
-                all(e <= b for _, e, b in parts),
-                ", ".join(f"{q} {e:.2f} % (bar {b:g} %)" for q, e, b in parts),
-            )
-        )
-    if exists("offset.json"):
-        o = json.loads((folder / "offset.json").read_text())
-        out.append(
-            (
-                "offset",
-                o["chosen_error_percent"] < o["bar_percent"],
-                f"{o['chosen_error_percent']:.3f} % at the configured offset "
-                f"({o['chosen_offset_in_cells']:.2f} cells; bar {o['bar_percent']:g} %)",
-            )
-        )
-    if exists("ibamr_eel3d.json"):
-        e = json.loads((folder / "ibamr_eel3d.json").read_text())
-        rows = {str(r["offset_cells"]): r["max_corrected_error_over_peak"] for r in e["offsets"]}
-        out.append(
-            (
-                "ibamr_eel3d",
-                all(e["passed"].values()),
-                ", ".join(
-                    f"{k} cells: {rows[k]:.2f} of max |F_IBAMR| (bar {e['bars'][k]:g})" for k in sorted(e["passed"])
-                ),
-            )
-        )
-    if exists("ibamr_eel3d_internal.json"):
-        e = json.loads((folder / "ibamr_eel3d_internal.json").read_text())
-        bars = ", ".join(
-            f"{k.replace('_', ' ')} {e[f'largest_inverse_{k}_over_peak']:.3f} (bar {e['bars'][k.lower()]:g})"
-            for k in ("M_max", "M_rms", "Q_max")
-        )
-        text = (
-            f"inverse against the flow route, worst dump: {bars}; N max "
-            f"{e['largest_inverse_N_max_over_peak']:.2f} (reported); on the raw traction M max "
-            f"{e['largest_inverse_raw_traction_M_max_over_peak']:.2f}"
-        )
-        out.append(("ibamr_eel3d_internal", all(e["passed"].values()), text))
-    return out
+    return _summary.validation_verdicts(folder, wanted=wanted, since=RUN_STARTED if this_run else None)
 
 
 def run_summary(log_folder="logs"):
-    """What this invocation made (printed when it finishes): where the results are, the verdicts
-    of the validation targets it wrote, and the warnings of the jobs it ran (their logs), read from
-    the files it wrote; nothing another run or manifest left behind."""
-    lines = [
-        "",
-        "fishbeam: results in results/<trial>/ for " + ", ".join(TRIALS) + "; validation in results/validation/",
-    ]
-    verdicts = validation_verdicts(this_run=True)
-    for name, ok, text in verdicts:
-        lines.append(f"  {'PASS' if ok else 'FAIL'} {name}: {text}")
-    if not verdicts:
-        lines.append("  no validation target ran in this run")
-    if any(not ok for _, ok, _ in verdicts):
-        lines.append(
-            "  a validation target missed its bar: its files are written (to be looked at), so Snakemake "
-            "counts the job as done; the bars are in config/config.yaml"
-        )
-    warned = []
-    for log in sorted(Path(log_folder).rglob("*.log")):
-        if not _written_this_run(log):
-            continue
-        for line in log.read_text(errors="replace").splitlines():
-            if " WARNING " in line:
-                warned.append(f"  {log}: {line.split(' WARNING ', 1)[1]}")
-    lines.append("warnings raised: none" if not warned else "warnings raised:")
-    lines += sorted(set(warned))
-    return "\n".join(lines)
+    """What this invocation made, printed when it finishes (``_summary.run_summary``)."""
+    return _summary.run_summary(TRIALS, validation_verdicts(this_run=True), log_folder, since=RUN_STARTED)
 
 
 COMPARE = config["validation"]["comparisons"]
