@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fishbeam.fluid.ibamr.extraction import CFDUnits, SurfaceParameters, fluid_forces
+from fishbeam.fluid.ibamr.extraction import CFDUnits, ControlVolume, IBAMRCase, SurfaceParameters, fluid_forces
 from fishbeam.fluid.ibamr.reader import VisItDump
 from fishbeam.validation.reference.stokeslet_body import StokesletBody
 
@@ -39,7 +39,13 @@ def main():
         for _ in range(3):
             t0 = time.process_time()
             ff = fluid_forces(
-                [folder], kin, morph, units=CFDUnits(), viscosity=body.viscosity, surface=surface, read_all=read_all
+                [folder],
+                kin,
+                morph,
+                IBAMRCase(
+                    1000.0, body.viscosity, units=CFDUnits(), surface=surface, control=ControlVolume(enabled=False)
+                ),
+                read_all=read_all,
             )
             best = min(best, time.process_time() - t0)
         runs[name] = (best, ff)

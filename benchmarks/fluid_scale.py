@@ -80,6 +80,7 @@ def run_one(folder, hierarchy, dumps_wanted, control, read_all=False):
     from fishbeam.fluid.ibamr.extraction import (
         CFDUnits,
         ControlVolume,
+        IBAMRCase,
         SurfaceParameters,
         dump_terms,
         finest_cell,
@@ -114,12 +115,8 @@ def run_one(folder, hierarchy, dumps_wanted, control, read_all=False):
                 ki,
                 FrameInterpolator(frame),
                 morph,
-                units=units,
-                fluid_density=1000.0,
-                viscosity=0.8301e-3,
-                surface=surface,
+                IBAMRCase(units=units, fluid_density=1000.0, viscosity=0.8301e-3, surface=surface, control=cvol),
                 offset=offset,
-                control=cvol,
                 counts=counts,
                 read_all=read_all,
             )

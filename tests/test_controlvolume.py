@@ -8,7 +8,7 @@ import xarray as xr
 from fishbeam.fluid.ibamr import controlvolume as cv
 from fishbeam.fluid.dataset import segment_lengths
 from fishbeam.fluid.ibamr.gather import gather_ibamr
-from fishbeam.fluid.ibamr.extraction import ControlVolume, SurfaceParameters, ibamr_chunk
+from fishbeam.fluid.ibamr.extraction import ControlVolume, IBAMRCase, SurfaceParameters, ibamr_chunk
 from fishbeam.units import CFDUnits
 from fishbeam.fluid.ibamr.reader import list_dumps
 from fishbeam.io import InputError, save_dataset
@@ -229,11 +229,13 @@ def test_accelerating_sphere_force_on_the_body_is_exact(sphere, cells):
         kin,
         frame,
         morph,
-        units=CFDUnits(),
-        fluid_density=sp.rho,
-        viscosity=sp.mu,
-        surface=SurfaceParameters(cells, "cells", 20, 6, 48),
-        control=ControlVolume(True, 2.0),
+        IBAMRCase(
+            units=CFDUnits(),
+            fluid_density=sp.rho,
+            viscosity=sp.mu,
+            surface=SurfaceParameters(cells, "cells", 20, 6, 48),
+            control=ControlVolume(True, 2.0),
+        ),
     )
     ff = gather_ibamr([ch])
     exact = np.array([sp.exact_force(t) for t in times])
@@ -264,11 +266,13 @@ def test_chunking_gives_byte_identical_output(sphere, tmp_path):
                 kin,
                 frame,
                 morph,
-                units=CFDUnits(),
-                fluid_density=sp.rho,
-                viscosity=sp.mu,
-                surface=SurfaceParameters(2.0, "cells", 10, 4, 24),
-                control=ControlVolume(True, 1.0),
+                IBAMRCase(
+                    units=CFDUnits(),
+                    fluid_density=sp.rho,
+                    viscosity=sp.mu,
+                    surface=SurfaceParameters(2.0, "cells", 10, 4, 24),
+                    control=ControlVolume(True, 1.0),
+                ),
                 finest=sp.cell,
             )
             p = tmp_path / f"c{n}_{len(chunks)}.nc"
@@ -327,11 +331,13 @@ def test_balance_of_a_known_field_around_the_real_eel_motion(tmp_path):
         kin,
         frame,
         morph,
-        units=CFDUnits(nondimensional=True),
-        fluid_density=1.0,
-        viscosity=1e-12,
-        surface=SurfaceParameters(2.0, "cells"),
-        control=ControlVolume(True, 2.0),
+        IBAMRCase(
+            units=CFDUnits(nondimensional=True),
+            fluid_density=1.0,
+            viscosity=1e-12,
+            surface=SurfaceParameters(2.0, "cells"),
+            control=ControlVolume(True, 2.0),
+        ),
         finest=0.015625,
     )
     assert list(ch.impulsive_start.values) == [1, 0, 0, 0, 0, 0]
@@ -381,13 +387,15 @@ def _accelerated_forces(accelerated, folder, reference):
         kin,
         frame,
         morph,
-        units=CFDUnits(nondimensional=True),
-        fluid_density=flow.rho,
-        viscosity=1e-6,
-        surface=SurfaceParameters(3.0, "cells", 20, 6, 48),
-        control=ControlVolume(True, 1.5),
+        IBAMRCase(
+            units=CFDUnits(nondimensional=True),
+            fluid_density=flow.rho,
+            viscosity=1e-6,
+            surface=SurfaceParameters(3.0, "cells", 20, 6, 48),
+            control=ControlVolume(True, 1.5),
+            pressure_reference=PressureReference(*reference),
+        ),
         finest=flow.cell,
-        pressure_reference=PressureReference(*reference),
     )
     return ch, gather_ibamr([ch])
 

@@ -8,7 +8,7 @@ import yaml
 from conftest import ROOT
 
 from fishbeam.body.trackers import ImportSettings
-from fishbeam.fluid.ibamr.extraction import ControlVolume, GridChecks, PressureReference, SurfaceParameters
+from fishbeam.fluid.ibamr.extraction import ControlVolume, GridChecks, IBAMRCase, PressureReference, SurfaceParameters
 from fishbeam.fluid.ibamr.surface import body_surface
 from fishbeam.fluid.precomputed import precomputed
 from fishbeam.fluid.reduced_order import ResistiveCoefficients
@@ -16,7 +16,6 @@ from fishbeam.mechanics.inverse import reconstruct
 from fishbeam.mechanics.uncertainty import TrackingNoise
 from fishbeam.stages import fluid as fluid_stage
 from fishbeam.stages import frames as frames_stage
-from fishbeam.stages import ibamr as ibamr_stage
 from fishbeam.stages import inverse as inverse_stage
 from fishbeam.stages import power as power_stage
 from fishbeam.stages.trial import TrialChecks
@@ -48,7 +47,10 @@ def test_fluid_extraction_defaults_are_the_config():
     cv = f["control_volume"]
     same(defaults(ControlVolume), cv)
     assert PressureReference().kind == f["pressure_reference"]
-    same(defaults(ibamr_stage.fluid_chunk), {"pressure": f["pressure_variable"], "velocity": f["velocity_variable"]})
+    case = defaults(IBAMRCase)
+    same(case, {"pressure": f["pressure_variable"], "velocity": f["velocity_variable"]})
+    assert case["surface"] == SurfaceParameters() and case["control"] == ControlVolume()
+    assert case["pressure_reference"] == PressureReference() and case["checks"] == GridChecks()
 
 
 def test_acceptance_checks_are_the_config():

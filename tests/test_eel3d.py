@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from fishbeam.body.eel3d import EelRun, eel_inputs, read_vertex, structure_volume, table_names
-from fishbeam.fluid.ibamr.extraction import SurfaceParameters, finest_cell
+from fishbeam.fluid.ibamr.extraction import IBAMRCase, SurfaceParameters, finest_cell
 from fishbeam.units import CFDUnits
 from fishbeam.fluid.ibamr.reader import list_dumps
 from fishbeam.io import InputError
@@ -176,9 +176,9 @@ def test_a_body_the_grid_cannot_resolve_is_refused(eel):
 
     kin, morph, _ = eel
     frame = head_frame(kin, morph)
-    kw = dict(fluid_density=1.0, viscosity=1e-3, surface=SurfaceParameters(), control=_cv(False))
+    case = IBAMRCase(1.0, 1e-3, units=CFDUnits(1e3, 1.0, 1e9), surface=SurfaceParameters(), control=_cv(False))
     with pytest.raises(InputError, match=r"the CFD grid cannot have resolved this body.*cfd_length_unit"):
-        fluid_chunk(RUN / "viz_eel3d", 0, None, kin, frame, morph, units=CFDUnits(1e3, 1.0, 1e9), **kw)
+        fluid_chunk(RUN / "viz_eel3d", 0, None, kin, frame, morph, case=case)
 
 
 def test_an_offset_whose_surface_overlaps_in_the_bend_is_refused_and_a_large_one_warned(eel):
@@ -200,12 +200,14 @@ def test_an_offset_whose_surface_overlaps_in_the_bend_is_refused_and_a_large_one
             kin,
             frame,
             morph,
-            units=units,
-            fluid_density=1.0,
-            viscosity=1e-3,
-            surface=SurfaceParameters(cells, "cells"),
-            control=_cv(False),
-            checks=checks,
+            IBAMRCase(
+                units=units,
+                fluid_density=1.0,
+                viscosity=1e-3,
+                surface=SurfaceParameters(cells, "cells"),
+                control=_cv(False),
+                checks=checks,
+            ),
         )
 
     with pytest.raises(InputError, match=r"offset surface of neighbouring sections overlaps \(curvature"):

@@ -9,7 +9,7 @@ import pytest
 import xarray as xr
 
 from fishbeam.fluid.ibamr.sampler import Sampler
-from fishbeam.fluid.ibamr.extraction import SurfaceParameters, fluid_forces
+from fishbeam.fluid.ibamr.extraction import ControlVolume, IBAMRCase, SurfaceParameters, fluid_forces
 from fishbeam.units import CFDUnits
 from fishbeam.fluid.ibamr.reader import VisItDump, list_dumps
 from fishbeam.io import InputError
@@ -19,6 +19,14 @@ from fishbeam.validation.reference.dumps import uniform_hierarchy, write_visit_d
 from fishbeam.validation.reference.stokeslet_body import StokesletBody
 
 REAL = Path(__file__).parents[1] / "data" / "ibamr-eel3d" / "viz_eel3d"
+
+
+def ibamr_case(viscosity, *, control=ControlVolume(enabled=False), fluid_density=1000.0, **kw):
+    """The case of these tests' dumps: water's density, and no control volume (one dump of a
+    steady flow each: nothing to differentiate in time)."""
+    return IBAMRCase(fluid_density, viscosity, control=control, **kw)
+
+
 FINE = SurfaceParameters(offset=2e-5, offset_unit="m", n_segments=80, rings_per_segment=6, points_per_ring=96)
 
 
@@ -145,7 +153,10 @@ def _sphere_case(tmp_path, flow, ncell_coarse=(10, 6, 6)):
 def test_uniform_pressure_gives_zero_force(tmp_path):
     a, kin, morph, folder = _sphere_case(tmp_path, lambda x: flows.uniform(x, 1e3))
     ff = fluid_forces(
-        [folder], kin, morph, units=CFDUnits(), viscosity=1e-3, surface=SurfaceParameters(offset=1e-4, offset_unit="m")
+        [folder],
+        kin,
+        morph,
+        ibamr_case(units=CFDUnits(), viscosity=1e-3, surface=SurfaceParameters(offset=1e-4, offset_unit="m")),
     )
     assert np.abs(ff.total_force.values).max() < 1e-12 * 1e3 * 4 * np.pi * a**2
 
@@ -155,7 +166,7 @@ def test_hydrostatic_pressure_gives_buoyancy_of_mesh_volume(tmp_path):
 
     a, kin, morph, folder = _sphere_case(tmp_path, lambda x: flows.hydrostatic(x, 1000.0, 9.81))
     sp = SurfaceParameters(offset=1e-4, offset_unit="m")
-    ff = fluid_forces([folder], kin, morph, units=CFDUnits(), viscosity=1e-3, surface=sp)
+    ff = fluid_forces([folder], kin, morph, ibamr_case(units=CFDUnits(), viscosity=1e-3, surface=sp))
     surf = body_surface(
         kin.centreline.values[0],
         kin.s.values,
@@ -186,9 +197,13 @@ def test_stokes_sphere_drag_and_its_split(tmp_path):
         [folder],
         kin,
         morph,
-        units=CFDUnits(),
-        viscosity=mu,
-        surface=SurfaceParameters(offset=0.0, offset_unit="m", n_segments=20, rings_per_segment=4, points_per_ring=48),
+        ibamr_case(
+            units=CFDUnits(),
+            viscosity=mu,
+            surface=SurfaceParameters(
+                offset=0.0, offset_unit="m", n_segments=20, rings_per_segment=4, points_per_ring=48
+            ),
+        ),
     )
     assert skin.total_force.values[0, 0] == pytest.approx(drag, rel=0.01)
     assert skin.pressure_force.values[0, 0] / drag == pytest.approx(1 / 3, abs=0.01)
@@ -197,9 +212,13 @@ def test_stokes_sphere_drag_and_its_split(tmp_path):
         [folder],
         kin,
         morph,
-        units=CFDUnits(),
-        viscosity=mu,
-        surface=SurfaceParameters(offset=1e-4, offset_unit="m", n_segments=20, rings_per_segment=4, points_per_ring=48),
+        ibamr_case(
+            units=CFDUnits(),
+            viscosity=mu,
+            surface=SurfaceParameters(
+                offset=1e-4, offset_unit="m", n_segments=20, rings_per_segment=4, points_per_ring=48
+            ),
+        ),
     )
     assert off.total_force.values[0, 0] == pytest.approx(drag, rel=0.01)  # any enclosing surface
 
@@ -219,9 +238,7 @@ def _err(b, folder, surface=FINE, units=None):
         [folder],
         b.kinematics([-1e-3, 1e-3]),
         b.morphology(),
-        units=units or CFDUnits(),
-        viscosity=b.viscosity,
-        surface=surface,
+        ibamr_case(units=units or CFDUnits(), viscosity=b.viscosity, surface=surface),
     )
     F, ex = ff.total_force.values[0], b.net_force()
     return np.linalg.norm(F - ex) / np.linalg.norm(ex), ff
@@ -271,7 +288,9 @@ def test_cfd_units_are_converted(tmp_path):
 def test_dump_time_outside_kinematics_is_refused(stokeslet_dumps):
     b, folder = stokeslet_dumps[4]
     with pytest.raises(InputError, match="outside the kinematics"):
-        fluid_forces([folder], b.kinematics([1.0, 2.0]), b.morphology(), units=CFDUnits(), viscosity=b.viscosity)
+        fluid_forces(
+            [folder], b.kinematics([1.0, 2.0]), b.morphology(), ibamr_case(units=CFDUnits(), viscosity=b.viscosity)
+        )
 
 
 def test_surface_leaving_the_hierarchy_is_refused(stokeslet_dumps):
@@ -279,7 +298,7 @@ def test_surface_leaving_the_hierarchy_is_refused(stokeslet_dumps):
     kin = b.kinematics([-1e-3, 1e-3])
     kin["centreline"] = kin.centreline + xr.DataArray([0.1, 0, 0], dims="component")
     with pytest.raises(InputError, match="outside every patch"):
-        fluid_forces([folder], kin, b.morphology(), units=CFDUnits(), viscosity=b.viscosity)
+        fluid_forces([folder], kin, b.morphology(), ibamr_case(units=CFDUnits(), viscosity=b.viscosity))
 
 
 @pytest.mark.parametrize("dim, cell", [(2, False), (2, True), (3, True)])
@@ -325,9 +344,9 @@ def test_offset_below_one_and_a_half_cells_warns(stokeslet_dumps):
             [folder],
             b.kinematics([-1e-3, 1e-3]),
             b.morphology(),
-            units=CFDUnits(),
-            viscosity=b.viscosity,
-            surface=SurfaceParameters(offset=2e-5, offset_unit="m"),
+            ibamr_case(
+                units=CFDUnits(), viscosity=b.viscosity, surface=SurfaceParameters(offset=2e-5, offset_unit="m")
+            ),
         )
     assert ff.attrs["surface_offset_in_finest_cells"] == pytest.approx(2e-5 / (b.max_width / 16))
 
@@ -337,7 +356,7 @@ def test_interior_velocity_is_reported_and_a_stokeslet_interior_warns_with_the_c
     every dump reports a misfit far above the immersed-boundary eel's (0.04-0.08 measured), and
     with the control volume switched on the gather says that the correction does not apply."""
     from fishbeam.fluid.ibamr.gather import INTERIOR_MISFIT, gather_ibamr
-    from fishbeam.fluid.ibamr.extraction import ControlVolume, ibamr_chunk
+    from fishbeam.fluid.ibamr.extraction import ibamr_chunk
     from fishbeam.body.frames import orientation_dataset
     from fishbeam.fluid.ibamr.reader import list_dumps
     from fishbeam.validation.reference.larva import LarvaTrial
@@ -350,11 +369,11 @@ def test_interior_velocity_is_reported_and_a_stokeslet_interior_warns_with_the_c
     args = (dumps, kin, orientation_dataset(kin), larva.morphology())
     fluid = {"units": units, "fluid_density": 1000.0, "viscosity": larva.viscosity}
     surface = SurfaceParameters(2.0, "cells", 20, 4, 24)
-    off = ibamr_chunk(*args, **fluid, surface=surface, control=ControlVolume(False))
+    off = ibamr_chunk(*args, IBAMRCase(**fluid, surface=surface, control=ControlVolume(False)))
     assert off.sizes["time"] >= 3 and np.all(off.interior_velocity_misfit.values > 2 * INTERIOR_MISFIT)
     with warnings.catch_warnings():  # the correction off: nothing to warn about
         warnings.simplefilter("error", UserWarning)
         gather_ibamr([off])
-    on = ibamr_chunk(*args, **fluid, surface=surface, control=ControlVolume(True, 0.5))
+    on = ibamr_chunk(*args, IBAMRCase(**fluid, surface=surface, control=ControlVolume(True, 0.5)))
     with pytest.warns(UserWarning, match="does not move with it"):
         gather_ibamr([on])

@@ -5,7 +5,7 @@ import logging
 import xarray as xr
 from _common import cfd_units, setup_logging
 
-from fishbeam.fluid.ibamr.extraction import ControlVolume, GridChecks, PressureReference, SurfaceParameters
+from fishbeam.fluid.ibamr.extraction import ControlVolume, GridChecks, IBAMRCase, PressureReference, SurfaceParameters
 from fishbeam.io import save_dataset
 from fishbeam.stages.ibamr import fluid_chunk
 from fishbeam.stages.trial import TrialChecks, open_trial
@@ -23,16 +23,18 @@ ds = fluid_chunk(
     kin,
     frame,
     morph,
-    units=cfd_units(p),
-    fluid_density=p.fluid["fluid_density"],
-    viscosity=p.fluid["viscosity"],
-    surface=SurfaceParameters(**p.surface),
-    control=ControlVolume(**p.control),
-    pressure=p.variables["pressure"],
-    velocity=p.variables["velocity"],
+    case=IBAMRCase(
+        p.fluid["fluid_density"],
+        p.fluid["viscosity"],
+        units=cfd_units(p),
+        surface=SurfaceParameters(**p.surface),
+        control=ControlVolume(**p.control),
+        pressure_reference=PressureReference.from_config(p.pressure_reference),
+        pressure=p.variables["pressure"],
+        velocity=p.variables["velocity"],
+        checks=GridChecks.from_config(c),
+    ),
     progress=logging.getLogger("fishbeam").info,
-    pressure_reference=PressureReference.from_config(p.pressure_reference),
-    checks=GridChecks.from_config(c),
 )
 if "time" not in ds.dims:
     log.info("no dumps in this chunk")

@@ -9,7 +9,14 @@ import numpy as np
 from fishbeam.body.eel3d import read_table
 from fishbeam.body.kinematics import KinematicsInterpolator
 from fishbeam.fluid.dataset import segment_lengths
-from fishbeam.fluid.ibamr.extraction import ControlVolume, SurfaceParameters, finest_cell, fluid_forces, ibamr_chunk
+from fishbeam.fluid.ibamr.extraction import (
+    ControlVolume,
+    IBAMRCase,
+    SurfaceParameters,
+    finest_cell,
+    fluid_forces,
+    ibamr_chunk,
+)
 from fishbeam.fluid.ibamr.reader import VisItDump
 from fishbeam.fluid.ibamr.sampler import Sampler
 from fishbeam.units import CFDUnits
@@ -58,12 +65,14 @@ def eel3d_forces(
             dump_paths,
             kin,
             morph,
-            units=CFDUnits(nondimensional=True),
-            viscosity=viscosity,
-            surface=SurfaceParameters(cells, "cells", **surface_kw),
+            IBAMRCase(
+                fluid_density,
+                viscosity,
+                units=CFDUnits(nondimensional=True),
+                surface=SurfaceParameters(cells, "cells", **surface_kw),
+                control=ControlVolume(**control_kw),
+            ),
             frame=frame,
-            fluid_density=fluid_density,
-            control=ControlVolume(**control_kw),
             progress=progress,
         )
         for cells in offsets
@@ -139,18 +148,14 @@ def ibamr_eel3d_study(
     probe = dump_paths[len(dump_paths) // 2 + 1 if len(dump_paths) > 2 else -1]
     rows = []
     for ppc in (0.5 * control_kw["points_per_cell"], control_kw["points_per_cell"], 2 * control_kw["points_per_cell"]):
-        ch = ibamr_chunk(
-            [probe],
-            kin,
-            frame,
-            morph,
+        case = IBAMRCase(
+            fluid_density,
+            viscosity,
             units=units,
-            fluid_density=fluid_density,
-            viscosity=viscosity,
             surface=SurfaceParameters(offsets[-1], "cells", **surface_kw),
             control=ControlVolume(**{**control_kw, "points_per_cell": ppc}),
-            finest=finest,
         )
+        ch = ibamr_chunk([probe], kin, frame, morph, case, finest=finest)
         P = (ch.enclosed_momentum.values[0] * segment_lengths(ch)[:, None]).sum(0)
         rows.append({"points_per_cell": ppc, "enclosed_momentum": P.tolist()})
     ref = np.array(rows[-1]["enclosed_momentum"])
@@ -217,7 +222,7 @@ def ibamr_eel3d_internal_study(
     flow = flow.isel(time=np.flatnonzero(keep))
     ki = KinematicsInterpolator(kin)
     rho_A = np.interp(stations, morph.s.values, (morph.density * morph.area).values)
-    seg_edges = np.linspace(0.0, length, fluid.sizes["s"] + 1)
+    seg_edges = np.append(fluid.s_bounds.values[:, 0], fluid.s_bounds.values[-1, 1])  # the segments' edges
     rows = []
     names = {"normal_force": "N", "shear_force": "Q", "bending_moment": "M"}
     for k, tk in enumerate(flow.time.values):

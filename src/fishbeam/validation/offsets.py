@@ -6,9 +6,15 @@ import warnings
 
 import numpy as np
 
-from fishbeam.fluid.ibamr.extraction import SurfaceParameters, fluid_forces
+from fishbeam.fluid.ibamr.extraction import ControlVolume, IBAMRCase, SurfaceParameters, fluid_forces
 from fishbeam.units import CFDUnits
 from fishbeam.validation.reference.stokeslet_body import StokesletBody
+
+
+def steady_case(viscosity, surface, fluid_density=1000.0):
+    """The case of one dump of a steady flow in SI units: the traction on the offset surface as
+    the force (no control volume: nothing to differentiate in time)."""
+    return IBAMRCase(fluid_density, viscosity, units=CFDUnits(), surface=surface, control=ControlVolume(enabled=False))
 
 
 def offset_study(body, offsets, chosen, folder, surface_kw=None, *, bar_percent: float):
@@ -27,7 +33,7 @@ def offset_study(body, offsets, chosen, folder, surface_kw=None, *, bar_percent:
         sp = SurfaceParameters(offset=off, offset_unit="m", **(surface_kw or {}))
         with warnings.catch_warnings():  # the study sweeps offsets below 1.5 cells on purpose
             warnings.simplefilter("ignore", UserWarning)
-            ff = fluid_forces([dump], kin, morph, units=CFDUnits(), viscosity=body.viscosity, surface=sp)
+            ff = fluid_forces([dump], kin, morph, steady_case(body.viscosity, sp))
         F = ff.total_force.values[0]
         table.append(
             {
@@ -60,13 +66,9 @@ def grid_study(cells_across, offset, folder, surface_kw=None):
         dump = body.write_dump(Path(folder) / f"cells{c}" / "visit_dump.00000")
         with warnings.catch_warnings():  # coarse grids of the study put the offset under 1.5 cells
             warnings.simplefilter("ignore", UserWarning)
+            sp = SurfaceParameters(offset=offset, offset_unit="m", **(surface_kw or {}))
             ff = fluid_forces(
-                [dump],
-                body.kinematics([-1e-3, 1e-3]),
-                body.morphology(),
-                units=CFDUnits(),
-                viscosity=body.viscosity,
-                surface=SurfaceParameters(offset=offset, offset_unit="m", **(surface_kw or {})),
+                [dump], body.kinematics([-1e-3, 1e-3]), body.morphology(), steady_case(body.viscosity, sp)
             )
         exact = body.net_force()
         err = np.linalg.norm(ff.total_force.values[0] - exact) / np.linalg.norm(exact)

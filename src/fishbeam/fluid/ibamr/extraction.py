@@ -256,6 +256,36 @@ class ControlVolume:
         )
 
 
+@dataclass(frozen=True)
+class IBAMRCase:
+    """An IBAMR trial's fluid and how its forces are taken from the dumps: one object through the
+    extraction (stages, chunks, dumps, studies), defaults those of config/config.yaml.
+
+    fluid_density : [kg m-3] and viscosity : [Pa s], SI
+    units : what one CFD unit of the dumps is (length, time, mass)
+    surface : the offset surface; control : the moving control volume (the force on the body)
+    pressure_reference : the constant taken off the dumps' pressure
+    pressure, velocity : the dumps' variable names
+    checks : the acceptance checks of the grid against the body
+    """
+
+    fluid_density: float
+    viscosity: float
+    units: CFDUnits = CFDUnits()
+    surface: SurfaceParameters = SurfaceParameters()
+    control: ControlVolume = ControlVolume()
+    pressure_reference: PressureReference = PressureReference()
+    pressure: str = "P"
+    velocity: str = "U"
+    checks: GridChecks = GridChecks()
+
+    def __post_init__(self):
+        for name in ("fluid_density", "viscosity"):
+            val = getattr(self, name)
+            if not (isinstance(val, (int, float)) and np.isfinite(val) and val > 0):
+                raise InputError(f"{name} must be a positive number (SI), got {val!r}")
+
+
 def quadrature_points(counts, points_per_ring):
     """Points of the enclosed-volume rule ``counts`` (:meth:`ControlVolume.counts`) per dump."""
     return int(points_per_ring * np.prod(np.asarray(counts)[..., 1:], axis=-1).sum())
@@ -276,28 +306,24 @@ def dump_terms(
     ki: KinematicsInterpolator,
     frame: FrameInterpolator,
     morph: xr.Dataset,
+    case: IBAMRCase,
     *,
-    units: CFDUnits,
-    fluid_density: float,
-    viscosity: float,
-    surface: SurfaceParameters,
     offset: float,
-    control: ControlVolume,
     counts=(1, 1, 1),
-    pressure="P",
-    velocity="U",
     read_all=False,
-    pressure_reference: PressureReference = PressureReference(),
     annulus_points_per_cell: float = 1.0,
-    checks: GridChecks = GridChecks(),
 ) -> dict:
-    """Every per-dump integral of one dump (SI, world frame; nothing differentiated in time).
+    """Every per-dump integral of one dump (SI, world frame; nothing differentiated in time), at
+    the surface ``offset`` [m] of ``case`` with the control volume's quadrature ``counts``.
 
     Returns a dict of per-segment loads (``surface_force`` (n_seg, 3) [N m-1],
     ``surface_moment`` (n_seg,) [N]), totals and, with the control volume, the per-unit-length
     ``momentum_flux``, ``flux_moment``, ``enclosed_momentum``, ``enclosed_angular_momentum``,
     ``enclosed_transport``, ``body_momentum``, ``body_angular_momentum``, ``body_transport``.
     """
+    units, fluid_density, viscosity = case.units, case.fluid_density, case.viscosity
+    surface, control, checks = case.surface, case.control, case.checks
+    pressure, velocity, pressure_reference = case.pressure, case.velocity, case.pressure_reference
     if dump.dim != 3:
         raise InputError(f"{dump.path}: a {dump.dim}-D dump; fluid forces on a body surface need 3-D flow fields")
     source = f"{dump.path / 'summary.samrai'}"
@@ -487,19 +513,11 @@ def ibamr_chunk(
     kin: xr.Dataset,
     frame: xr.Dataset,
     morph: xr.Dataset,
+    case: IBAMRCase,
     *,
-    units: CFDUnits,
-    fluid_density: float,
-    viscosity: float,
-    surface: SurfaceParameters = SurfaceParameters(),
-    control: ControlVolume = ControlVolume(),
     finest: float | None = None,
-    pressure="P",
-    velocity="U",
     progress=None,
     read_all=False,
-    pressure_reference: PressureReference = PressureReference(),
-    checks: GridChecks = GridChecks(),
 ) -> xr.Dataset:
     """Per-dump fluid-force terms of a list of dump folders, ordered by time.
 
@@ -508,14 +526,13 @@ def ibamr_chunk(
     dump_paths : dump folders (``visit_dump.NNNNN``)
     kin, frame, morph : the trial's kinematics, the fictitious-force stage's output (for its
         head frame; any dataset with ``head_orientation`` (time, world, axis) works) and morphology
-    units : the CFD's units; fluid_density [kg m-3], viscosity [Pa s] (SI)
-    surface, control : the offset surface and the control volume
+    case : the fluid (density, viscosity, CFD units), the offset surface, the control volume, the
+        pressure reference, the dumps' variables and the grid checks
     finest : the finest cell of the trial [m] (default: of these dumps), for offsets in cells
     read_all : read every patch (the whole-field baseline of benchmarks/fluid_forces.py)
     """
-    for name, val in (("viscosity", viscosity), ("fluid_density", fluid_density)):
-        if not (np.isfinite(val) and val > 0):
-            raise InputError(f"{name} must be a positive number (SI), got {val!r}")
+    units, surface, control, checks = case.units, case.surface, case.control, case.checks
+    pressure_reference = case.pressure_reference
     ki = KinematicsInterpolator(kin)
     fi = FrameInterpolator(frame)
     morph = on_grid(morph, ki.s)
@@ -535,24 +552,7 @@ def ibamr_chunk(
     rows = []
     for k, path in enumerate(dump_paths):
         with VisItDump.open(path) as dump:
-            row = dump_terms(
-                dump,
-                ki,
-                fi,
-                morph,
-                units=units,
-                fluid_density=fluid_density,
-                viscosity=viscosity,
-                surface=surface,
-                offset=offset,
-                control=control,
-                counts=counts,
-                pressure=pressure,
-                velocity=velocity,
-                read_all=read_all,
-                pressure_reference=pressure_reference,
-                checks=checks,
-            )
+            row = dump_terms(dump, ki, fi, morph, case, offset=offset, counts=counts, read_all=read_all)
             row.update(patches_read=len(dump.patches_read), patches_total=len(dump.patches), bytes_read=dump.bytes_read)
         rows.append(row)
         if progress:
@@ -703,42 +703,19 @@ def fluid_forces(
     dump_paths,
     kin: xr.Dataset,
     morph: xr.Dataset,
+    case: IBAMRCase,
     *,
-    units: CFDUnits,
-    viscosity: float,
-    surface: SurfaceParameters = SurfaceParameters(),
     frame: xr.Dataset | None = None,
-    fluid_density: float = 1000.0,
-    control: ControlVolume = ControlVolume(enabled=False),
-    pressure="P",
-    velocity="U",
     progress=None,
     read_all=False,
-    pressure_reference: PressureReference = PressureReference(),
 ) -> xr.Dataset:
     """``fluid_forces.nc`` of a list of dumps in one call (chunk and gather).
 
     Without ``frame`` the head frame comes from :func:`fishbeam.body.frames.orientation_dataset` with
-    its defaults. The control volume is off by default here, for single dumps of steady flows;
-    the workflow turns it on for ``ibamr`` trials.
+    its defaults. The control volume needs the time derivatives across dumps: for a single dump
+    of a steady flow, give ``case`` a ``ControlVolume(enabled=False)``.
     """
 
     frame = frame if frame is not None else orientation_dataset(kin)
-    chunk = ibamr_chunk(
-        dump_paths,
-        kin,
-        frame,
-        morph,
-        units=units,
-        fluid_density=fluid_density,
-        viscosity=viscosity,
-        surface=surface,
-        control=control,
-        finest=None,
-        pressure=pressure,
-        velocity=velocity,
-        progress=progress,
-        read_all=read_all,
-        pressure_reference=pressure_reference,
-    )
+    chunk = ibamr_chunk(dump_paths, kin, frame, morph, case, progress=progress, read_all=read_all)
     return gather_ibamr([chunk])
