@@ -162,7 +162,9 @@ def _child(folder, name, dumps, control, read_all=False):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--dumps", type=int, default=4)
+    ap.add_argument(
+        "--dumps", type=int, default=4, help="dumps written per hierarchy (at least 2: the baseline reads the second)"
+    )
     ap.add_argument(
         "--child", nargs=5, metavar=("FOLDER", "HIERARCHY", "DUMPS", "CONTROL", "ALL"), help=argparse.SUPPRESS
     )
@@ -171,6 +173,8 @@ def main():
         folder, hierarchy, dumps, control, read_all = args.child
         run_one(Path(folder), hierarchy, [int(k) for k in dumps.split(",")], control == "1", read_all == "1")
         return
+    if args.dumps < 2:
+        ap.error("--dumps must be at least 2 (the whole-field baseline reads the second dump)")
     folder = Path(tempfile.mkdtemp(prefix="fishbeam-scale-"))
     try:
         write_trial(folder, args.dumps)
