@@ -377,3 +377,11 @@ def test_interior_velocity_is_reported_and_a_stokeslet_interior_warns_with_the_c
     on = ibamr_chunk(*args, IBAMRCase(**fluid, surface=surface, control=ControlVolume(True, 0.5)))
     with pytest.warns(UserWarning, match="does not move with it"):
         gather_ibamr([on])
+
+
+@pytest.mark.parametrize(
+    "density, viscosity, name", [(0.0, 1e-3, "fluid_density"), (1000.0, float("nan"), "viscosity")]
+)
+def test_a_case_with_a_fluid_that_cannot_be_is_refused(density, viscosity, name):
+    with pytest.raises(InputError, match=f"{name} must be a positive number"):
+        IBAMRCase(density, viscosity)
