@@ -282,12 +282,23 @@ def test_library_edit_reruns_exactly_the_rules_that_import_it(ran):
     # every package is exercised: each holds a module whose edit is tested below (by its group)
     packages = {m.rsplit("/", 1)[0] for m in modules if "/" in m}
     assert {"body", "fluid", "fluid/ibamr", "mechanics", "mechanics/forward", "stages"} <= packages
-    # modules imported by the same set of rules must plan the same jobs: edit one of each such
-    # group (every rule and every dependency pattern is still exercised), to keep the suite short
-    groups = {}
-    for module in modules:
-        groups.setdefault(frozenset(r for r, mods in imports.items() if module in mods), module)
-    assert set().union(*groups) == set(imports)  # every rule is covered
+    # edit the AMR sampler, the module of each package that the fewest rules import (the sharpest
+    # test of what must not re-run), then modules adding rules not yet covered until every rule has
+    # been planned through an edit: modules imported by the same rules plan the same jobs, so this
+    # exercises every package and every rule while keeping the suite short
+    users = {m: frozenset(r for r, mods in imports.items() if m in mods) for m in modules}
+    package = {m: m.rsplit("/", 1)[0] if "/" in m else "" for m in modules}
+    chosen = ["fluid/ibamr/sampler.py"]
+    for pkg in sorted(set(package.values())):
+        inside = sorted(m for m in modules if package[m] == pkg and not m.endswith("__init__.py"))
+        if inside and not any(package[m] == pkg for m in chosen):
+            chosen.append(min(inside, key=lambda m: len(users[m])))
+    covered = set().union(*(users[m] for m in chosen))
+    while covered != set(imports):
+        chosen.append(max(modules, key=lambda m: len(users[m] - covered)))
+        covered |= users[chosen[-1]]
+    assert {package[m] for m in chosen} == {package[m] for m in modules if not m.endswith("__init__.py")}
+    groups = {m: m for m in chosen}
     for module in sorted(groups.values()):
         path = project / "src/fishbeam" / module
         text = path.read_text()
