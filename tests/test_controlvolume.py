@@ -6,7 +6,7 @@ import pytest
 import xarray as xr
 
 from fishbeam.fluid.ibamr import controlvolume as cv
-from fishbeam.fluid.dataset import segment_lengths
+from fishbeam.fluid.dataset import segment_edges, segment_lengths
 from fishbeam.fluid.ibamr.gather import gather_ibamr
 from fishbeam.fluid.ibamr.extraction import ControlVolume, IBAMRCase, SurfaceParameters, ibamr_chunk
 from fishbeam.units import CFDUnits
@@ -106,7 +106,7 @@ def test_enclosed_momentum_of_a_linear_field():
     # the quadrature spans bilinear quads, the mesh their two triangles: equal to ~1e-8
     np.testing.assert_allclose(P.sum(0), rho * (U0 * V + G @ xbar * V), rtol=1e-7)
     np.testing.assert_allclose(T, np.cross(P, Z) @ [0.0, -0.2, 0.0], rtol=1e-12, atol=1e-15 * np.abs(P).max())
-    assert np.abs(T).max() > 0.1 * np.abs(P).max() * 0.2
+    assert np.abs(T).max() > 0.1 * 0.2 * np.abs(P).max()  # not zero: the stations move across the centreline
 
 
 def test_angular_momentum_of_a_rotating_straight_body():
@@ -407,7 +407,7 @@ def test_segment_balances_are_closed_in_a_uniformly_accelerating_flow(accelerate
     exact answer is computed with the same constant); without the annular faces it is not."""
     flow, times = accelerated[:2]
     ch, ff = _accelerated_forces(accelerated, "viz", reference)
-    edges = np.append(ff.s_bounds.values[:, 0], ff.s_bounds.values[-1, 1])
+    edges = segment_edges(ff)
     np.testing.assert_allclose(edges, np.linspace(0.0, edges[-1], ff.sizes["s"] + 1), rtol=1e-12)  # uniform
     seg = np.diff(edges)
     p_ref = ch.pressure_reference.values

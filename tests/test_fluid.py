@@ -16,15 +16,10 @@ from fishbeam.io import InputError
 from fishbeam.body.morphology import make_morphology
 from fishbeam.validation.reference import flows
 from fishbeam.validation.reference.dumps import uniform_hierarchy, write_visit_dump
+from fishbeam.validation.offsets import steady_case
 from fishbeam.validation.reference.stokeslet_body import StokesletBody
 
 REAL = Path(__file__).parents[1] / "data" / "ibamr-eel3d" / "viz_eel3d"
-
-
-def ibamr_case(viscosity, *, control=ControlVolume(enabled=False), fluid_density=1000.0, **kw):
-    """The case of these tests' dumps: water's density, and no control volume (one dump of a
-    steady flow each: nothing to differentiate in time)."""
-    return IBAMRCase(fluid_density, viscosity, control=control, **kw)
 
 
 FINE = SurfaceParameters(offset=2e-5, offset_unit="m", n_segments=80, rings_per_segment=6, points_per_ring=96)
@@ -156,7 +151,7 @@ def test_uniform_pressure_gives_zero_force(tmp_path):
         [folder],
         kin,
         morph,
-        ibamr_case(units=CFDUnits(), viscosity=1e-3, surface=SurfaceParameters(offset=1e-4, offset_unit="m")),
+        steady_case(units=CFDUnits(), viscosity=1e-3, surface=SurfaceParameters(offset=1e-4, offset_unit="m")),
     )
     assert np.abs(ff.total_force.values).max() < 1e-12 * 1e3 * 4 * np.pi * a**2
 
@@ -166,7 +161,7 @@ def test_hydrostatic_pressure_gives_buoyancy_of_mesh_volume(tmp_path):
 
     a, kin, morph, folder = _sphere_case(tmp_path, lambda x: flows.hydrostatic(x, 1000.0, 9.81))
     sp = SurfaceParameters(offset=1e-4, offset_unit="m")
-    ff = fluid_forces([folder], kin, morph, ibamr_case(units=CFDUnits(), viscosity=1e-3, surface=sp))
+    ff = fluid_forces([folder], kin, morph, steady_case(units=CFDUnits(), viscosity=1e-3, surface=sp))
     surf = body_surface(
         kin.centreline.values[0],
         kin.s.values,
@@ -197,7 +192,7 @@ def test_stokes_sphere_drag_and_its_split(tmp_path):
         [folder],
         kin,
         morph,
-        ibamr_case(
+        steady_case(
             units=CFDUnits(),
             viscosity=mu,
             surface=SurfaceParameters(
@@ -212,7 +207,7 @@ def test_stokes_sphere_drag_and_its_split(tmp_path):
         [folder],
         kin,
         morph,
-        ibamr_case(
+        steady_case(
             units=CFDUnits(),
             viscosity=mu,
             surface=SurfaceParameters(
@@ -238,7 +233,7 @@ def _err(b, folder, surface=FINE, units=None):
         [folder],
         b.kinematics([-1e-3, 1e-3]),
         b.morphology(),
-        ibamr_case(units=units or CFDUnits(), viscosity=b.viscosity, surface=surface),
+        steady_case(units=units or CFDUnits(), viscosity=b.viscosity, surface=surface),
     )
     F, ex = ff.total_force.values[0], b.net_force()
     return np.linalg.norm(F - ex) / np.linalg.norm(ex), ff
@@ -289,7 +284,7 @@ def test_dump_time_outside_kinematics_is_refused(stokeslet_dumps):
     b, folder = stokeslet_dumps[4]
     with pytest.raises(InputError, match="outside the kinematics"):
         fluid_forces(
-            [folder], b.kinematics([1.0, 2.0]), b.morphology(), ibamr_case(units=CFDUnits(), viscosity=b.viscosity)
+            [folder], b.kinematics([1.0, 2.0]), b.morphology(), steady_case(units=CFDUnits(), viscosity=b.viscosity)
         )
 
 
@@ -298,7 +293,7 @@ def test_surface_leaving_the_hierarchy_is_refused(stokeslet_dumps):
     kin = b.kinematics([-1e-3, 1e-3])
     kin["centreline"] = kin.centreline + xr.DataArray([0.1, 0, 0], dims="component")
     with pytest.raises(InputError, match="outside every patch"):
-        fluid_forces([folder], kin, b.morphology(), ibamr_case(units=CFDUnits(), viscosity=b.viscosity))
+        fluid_forces([folder], kin, b.morphology(), steady_case(units=CFDUnits(), viscosity=b.viscosity))
 
 
 @pytest.mark.parametrize("dim, cell", [(2, False), (2, True), (3, True)])
@@ -344,7 +339,7 @@ def test_offset_below_one_and_a_half_cells_warns(stokeslet_dumps):
             [folder],
             b.kinematics([-1e-3, 1e-3]),
             b.morphology(),
-            ibamr_case(
+            steady_case(
                 units=CFDUnits(), viscosity=b.viscosity, surface=SurfaceParameters(offset=2e-5, offset_unit="m")
             ),
         )

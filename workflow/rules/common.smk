@@ -356,8 +356,7 @@ def gathers_of(*trials):
     def inputs(w):
         files = []
         for t in trials or (w.trial,):
-            files.append(gathered_fluid_forces(t))
-            files += [gathered_fluid_forces(t, o) for o in _other_offsets(t)]
+            files += [gathered_fluid_forces(t), *_offset_gathers(t)]
         return files
 
     return inputs
@@ -388,9 +387,13 @@ def _other_offsets(trial):
     return [float(o) for o in config["uncertainty"]["offsets"] if float(o) != nominal]
 
 
-def uncertainty_offsets(w):
+def _offset_gathers(trial):
     """Fluid forces at the other offsets of uncertainty.offsets (ibamr trials; none for others)."""
-    return [gathered_fluid_forces(w.trial, o) for o in _other_offsets(w.trial)]
+    return [gathered_fluid_forces(trial, o) for o in _other_offsets(trial)]
+
+
+def uncertainty_offsets(w):
+    return _offset_gathers(w.trial)
 
 
 def tracking_noise_params(w):

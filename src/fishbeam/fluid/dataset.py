@@ -32,12 +32,17 @@ def segment_bounds(edges) -> np.ndarray:
     return np.stack([edges[:-1], edges[1:]], axis=1)
 
 
+def segment_edges(ds: xr.Dataset) -> np.ndarray:
+    """(ns + 1,) the edges of a fluid-force dataset's segments [m], from its ``s_bounds``."""
+    if "s_bounds" not in ds.variables:
+        raise ValueError("the fluid forces have no s_bounds (segment edges): written by an older fishbeam?")
+    return np.append(ds.s_bounds.values[:, 0], ds.s_bounds.values[-1, 1])
+
+
 def segment_lengths(ds: xr.Dataset) -> np.ndarray:
     """(ns,) the length of arc each ``s`` sample of a fluid-force dataset stands for [m], from its
     ``s_bounds``."""
-    if "s_bounds" not in ds.variables:
-        raise ValueError("the fluid forces have no s_bounds (segment edges): written by an older fishbeam?")
-    return np.diff(ds.s_bounds.values, axis=1)[:, 0]
+    return np.diff(segment_edges(ds))
 
 
 def fluid_forces_dataset(

@@ -8,7 +8,7 @@ import numpy as np
 
 from fishbeam.body.eel3d import read_table
 from fishbeam.body.kinematics import KinematicsInterpolator
-from fishbeam.fluid.dataset import segment_lengths
+from fishbeam.fluid.dataset import segment_edges, segment_lengths
 from fishbeam.fluid.ibamr.extraction import (
     ControlVolume,
     IBAMRCase,
@@ -222,7 +222,7 @@ def ibamr_eel3d_internal_study(
     flow = flow.isel(time=np.flatnonzero(keep))
     ki = KinematicsInterpolator(kin)
     rho_A = np.interp(stations, morph.s.values, (morph.density * morph.area).values)
-    seg_edges = np.append(fluid.s_bounds.values[:, 0], fluid.s_bounds.values[-1, 1])  # the segments' edges
+    seg_edges = segment_edges(fluid)
     rows = []
     names = {"normal_force": "N", "shear_force": "Q", "bending_moment": "M"}
     for k, tk in enumerate(flow.time.values):

@@ -11,10 +11,10 @@ from fishbeam.units import CFDUnits
 from fishbeam.validation.reference.stokeslet_body import StokesletBody
 
 
-def steady_case(viscosity, surface, fluid_density=1000.0):
-    """The case of one dump of a steady flow in SI units: the traction on the offset surface as
-    the force (no control volume: nothing to differentiate in time)."""
-    return IBAMRCase(fluid_density, viscosity, units=CFDUnits(), surface=surface, control=ControlVolume(enabled=False))
+def steady_case(viscosity, surface=SurfaceParameters(), *, fluid_density=1000.0, units=CFDUnits()):
+    """The case of one dump of a steady flow (SI units by default): the traction on the offset
+    surface as the force (no control volume: nothing to differentiate in time)."""
+    return IBAMRCase(fluid_density, viscosity, units=units, surface=surface, control=ControlVolume(enabled=False))
 
 
 def offset_study(body, offsets, chosen, folder, surface_kw=None, *, bar_percent: float):
