@@ -82,7 +82,6 @@ def test_every_rule_script_hashes_and_the_hash_follows_the_code(tmp_path):
     before = {s: _codehash.lib_hash(tmp_path, s) for s in scripts}
     users = {s for s in scripts if "fluid/ibamr/sampler.py" in _codehash.library_modules(tmp_path, s)}
     assert users and users != set(scripts)
-    _codehash._imports.cache_clear()
     amr = tmp_path / "src/fishbeam/fluid/ibamr/sampler.py"
     amr.write_text(amr.read_text() + "\n_EDIT = 1\n")
     after = {s: _codehash.lib_hash(tmp_path, s) for s in scripts}

@@ -6,6 +6,7 @@ import xarray as xr
 
 from fishbeam.body.derivatives import time_derivatives
 from fishbeam.body.frames import head_frame, world_to_head
+from fishbeam.mechanics import inverse
 from fishbeam.mechanics.inverse import reconstruct
 from fishbeam.body.morphology import make_morphology
 from fishbeam.mechanics.power import power
@@ -57,8 +58,26 @@ def test_lm_and_linear_solvers_agree(swimmer):
     f = world_to_head(fr, sub.force_world.values)[..., :2] + fr.force.values
     a = reconstruct(fr, morph, f, fr.moment.values, solver="linear")
     b = reconstruct(fr, morph, f, fr.moment.values, solver="lm")
+    # the batched normal equations are the least-squares minimum: an independent QR solve of
+    # every time step's system gives the same control values to rounding
+    system = inverse._System(
+        inverse.body_state(fr, morph, f, fr.moment.values), fr.s.values, ControlSpline(float(fr.s[-1]), 12, 5, True)
+    )
+    A, y = system.matrices()
+    qr = np.stack([np.linalg.lstsq(A[i], y[i], rcond=None)[0] for i in range(A.shape[0])])
+    c_linear, c_lm = inverse.solve_linear(system), inverse.solve_lm(system)
+    assert np.abs(c_linear - qr).max() < 1e-12 * np.abs(qr).max()
+
+    # LM reaches the same minimum of the same residuals (evaluated by the residual functions, not A)
+    def cost(c):
+        return np.sum(system.evaluate(c) ** 2, axis=-1)
+
+    np.testing.assert_allclose(cost(c_lm), cost(qr), rtol=1e-12)
+    # its control values only to the accuracy of MINPACK's forward-difference Jacobian (steps of
+    # sqrt(eps) |x|: about sqrt(eps) = 1.5e-8 of the largest value; 7.5e-9 measured here)
     for q in ("normal_force", "shear_force", "bending_moment"):
-        np.testing.assert_allclose(b[q].values, a[q].values, atol=1e-8 * np.abs(a[q].values).max())
+        atol = 2 * np.sqrt(np.finfo(float).eps) * np.abs(a[q].values).max()
+        np.testing.assert_allclose(b[q].values, a[q].values, atol=atol)
 
 
 def test_fictitious_acceleration_completes_the_world_acceleration():

@@ -26,11 +26,33 @@ def _module_file(lib: Path, name: str) -> Path:
     return pkg / "__init__.py" if pkg.is_dir() else pkg.with_suffix(".py")
 
 
+def _statements(body):
+    """Every statement of a body, nested ones included (imports and definitions are statements,
+    so this finds them all without walking the expressions)."""
+    for node in body:
+        yield node
+        for field in ("body", "orelse", "finalbody", "handlers", "cases"):
+            inner = getattr(node, field, None)
+            if isinstance(inner, list):
+                yield from _statements(inner)
+
+
 @functools.lru_cache(maxsize=None)
+def _tree(path: str, stamp: tuple) -> ast.Module:
+    """The syntax tree of a file without its docstrings, parsed once per version of it
+    (``stamp``: its modification time and size) however many rules' scripts import it."""
+    return _without_docstrings(ast.parse(Path(path).read_text()))
+
+
+def _parsed(path) -> ast.Module:
+    st = Path(path).stat()
+    return _tree(str(path), (st.st_mtime_ns, st.st_size))
+
+
 def _imports(lib: Path, path: Path, package: str) -> frozenset:
     """fishbeam modules a Python file imports (absolute and relative), as dotted names."""
     found = set()
-    for node in ast.walk(ast.parse(Path(path).read_text())):
+    for node in _statements(_parsed(path).body):
         if isinstance(node, ast.Import):
             found |= {a.name for a in node.names if a.name.split(".")[0] == "fishbeam"}
         elif isinstance(node, ast.ImportFrom):
@@ -53,7 +75,7 @@ def _local_modules(path: Path) -> set:
     """The ``workflow/scripts`` modules (such as ``_common``) a script imports, as files."""
     here = Path(path).parent
     names = set()
-    for node in ast.walk(ast.parse(Path(path).read_text())):
+    for node in _statements(_parsed(path).body):
         if isinstance(node, ast.Import):
             names |= {a.name for a in node.names}
         elif isinstance(node, ast.ImportFrom) and not node.level and node.module:
@@ -89,24 +111,27 @@ def library_modules(base: Path, script: str) -> list:
     return sorted(str(f.relative_to(lib)) for f in found if f.exists())
 
 
-def code_fingerprint(source: str) -> str:
-    """What Python source computes, without its comments, docstrings or layout: the dump of its
-    syntax tree (no line numbers) with every module, class and function docstring removed."""
-    tree = ast.parse(source)
-    for node in ast.walk(tree):
+def _without_docstrings(tree: ast.Module) -> ast.Module:
+    """``tree`` with every module, class and function docstring removed (in place)."""
+    for node in [tree, *_statements(tree.body)]:
         if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)):
             body = node.body
             if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant):
                 if isinstance(body[0].value.value, str):
                     node.body = body[1:] or [ast.Pass()]
-    return ast.dump(tree)
+    return tree
+
+
+def code_fingerprint(source: str) -> str:
+    """What Python source computes, without its comments, docstrings or layout: the dump of its
+    syntax tree (no line numbers) with every module, class and function docstring removed."""
+    return ast.dump(_without_docstrings(ast.parse(source)))
 
 
 @functools.lru_cache(maxsize=None)
 def _file_fingerprint(path: str, stamp: tuple) -> str:
-    """:func:`code_fingerprint` of a file, computed once per version of it (``stamp``: its
-    modification time and size) however many rules' scripts import it."""
-    return code_fingerprint(Path(path).read_text())
+    """:func:`code_fingerprint` of a file, computed once per version of it."""
+    return ast.dump(_tree(path, stamp))
 
 
 def lib_hash(base: Path, script: str) -> str:

@@ -35,6 +35,20 @@ def _unit(v, axis=-1):
     return v / norm
 
 
+def _cross(a, b):
+    """a x b over the last axis (of length 3), broadcasting: np.cross without its copies."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
+def _to_axes(R, v):
+    """World vectors v (time, ..., 3) in the axes R (time, world, axis): R^T v at every time."""
+    v = np.asarray(v)
+    flat = v.reshape(v.shape[0], -1, 3)
+    return np.matmul(flat, R).reshape(v.shape)
+
+
 def _plane_normal(points):
     """Least-spread direction of points (..., 3) -> (3,)."""
     pts = points.reshape(-1, 3)
@@ -86,10 +100,12 @@ def derive_orientation(centreline, s, origin, head_fraction=0.1, plane="global")
     s_head = head_fraction * s[-1]
     if not (s[0] < s_head <= s[-1]):
         raise InputError(f"head_fraction {head_fraction} puts the head point outside the body")
-    head_pt = np.stack([np.array([np.interp(s_head, s, centreline[i, :, k]) for k in range(3)]) for i in range(nt)])
+    j = min(int(np.searchsorted(s, s_head, side="right")) - 1, s.size - 2)  # linear in s, as np.interp
+    w = (s_head - s[j]) / (s[j + 1] - s[j])
+    head_pt = (1.0 - w) * centreline[:, j, :] + w * centreline[:, j + 1, :]
     d = head_pt - origin
     x = _unit(d - np.sum(d * normals, axis=-1, keepdims=True) * normals)
-    y = np.cross(normals, x)
+    y = _cross(normals, x)
     return np.stack([x, y, normals], axis=-1)  # columns are axes
 
 
@@ -99,7 +115,7 @@ def orientation(kin: xr.Dataset, head_fraction=0.1, plane="global") -> np.ndarra
     P = kin.centreline.transpose("time", "s", "component").sel(component=["x", "y", "z"]).values
     if "head_orientation" in kin:
         R = kin.head_orientation.transpose("time", "component", "axis").values
-        err = np.abs(np.einsum("tji,tjk->tik", R, R) - np.eye(3)).max()
+        err = np.abs(np.matmul(np.swapaxes(R, 1, 2), R) - np.eye(3)).max()
         if err > 1e-6:
             raise InputError(f"kinematics: 'head_orientation' is not a rotation (|R^T R - I| = {err:.2e})")
         return R
@@ -130,9 +146,11 @@ def _vee(omega_hat):
 
 def spatial_derivatives(xy, s):
     """theta (S6) and dtheta/ds of planar curves xy (nt, ns, 2) by a quintic spline in s."""
-    spl = make_interp_spline(s, np.moveaxis(xy, 1, 0), k=5 if s.size > 5 else 3)
-    d1 = np.moveaxis(spl.derivative(1)(s), 0, 1)
-    d2 = np.moveaxis(spl.derivative(2)(s), 0, 1)
+    # the interpolating spline is linear in the data: its derivatives at the nodes are two
+    # (ns, ns) matrices (the spline of each unit vector) applied to every curve at once
+    spl = make_interp_spline(s, np.eye(s.size), k=5 if s.size > 5 else 3)
+    d1 = np.matmul(spl.derivative(1)(s), xy)
+    d2 = np.matmul(spl.derivative(2)(s), xy)
     theta = np.unwrap(np.arctan2(d1[..., 1], d1[..., 0]), axis=0)
     dtheta = (d1[..., 0] * d2[..., 1] - d1[..., 1] * d2[..., 0]) / (d1[..., 0] ** 2 + d1[..., 1] ** 2)
     return theta, dtheta
@@ -169,18 +187,18 @@ def head_frame(
     R = orientation(kin, head_fraction, plane)
 
     # S13: positions in the head frame
-    X = np.einsum("tji,tsj->tsi", R, P - origin[:, None, :])
+    X = _to_axes(R, P - origin[:, None, :])
     # frame motion: omega from R^T dR/dt, alpha = d omega / dt (both in head axes)
     dR, _ = time_derivatives(R, t, scheme, smoothing)
-    omega = _vee(np.einsum("tji,tjk->tik", R, dR))
+    omega = _vee(np.matmul(np.swapaxes(R, 1, 2), dR))
     alpha, _ = time_derivatives(omega, t, scheme, smoothing)
     _, o_tt = time_derivatives(origin, t, scheme, smoothing)
-    a_head = np.einsum("tji,tj->ti", R, o_tt)
+    a_head = _to_axes(R, o_tt)
     V, A = time_derivatives(X, t, scheme, smoothing)
 
     # S14: fictitious acceleration of every centreline point
     w = omega[:, None, :]
-    a_add = -a_head[:, None, :] - 2.0 * np.cross(w, V) - np.cross(w, np.cross(w, X)) - np.cross(alpha[:, None, :], X)
+    a_add = -a_head[:, None, :] - 2.0 * _cross(w, V) - _cross(w, _cross(w, X)) - _cross(alpha[:, None, :], X)
     rho_A = (morph.density * morph.area).values
     rho_I = (morph.density * morph.second_moment).values
     f_fict = rho_A[None, :, None] * a_add[..., :2]  # S15
@@ -249,6 +267,4 @@ def head_frame(
 
 def world_to_head(frame: xr.Dataset, vectors) -> np.ndarray:
     """World vectors (time, ..., 3) expressed in head axes; returns (time, ..., 3)."""
-    R = frame.head_orientation.values
-    v = np.asarray(vectors)
-    return np.einsum("tji,t...j->t...i", R, v)
+    return _to_axes(frame.head_orientation.values, vectors)
