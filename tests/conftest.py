@@ -20,6 +20,20 @@ def swimmer():
 
 
 ROOT = Path(__file__).resolve().parents[1]
+
+# The order pytest-xdist hands test files to its two workers (--dist loadfile, in this order,
+# each to the first worker free): the default run's file first, so that one worker starts the
+# run at once; the long unit-test files next, on the other worker meanwhile; the SLURM tests,
+# which read the default run, after them (by then it is made), its production test first; the
+# rest in collection order, to whichever worker is free.
+FIRST = ("test_workflow.py", "test_uncertainty.py", "test_controlvolume.py", "test_sampling_scale.py", "test_slurm.py")
+
+
+def pytest_collection_modifyitems(session, config, items):
+    rank = {name: i for i, name in enumerate(FIRST)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(FIRST)))  # stable: file order kept otherwise
+
+
 SNAKEMAKE = str(Path(sys.executable).parent / "snakemake")
 
 
@@ -59,13 +73,44 @@ def project(tmp_path_factory):
     return copy_project(tmp_path_factory.mktemp("project"))
 
 
-CONSOLE = {}  # what the default run printed, for tests that read the console
-
-
 @pytest.fixture(scope="session")
-def ran(project):
-    """The default workflow run once on this machine: (project folder, wall seconds, console)."""
-    t0 = time.time()
-    r = smk(project, "--cores", "2")
-    CONSOLE["default_run"] = r.stdout + r.stderr
-    return project, time.time() - t0
+def ran(tmp_path_factory, worker_id):
+    """The default workflow run, made once per test session: (project folder, wall seconds).
+
+    With pytest-xdist's workers the first to ask makes it, in a folder all workers share, under
+    a file lock the others wait on; they then read the same folder (its outputs cannot be copied
+    elsewhere: Snakemake's code record holds the folder). The tests that edit or re-run that
+    project live in tests/test_workflow.py, on one worker (--dist loadfile); other files only read
+    it. What the run printed is in ``console.txt`` beside the project (:func:`default_run_console`).
+    """
+    import fcntl
+    import json
+
+    shared = tmp_path_factory.getbasetemp()
+    if worker_id != "master":
+        shared = shared.parent  # the folder of this session's workers
+    root = shared / "default-run"
+    with open(shared / "default-run.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes
+        done = shared / "default-run.json"
+        if not done.exists():
+            project = shared / "default-run-project"
+            project.mkdir()
+            copy_project(project)
+            t0 = time.time()
+            r = smk(project, "--cores", "2", check=False)
+            root.mkdir()
+            (root / "console.txt").write_text(r.stdout + r.stderr)
+            failed = f"the default run failed ({r.returncode}):\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}"
+            done.write_text(
+                json.dumps({"project": str(project), "elapsed": time.time() - t0, "error": r.returncode and failed})
+            )
+        record = json.loads(done.read_text())
+    if record["error"]:  # one failed run, reported by every test that needs it (not made twice)
+        raise AssertionError(record["error"])
+    return Path(record["project"]), record["elapsed"]
+
+
+def default_run_console(project) -> str:
+    """What the default run printed (see :func:`ran`)."""
+    return (Path(project).parent / "default-run" / "console.txt").read_text()

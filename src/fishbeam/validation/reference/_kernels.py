@@ -8,11 +8,13 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True)
 def stokeslet_sums(pts, c, f, e2):
     """The sums of :func:`fishbeam.validation.reference.flows.regularized_stokeslets` without their constant
     factors, at points ``pts`` (n, 3), blobs ``c`` and strengths ``f`` as coordinate rows (3, K),
-    ``e2`` the blob size squared: one square root and one division per pair."""
+    ``e2`` the blob size squared: one square root and one division per pair. ``fastmath``: the
+    sums over blobs are vectorised, in another order than written (1.4x faster here; the sums
+    differ from the ordered ones by rounding, 1e-15 relative)."""
     n, K = pts.shape[0], c.shape[1]
     p = np.empty(n)
     u = np.empty((n, 3))
