@@ -622,6 +622,36 @@ def test_a_deeplabcut_trial_runs_through_every_stage(ran, tmp_path):
         assert np.isfinite(inv.bending_moment.values).all() and float(abs(inv.bending_moment).max()) > 0
 
 
+def test_a_job_runs_alone_in_one_python_process(ran):
+    """workflow/scripts/_standalone.py: the job that makes a file, run outside the scheduler (for
+    pdb or a profiler) with the snakemake object a job gets, writes the bytes the workflow wrote,
+    also for a gather whose inputs a checkpoint decides; a file no rule makes is named."""
+    import sys
+
+    project, _ = ran
+    for rel in ("results/larva/power.nc", "results/larva/fluid_forces.nc"):
+        path = project / rel
+        before, st = path.read_bytes(), path.stat()
+        path.unlink()
+        try:
+            r = subprocess.run(
+                [sys.executable, "workflow/scripts/_standalone.py", rel], cwd=project, capture_output=True, text=True
+            )
+            assert r.returncode == 0, r.stderr[-3000:]
+            assert path.read_bytes() == before, rel
+        finally:
+            path.write_bytes(before)
+            os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns))
+    r = subprocess.run(
+        [sys.executable, "workflow/scripts/_standalone.py", "results/larva/nothing.nc"],
+        cwd=project,
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode != 0 and "results/larva/nothing.nc: no rule with a script makes this file" in r.stderr
+    assert planned_rules(project) == set()
+
+
 # Last in the file: it leaves the eel's chunk files made at another chunking (other tests of the
 # default run would see them planned).
 def test_chunking_change_reruns_only_the_chunks_and_their_gather(ran, tmp_path):
