@@ -383,55 +383,22 @@ def test_manifest_elsewhere_with_relative_paths(project, tmp_path):
     assert "internal_forces" in rules and "larva_comparison" not in rules
 
 
-@pytest.mark.parametrize(
-    "edit, message",
-    [
-        (lambda r: r.replace("ibamr", "lbm", 1), r"trial 'larva'.*fluid_source"),
-        (
-            lambda r: r.replace("../results/bundled/larva/morphology.nc", "/nowhere/morph.nc", 1),
-            r"trial 'larva', column 'morphology'.*does not exist",
-        ),
-        (
-            lambda r: r.replace("\t0.001\t0.001\t", "\t-0.001\t0.001\t", 1),
-            r"trial 'larva', column 'cfd_length_unit'.*positive",
-        ),
-        (lambda r: r.replace("larva\t", "lar va\t", 1), r"trial 'lar va'"),
-    ],
-)
-def test_bad_manifest_stops_before_any_job(project, tmp_path, edit, message):
+def test_bad_manifest_stops_before_any_job(project, tmp_path):
+    """A bad manifest row stops the workflow at parsing, its message on the console (every kind of
+    bad row is in tests/test_manifest.py, without Snakemake)."""
     rows = (project / "config/trials.tsv").read_text().splitlines()
-    bad = tmp_path / "trials.tsv"
-    bad.write_text(rows[0] + "\n" + edit(rows[1]) + "\n")
     # the manifest's paths are relative to its own folder: put it beside the original
     target = project / "config" / "bad_trials.tsv"
-    target.write_text(bad.read_text())
+    target.write_text(
+        rows[0] + "\n" + rows[1].replace("../results/bundled/larva/morphology.nc", "/nowhere/m.nc", 1) + "\n"
+    )
     try:
-        r = smk(project, "-n", "--cores", "1", "--config", f"trials={target}", check=False)
-    finally:
-        target.unlink()
-    assert r.returncode != 0
-    assert re.search(message, r.stdout + r.stderr), r.stdout[-2000:] + r.stderr[-2000:]
-
-
-@pytest.mark.parametrize(
-    "typo, right", [("control_volum", "control_volume"), ("trackin_sd", "tracking_sd"), ("notes", None)]
-)
-def test_unknown_manifest_column_is_refused_with_the_nearest_name(project, typo, right):
-    """A mistyped column would otherwise be dropped and its default used: refused, naming it."""
-    rows = (project / "config/trials.tsv").read_text().splitlines()
-    header = rows[0].split("\t")
-    col = right if right in header else "tracking_correlation_time"
-    rows[0] = "\t".join(typo if h == col else h for h in header)
-    target = project / "config" / f"typo_{typo}.tsv"
-    target.write_text("\n".join(rows) + "\n")
-    try:
-        r = smk(project, "-n", "--cores", "1", "--config", f"trials={target}", check=False)
+        r = smk(project, "--cores", "1", "--config", f"trials={target}", check=False)
     finally:
         target.unlink()
     out = r.stdout + r.stderr
-    assert r.returncode != 0
-    assert f"unknown column '{typo}'" in out, out[-2000:]
-    assert (f"did you mean '{right}'" in out) if right else ("the columns are trial, kinematics" in out)
+    assert r.returncode != 0 and "trial 'larva', column 'morphology': /nowhere/m.nc does not exist" in out, out[-2000:]
+    assert _executed_rules(r) == set()
 
 
 @pytest.mark.parametrize(

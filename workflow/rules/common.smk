@@ -1,6 +1,5 @@
 # Config and manifest validation, manifest helpers and the library hash shared by all rules.
 
-import difflib
 import math
 import os
 import re
@@ -8,14 +7,13 @@ import sys
 import time
 from pathlib import Path
 
-import jsonschema
-import pandas as pd
 import yaml
 from snakemake.utils import validate
 
 sys.path.insert(0, str(Path(workflow.basedir) / "workflow" / "scripts"))
 import _codehash  # noqa: E402  (the workflow's code hash, importable and tested on its own)
 import _summary  # noqa: E402  (the end-of-run summary and the targets' verdicts, likewise)
+import _manifest  # noqa: E402  (the trial manifest read and validated by its schema, likewise)
 
 FLOAT = __import__("re").compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)$")
 
@@ -36,28 +34,7 @@ validate(config, schema="../schemas/config.schema.yaml")
 
 BASE = Path(workflow.basedir)
 LIB = BASE / "src" / "fishbeam"
-with open(BASE / "workflow" / "schemas" / "trials.schema.yaml") as fh:
-    TRIAL_SCHEMA = jsonschema.Draft202012Validator(yaml.safe_load(fh))
-NUMERIC = ["fluid_density", "viscosity", "cfd_length_unit", "cfd_time_unit", "cfd_mass_unit"]
-OPTIONAL = {
-    "dumps": "",
-    "fluid_forces": "",
-    "nondimensional": "false",
-    "control_volume": "",
-    "cfd_body_volume": "",
-    "tracking_sd": "",
-    "tracking_correlation_time": "",
-    "kinematics_format": "",
-    "kinematics_import": "",
-}
-# optional numbers: column -> (unit, smallest value allowed, exclusive)
-OPTIONAL_NUMBERS = {
-    "cfd_body_volume": ("m3", 0.0, True),
-    "tracking_sd": ("m", 0.0, False),
-    "tracking_correlation_time": ("s", 0.0, False),
-}
-PATH_COLUMNS = {"kinematics": "always", "morphology": "always", "dumps": "ibamr", "fluid_forces": "precomputed"}
-TRACKER_FORMATS = ("dlc", "sleap", "csv", "npy")
+TRIAL_SCHEMA = _manifest.read_schema(BASE / "workflow" / "schemas" / "trials.schema.yaml")
 
 
 def lib_hash(script):
@@ -75,127 +52,10 @@ def dump_files(folder):
 
 def _produced_here(path):
     """Files under results/ are made by this workflow (the bundled trial); they need not exist yet."""
-    rel = os.path.relpath(path, os.getcwd())
-    return rel.split(os.sep)[0] == "results"
+    return _manifest._produced_here(path, os.getcwd())
 
 
-def load_manifest(path):
-    """Read, validate and resolve the trial manifest; stop with a message naming trial and column."""
-    path = Path(path)
-    if not path.exists():
-        raise ValueError(f"trial manifest {path}: file does not exist (config key 'trials')")
-    if path.stat().st_size == 0:
-        raise ValueError(f"trial manifest {path}: the file is empty (it needs a header row and one row per trial)")
-    try:
-        df = pd.read_csv(path, sep="\t", dtype=str, keep_default_na=False, comment="#")
-    except (pd.errors.ParserError, UnicodeDecodeError, pd.errors.EmptyDataError) as exc:
-        raise ValueError(f"trial manifest {path}: not a tab-separated table ({exc})") from None
-    known = list(TRIAL_SCHEMA.schema["properties"])
-    for col in df.columns:
-        if col not in known:
-            near = difflib.get_close_matches(col, known, n=1, cutoff=0.6)
-            hint = f"; did you mean '{near[0]}'?" if near else f"; the columns are {', '.join(known)}"
-            raise ValueError(f"trial manifest {path}: unknown column '{col}'{hint}")
-    missing = [c for c in ["trial", "kinematics", "morphology", "fluid_source"] + NUMERIC if c not in df.columns]
-    if missing:
-        raise ValueError(f"trial manifest {path}: missing column(s) {', '.join(missing)}")
-    for col, default in OPTIONAL.items():
-        if col not in df.columns:
-            df[col] = default
-    if df["trial"].duplicated().any():
-        raise ValueError(
-            f"trial manifest {path}: trial '{df['trial'][df['trial'].duplicated()].iloc[0]}' appears twice"
-        )
-    rows = {}
-    for _, r in df.iterrows():
-        row = dict(r)
-        t = row["trial"] or "<empty>"
-        for col in NUMERIC:
-            try:
-                row[col] = float(row[col])
-            except ValueError:
-                raise ValueError(f"trial manifest {path}: trial '{t}', column '{col}': '{row[col]}' is not a number")
-            if not (math.isfinite(row[col]) and row[col] > 0):
-                raise ValueError(
-                    f"trial manifest {path}: trial '{t}', column '{col}': {row[col]} must be a positive number (SI)"
-                )
-        for col in ("nondimensional", "control_volume"):
-            v = row[col].strip().lower()
-            if v in ("", "default"):
-                row[col] = None
-            elif v in ("true", "yes", "1"):
-                row[col] = True
-            elif v in ("false", "no", "0"):
-                row[col] = False
-            else:
-                raise ValueError(
-                    f"trial manifest {path}: trial '{t}', column '{col}': '{row[col]}' is not true or false"
-                )
-        if row["nondimensional"] is None:
-            row["nondimensional"] = False
-        for col, (unit, low, exclusive) in OPTIONAL_NUMBERS.items():
-            if not row[col].strip():
-                row[col] = None
-                continue
-            try:
-                row[col] = float(row[col])
-            except ValueError:
-                raise ValueError(
-                    f"trial manifest {path}: trial '{t}', column '{col}': '{row[col]}' is not a number ({unit})"
-                )
-            if not math.isfinite(row[col]) or row[col] < low or (exclusive and row[col] == low):
-                raise ValueError(
-                    f"trial manifest {path}: trial '{t}', column '{col}' must be "
-                    f"{'positive' if exclusive else 'non-negative'} ({unit}), got {row[col]}"
-                )
-        for err in TRIAL_SCHEMA.iter_errors({k: (v if v != "" else None) for k, v in row.items()}):
-            col = err.path[0] if err.path else "?"
-            raise ValueError(f"trial manifest {path}: trial '{t}', column '{col}': {err.message}")
-        for col, when in PATH_COLUMNS.items():
-            if when != "always" and row["fluid_source"] != when:
-                continue
-            if not row[col]:
-                raise ValueError(
-                    f"trial manifest {path}: trial '{t}', column '{col}' is empty but fluid_source is '{row['fluid_source']}'"
-                )
-            full = os.path.normpath(os.path.join(path.parent, row[col]))
-            rel = os.path.relpath(full, os.getcwd())
-            if not os.path.exists(full) and not _produced_here(full):
-                raise ValueError(f"trial manifest {path}: trial '{t}', column '{col}': {full} does not exist")
-            row[col] = rel
-        fmt = row["kinematics_format"].strip().lower()
-        row["kinematics_format"] = fmt or None
-        if fmt:
-            if fmt not in TRACKER_FORMATS:
-                raise ValueError(
-                    f"trial manifest {path}: trial '{t}', column 'kinematics_format': '{fmt}' is not one of "
-                    f"{', '.join(TRACKER_FORMATS)} (empty: kinematics is a kinematics.nc)"
-                )
-            settings = row["kinematics_import"].strip()
-            if settings:
-                full = os.path.normpath(os.path.join(path.parent, settings))
-                if not os.path.exists(full):
-                    raise ValueError(
-                        f"trial manifest {path}: trial '{t}', column 'kinematics_import': {full} does not exist"
-                    )
-                row["kinematics_import"] = os.path.relpath(full, os.getcwd())
-            else:
-                row["kinematics_import"] = None
-            row["kinematics_source"] = row["kinematics"]  # the tracker's file; the import rule writes kinematics.nc
-            row["kinematics"] = f"results/imported/{row['trial']}/kinematics.nc"
-        elif row["kinematics_import"].strip():
-            raise ValueError(
-                f"trial manifest {path}: trial '{t}', column 'kinematics_import' is set but 'kinematics_format' is empty"
-            )
-        else:
-            row["kinematics_import"] = None
-        rows[row["trial"]] = row
-    if not rows:
-        raise ValueError(f"trial manifest {path}: no trials")
-    return rows
-
-
-TRIALS = load_manifest(config["trials"])
+TRIALS = _manifest.load_manifest(config["trials"], TRIAL_SCHEMA)  # read, typed and validated by its schema
 DUMPS_PER_CHUNK = config["fluid"]["dumps_per_chunk"]
 
 

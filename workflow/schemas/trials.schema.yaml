@@ -1,5 +1,5 @@
 $schema: https://json-schema.org/draft/2020-12/schema
-description: one row of the trial manifest (config/trials.tsv)
+description: one row of the trial manifest (config/trials.tsv), after workflow/scripts/_manifest.py has typed its cells (numbers, booleans, empty cells as null); the one statement of what a row may hold
 type: object
 additionalProperties: false  # a mistyped column is refused, with the nearest known name
 required:
@@ -7,7 +7,6 @@ required:
 - kinematics
 - morphology
 - fluid_source
-- dumps
 - fluid_density
 - viscosity
 - cfd_length_unit
@@ -34,11 +33,13 @@ properties:
     - ebt
     description: ibamr, precomputed, rft or ebt
   dumps:
+    default: null
     type:
     - string
     - 'null'
     description: folder of IBAMR VisIt dumps (ibamr)
   fluid_forces:
+    default: null
     type:
     - string
     - 'null'
@@ -64,39 +65,49 @@ properties:
     exclusiveMinimum: 0
     description: SI size of one CFD mass unit [kg]
   nondimensional:
+    default: false
     type:
     - boolean
     - 'null'
     description: the CFD run has no physical units
   control_volume:
+    default: null
     type:
     - boolean
     - 'null'
     description: override of fluid.control_volume.enabled for this trial
   cfd_body_volume:
+    default: null
     type:
     - number
     - 'null'
     exclusiveMinimum: 0
     description: the CFD body volume [m3] where it differs from the morphology's
   tracking_sd:
+    default: null
     type:
     - number
     - 'null'
     minimum: 0
     description: tracking-noise standard deviation of this trial's centreline [m] (overrides uncertainty.tracking.sd)
   tracking_correlation_time:
+    default: null
     type:
     - number
     - 'null'
     minimum: 0
     description: correlation time of this trial's tracking noise [s] (overrides uncertainty.tracking.correlation_time)
   kinematics_format:
-    type:
-    - string
-    - 'null'
+    default: null
+    enum:
+    - dlc
+    - sleap
+    - csv
+    - npy
+    - null
     description: 'empty: kinematics is a kinematics.nc; dlc, sleap, csv or npy: a tracker file the import_kinematics rule converts'
   kinematics_import:
+    default: null
     type:
     - string
     - 'null'
