@@ -199,22 +199,31 @@ def _executed_rules(result):
     return set(re.findall(r"^(?:local)?(?:rule|checkpoint) (\w+):", result.stdout + result.stderr, re.M))
 
 
-def _imported_modules(project, script):
-    """fishbeam modules a workflow script really imports: its import statements executed in a
-    fresh interpreter (an independent measurement of what the workflow derives from the source)."""
+def _imported_modules(project, scripts):
+    """{script: the fishbeam modules it really imports}: each script's import statements executed
+    in one fresh interpreter, the fishbeam modules forgotten between scripts (an independent
+    measurement of what the workflow derives from the source; the third-party libraries stay
+    loaded, so the scripts after the first cost little)."""
     import ast
     import sys
 
-    tree = ast.parse((project / "workflow/scripts" / script).read_text())
-    lines = [ast.unparse(n) for n in tree.body if isinstance(n, (ast.Import, ast.ImportFrom))]
-    code = (
-        "import sys; sys.path.insert(0, 'workflow/scripts'); sys.path.insert(0, 'src'); "
-        + "; ".join(lines)
-        + "; print(' '.join(sorted(getattr(m, '__file__', '') or '' for k, m in sys.modules.items() "
-        "if k.startswith('fishbeam'))))"
-    )
+    statements = {}
+    for script in scripts:
+        tree = ast.parse((project / "workflow/scripts" / script).read_text())
+        statements[script] = "\n".join(ast.unparse(n) for n in tree.body if isinstance(n, (ast.Import, ast.ImportFrom)))
+    code = f"""
+import json, sys
+sys.path.insert(0, 'workflow/scripts'); sys.path.insert(0, 'src')
+found = {{}}
+for script, lines in {statements!r}.items():
+    for k in [k for k in sys.modules if k.startswith('fishbeam') or k.startswith('_common')]:
+        del sys.modules[k]
+    exec(lines, {{}})
+    found[script] = sorted(m.__file__ for k, m in sys.modules.items() if k.startswith('fishbeam') and m.__file__)
+print(json.dumps(found))
+"""
     out = subprocess.run([sys.executable, "-c", code], cwd=project, capture_output=True, text=True, check=True).stdout
-    return {os.path.relpath(f, project / "src/fishbeam") for f in out.split() if f}
+    return {s: {os.path.relpath(f, project / "src/fishbeam") for f in files} for s, files in json.loads(out).items()}
 
 
 def _job_graph(project, *how):
@@ -241,7 +250,8 @@ def test_library_edit_reruns_exactly_the_rules_that_import_it(ran):
         )
         if "script:" in block
     }
-    imports = {r: _imported_modules(project, sc) for r, sc in scripts.items()}
+    by_script = _imported_modules(project, sorted(set(scripts.values())))
+    imports = {r: by_script[sc] for r, sc in scripts.items()}
     # two job graphs, as a dry run plans: when the checkpoint (the bundled larva) is to run, the
     # jobs whose inputs it decides (the larva's fluid-force chunks) cannot be planned yet, as in
     # the --forceall graph; when it is not, they are, as in the graph with every other rule forced.
