@@ -64,6 +64,11 @@ def test_lm_and_linear_solvers_agree(swimmer):
         inverse.body_state(fr, morph, f, fr.moment.values), fr.s.values, ControlSpline(float(fr.s[-1]), 12, 5, True)
     )
     A, y = system.matrices()
+    # the normal equations summed from the coefficient fields equal those of the matrix itself
+    AtA, Aty = system.normal_equations()
+    At = np.swapaxes(A, 1, 2)
+    assert np.abs(AtA - At @ A).max() < 1e-13 * np.abs(At @ A).max()
+    assert np.abs(Aty - (At @ y[..., None])[..., 0]).max() < 1e-13 * np.abs(Aty).max()
     qr = np.stack([np.linalg.lstsq(A[i], y[i], rcond=None)[0] for i in range(A.shape[0])])
     c_linear, c_lm = inverse.solve_linear(system), inverse.solve_lm(system)
     assert np.abs(c_linear - qr).max() < 1e-12 * np.abs(qr).max()

@@ -84,8 +84,12 @@ class _System:
         rf, rm = residuals(cN @ B.T, cN @ dB.T, cQ @ B.T, cQ @ dB.T, cM @ B.T, cM @ dB.T, b=self.body, idx=idx)
         return self.weighted(rf, rm)
 
-    def matrices(self):
-        """(A, y): A (nt, 3 ns, 3 nk), y (nt, 3 ns) with residual = A c - y.
+    def coefficients(self):
+        """(V, D, y): the residual's coefficient fields, V and D (nt, 3, 3, ns) for rows (x-force,
+        y-force, moment) and unknowns (N, Q, M), multiplying a distribution's value and its
+        derivative in s at every evaluation point; y (nt, 3 ns) with residual = A c - y, where
+
+            A[t, r ns + i, j nk + k] = V[t, r, j, i] B[i, k] + D[t, r, j, i] dB[i, k].
 
         The residual is affine in (N, dN/ds, Q, dQ/ds, M, dM/ds); its coefficient fields are
         taken from the same residual functions at unit inputs, so A is exactly the linearisation
@@ -105,36 +109,47 @@ class _System:
             np.zeros_like(b.force),
             np.zeros_like(b.moment),
         )
-        args = [zero] * 6
-        coef = []
+        L, F = self.length, self.F
+        V, D = np.empty((nt, 3, 3, ns)), np.empty((nt, 3, 3, ns))
         for k in range(6):  # d residual / d (N, dN, Q, dQ, M, dM)
-            unit = list(args)
+            unit = [zero] * 6
             unit[k] = one
-            coef.append(residuals(*unit, b=lin))
-        L, F, nk = self.length, self.F, self.nk
-        B, dB = self.B, self.dB  # (ns, nk)
-        A = np.empty((nt, 3 * ns, 3 * nk))
-        for j, (k_val, k_der, unit) in enumerate(((0, 1, F), (2, 3, F), (4, 5, F * L))):
-            cols = slice(j * nk, (j + 1) * nk)
-            # rows: x-force, y-force (weighted by L/F), moment (weighted by 1/F); columns scaled by unit
-            for r, (w, sel) in enumerate(
-                ((L / F, lambda c: c[0][..., 0]), (L / F, lambda c: c[0][..., 1]), (1.0 / F, lambda c: c[1]))
-            ):
-                a_val = sel(coef[k_val]) * (w * unit)
-                a_der = sel(coef[k_der]) * (w * unit)
-                block = A[:, r * ns : (r + 1) * ns, cols]
-                np.multiply(a_val[..., None], B, out=block)
-                block += a_der[..., None] * dB
-        return A, -self.weighted(r0f, r0m)
+            rf, rm = residuals(*unit, b=lin)
+            j, out = divmod(k, 2)
+            scale = F * L if j == 2 else F  # the unknowns' units (N, Q in F; M in F l)
+            # rows: x-force, y-force (weighted by L/F), moment (weighted by 1/F)
+            rows = (rf[..., 0] * (L / F * scale), rf[..., 1] * (L / F * scale), rm * (scale / F))
+            (D if out else V)[:, :, j] = np.stack(rows, axis=1)
+        return V, D, -self.weighted(r0f, r0m)
+
+    def matrices(self):
+        """(A, y): A (nt, 3 ns, 3 nk), y (nt, 3 ns) with residual = A c - y (see :meth:`coefficients`)."""
+        V, D, y = self.coefficients()
+        A5 = V[..., None] * self.B + D[..., None] * self.dB  # (nt, row, unknown, ns, nk)
+        return A5.transpose(0, 1, 3, 2, 4).reshape(self.nt, 3 * self.ns, 3 * self.nk), y
+
+    def normal_equations(self):
+        """(A^T A (nt, 3 nk, 3 nk), A^T y (nt, 3 nk)) without forming A: sums over the evaluation
+        points of the coefficient fields times products of the basis functions and their
+        derivatives (one matrix product), far less memory traffic than A itself."""
+        V, D, y = self.coefficients()
+        B, dB, nt, ns, nk = self.B, self.dB, self.nt, self.ns, self.nk
+        # (A^T A)[j k, J K] = sum_i sum_r (V_rj B_ik + D_rj dB_ik)(V_rJ B_iK + D_rJ dB_iK)
+        P = np.stack([np.einsum("trji,trJi->tjJi", X, Y) for X, Y in ((V, V), (V, D), (D, V), (D, D))], axis=3)
+        G = np.stack([np.einsum("ik,iK->ikK", X, Y) for X, Y in ((B, B), (B, dB), (dB, B), (dB, dB))])
+        AtA = (P.reshape(nt * 9, 4 * ns) @ G.reshape(4 * ns, nk * nk)).reshape(nt, 3, 3, nk, nk)
+        AtA = AtA.transpose(0, 1, 3, 2, 4).reshape(nt, 3 * nk, 3 * nk)
+        yr = y.reshape(nt, 3, ns)
+        Aty = np.einsum("trji,tri->tji", V, yr) @ B + np.einsum("trji,tri->tji", D, yr) @ dB
+        return AtA, Aty.reshape(nt, 3 * nk)
 
 
 def solve_linear(system: _System):
     """All time steps at once: batched normal equations of the nondimensional least-squares
     problem (well conditioned: cond(A) ~ 20 on the reference swimmer, so forming A^T A loses
     nothing). Returns nondimensional c (nt, 3 nk)."""
-    A, y = system.matrices()
-    At = np.swapaxes(A, 1, 2)
-    return np.linalg.solve(At @ A, At @ y[..., None])[..., 0]
+    AtA, Aty = system.normal_equations()
+    return np.linalg.solve(AtA, Aty[..., None])[..., 0]
 
 
 def solve_lm(system: _System, tol=1e-14):
