@@ -23,10 +23,17 @@ ROOT = Path(__file__).resolve().parents[1]
 
 # The order pytest-xdist hands test files to its two workers (--dist loadfile, in this order,
 # each to the first worker free): the default run's file first, so that one worker starts the
-# run at once; the long unit-test files next, on the other worker meanwhile; the SLURM tests,
-# which read the default run, after them (by then it is made), its production test first; the
-# rest in collection order, to whichever worker is free.
-FIRST = ("test_workflow.py", "test_uncertainty.py", "test_controlvolume.py", "test_sampling_scale.py", "test_slurm.py")
+# run at once; the long files that need no default run next, on the other worker meanwhile; the
+# SLURM tests, which read the default run, after them (by then it is made), their production
+# test first; the rest in collection order, to whichever worker is free.
+FIRST = (
+    "test_workflow.py",
+    "test_uncertainty.py",
+    "test_controlvolume.py",
+    "test_sampling_scale.py",
+    "test_tracker_trial.py",
+    "test_slurm.py",
+)
 
 
 def pytest_collection_modifyitems(session, config, items):

@@ -3,6 +3,7 @@ and started by the tests, against the local run."""
 
 import os
 import re
+import shutil
 import subprocess
 import time
 from pathlib import Path
@@ -88,6 +89,8 @@ def test_production_size_chunk_within_its_memory_request(cluster, tmp_path):
         "--profile",
         "profiles/slurm",
         "results/production/fluid_chunks/chunk0.nc",
+        "--slurm-init-seconds-before-status-checks",
+        "1",
         "--config",
         f"trials={manifest}",
         "validation={comparisons: {}}",
@@ -112,9 +115,12 @@ def test_production_size_chunk_within_its_memory_request(cluster, tmp_path):
 # After the production test: by then the other worker has made the default run it compares with.
 def test_larva_trial_through_slurm_equals_local_run(cluster, ran, tmp_path):
     """The bundled larva's stages through SLURM, its dumps in 5 fluid-force jobs (the local run has
-    2): every job completes in SLURM's own records and the outputs equal the local run's bytes."""
+    2): every job completes in SLURM's own records and the outputs equal the local run's bytes.
+    The bundled trial itself (its synthetic dumps: a minute of one core) is the local run's,
+    copied with its times; the gather is a checkpoint, so one still runs through SLURM."""
     local, _ = ran
     project = copy_project(tmp_path)
+    shutil.copytree(local / "results/bundled/larva", project / "results/bundled/larva")
     targets = ["larva/fluid_forces.nc", "larva/internal_forces.nc", "larva/power.nc", "larva-truth/internal_forces.nc"]
     extra = tmp_path / "chunks.yaml"
     extra.write_text("fluid:\n  dumps_per_chunk: 6\n")  # 5 fluid-force jobs of the 29 dumps
@@ -124,6 +130,8 @@ def test_larva_trial_through_slurm_equals_local_run(cluster, ran, tmp_path):
         "--profile",
         "profiles/slurm",
         *[f"results/{t}" for t in targets],
+        "--slurm-init-seconds-before-status-checks",
+        "1",  # the profile's 5 s: a test cluster answers at once, and the wait grows by 10 s per check
         "--configfile",
         "config/config.yaml",
         str(extra),
@@ -133,6 +141,7 @@ def test_larva_trial_through_slurm_equals_local_run(cluster, ran, tmp_path):
     assert run_id, log[-3000:]
     jobs = _submitted(log)
     assert sum(rule == "fluid_forces_chunk" for _, rule in jobs) == 5, log[-3000:]
+    assert "fluid_forces" in {rule for _, rule in jobs} and "bundled_larva" not in {rule for _, rule in jobs}
     time.sleep(2)
     assert len(_completed_jobs(run_id.group(1))) == len(jobs)
     assert subprocess.run(["squeue", "-h"], capture_output=True, text=True).stdout.strip() == ""
