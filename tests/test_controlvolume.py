@@ -455,9 +455,7 @@ def test_flow_route_gives_the_internal_forces_of_a_body_carried_by_the_flow(acce
         kin,
         frame,
         morph,
-        units=CFDUnits(nondimensional=True),
-        fluid_density=flow.rho,
-        viscosity=1e-6,
+        case=IBAMRCase(flow.rho, 1e-6, units=CFDUnits(nondimensional=True)),
         stations=stations,
     )
     assert fl.sizes["time"] == 3 and fl.region_points.values.min() > 1000

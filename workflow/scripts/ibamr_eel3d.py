@@ -7,6 +7,7 @@ import xarray as xr
 from _common import setup_logging
 
 from fishbeam import plots
+from fishbeam.fluid.ibamr.extraction import CFDUnits, ControlVolume, IBAMRCase, SurfaceParameters
 from fishbeam.fluid.ibamr.reader import list_dumps
 from fishbeam.fluid.dataset import segment_lengths
 from fishbeam.io import write_json
@@ -27,34 +28,16 @@ for cells, path in zip(p.reused, i.offsets):
     with xr.open_dataset(path) as ds:
         forces[float(cells)] = ds.load()
 missing = [float(c) for c in cfg["offsets"] if float(c) not in forces]
-rho, mu = p.fluid["fluid_density"], p.fluid["viscosity"]
-forces.update(
-    eel3d_forces(
-        dumps,
-        kin,
-        frame,
-        morph,
-        fluid_density=rho,
-        viscosity=mu,
-        offsets=missing,
-        surface_kw=p.surface,
-        control_kw=p.control,
-        progress=log.info,
-    )
+case = IBAMRCase(  # the eel's fluid in IBAMR's nondimensional units; the offsets are the study's
+    p.fluid["fluid_density"],
+    p.fluid["viscosity"],
+    units=CFDUnits(nondimensional=True),
+    surface=SurfaceParameters(**p.surface),
+    control=ControlVolume(**p.control),
 )
+forces.update(eel3d_forces(dumps, kin, frame, morph, case=case, offsets=missing, progress=log.info))
 summary = ibamr_eel3d_study(
-    dumps,
-    kin,
-    frame,
-    morph,
-    fluid_density=p.fluid["fluid_density"],
-    viscosity=p.fluid["viscosity"],
-    drag_table=drag,
-    forces=forces,
-    surface_kw=p.surface,
-    control_kw=p.control,
-    window=tuple(cfg["window"]),
-    progress=log.info,
+    dumps, kin, frame, morph, case=case, drag_table=drag, forces=forces, window=tuple(cfg["window"]), progress=log.info
 )
 for row in summary["offsets"]:
     log.info(

@@ -5,7 +5,7 @@ import xarray as xr
 from _common import setup_logging
 
 from fishbeam import plots
-from fishbeam.fluid.ibamr.extraction import CFDUnits, PressureReference
+from fishbeam.fluid.ibamr.extraction import CFDUnits, IBAMRCase, PressureReference
 from fishbeam.fluid.ibamr.reader import list_dumps
 from fishbeam.io import save_dataset, write_json
 from fishbeam.body.kinematics import open_kinematics
@@ -33,12 +33,14 @@ flow, summary = ibamr_eel3d_internal_study(
     fluid,
     internal,
     internal_raw=internal_raw,
-    fluid_density=p.fluid["fluid_density"],
-    viscosity=p.fluid["viscosity"],
-    units=CFDUnits(nondimensional=True),
+    case=IBAMRCase(
+        p.fluid["fluid_density"],
+        p.fluid["viscosity"],
+        units=CFDUnits(nondimensional=True),
+        pressure_reference=PressureReference.from_config(p.pressure_reference),
+    ),
     window=tuple(p.cfg["window"]),
     band_cells=p.cfg["flow_route_band_cells"],
-    pressure_reference=PressureReference.from_config(p.pressure_reference),
     progress=log.info,
 )
 bars = p.cfg["internal_bars"]

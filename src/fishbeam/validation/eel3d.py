@@ -3,23 +3,16 @@ straight from its flow (section 6 of the method, on real immersed-boundary outpu
 
 from __future__ import annotations
 
+from dataclasses import replace
 
 import numpy as np
 
 from fishbeam.body.eel3d import read_table
 from fishbeam.body.kinematics import KinematicsInterpolator
 from fishbeam.fluid.dataset import segment_edges, segment_lengths
-from fishbeam.fluid.ibamr.extraction import (
-    ControlVolume,
-    IBAMRCase,
-    SurfaceParameters,
-    finest_cell,
-    fluid_forces,
-    ibamr_chunk,
-)
+from fishbeam.fluid.ibamr.extraction import IBAMRCase, finest_cell, fluid_forces, ibamr_chunk
 from fishbeam.fluid.ibamr.reader import VisItDump
 from fishbeam.fluid.ibamr.sampler import Sampler
-from fishbeam.units import CFDUnits
 
 
 def ibamr_force_table(path):
@@ -55,26 +48,16 @@ def interior_velocity_check(dump_paths, kin, shift=3.0):
     return rows
 
 
-def eel3d_forces(
-    dump_paths, kin, frame, morph, *, fluid_density, viscosity, offsets, surface_kw, control_kw, progress=None
-):
-    """``fluid_forces.nc`` of IBAMR's eel at each of ``offsets`` (finest cells): for the offsets the
-    trial's own stages did not extract."""
+def _at_offset(case: IBAMRCase, cells) -> IBAMRCase:
+    """The case with its surface ``cells`` finest cells from the skin."""
+    return replace(case, surface=replace(case.surface, offset=float(cells), offset_unit="cells"))
+
+
+def eel3d_forces(dump_paths, kin, frame, morph, *, case: IBAMRCase, offsets, progress=None):
+    """``fluid_forces.nc`` of IBAMR's eel at each of ``offsets`` (finest cells; the rest of the
+    extraction as ``case``): for the offsets the trial's own stages did not extract."""
     return {
-        float(cells): fluid_forces(
-            dump_paths,
-            kin,
-            morph,
-            IBAMRCase(
-                fluid_density,
-                viscosity,
-                units=CFDUnits(nondimensional=True),
-                surface=SurfaceParameters(cells, "cells", **surface_kw),
-                control=ControlVolume(**control_kw),
-            ),
-            frame=frame,
-            progress=progress,
-        )
+        float(cells): fluid_forces(dump_paths, kin, morph, _at_offset(case, cells), frame=frame, progress=progress)
         for cells in offsets
     }
 
@@ -85,12 +68,9 @@ def ibamr_eel3d_study(
     frame,
     morph,
     *,
-    fluid_density,
-    viscosity,
+    case: IBAMRCase,
     drag_table,
     forces,
-    surface_kw,
-    control_kw,
     window=(0.04, 0.2),
     progress=None,
 ):
@@ -102,11 +82,9 @@ def ibamr_eel3d_study(
     every dump, against IBAMR's "inertia force" (x, y), the rate of the free body's momentum;
     errors as |F - F_IBAMR| / max |F_IBAMR| over ``window``. Then the enclosed-momentum
     quadrature's convergence on one dump at the largest offset (half, once and twice the
-    configured points per cell).
+    configured points per cell; the rest of the extraction as ``case``).
     """
-
-    units = CFDUnits(nondimensional=True)
-    finest = finest_cell(dump_paths, units)
+    finest = finest_cell(dump_paths, case.units)
     table = np.asarray(drag_table)
     out = {"offsets": [], "window": list(window), "finest_cell": finest}
     offsets = sorted(forces)
@@ -147,15 +125,10 @@ def ibamr_eel3d_study(
     # the enclosed-momentum quadrature converges: one dump at the last offset, coarser and finer rules
     probe = dump_paths[len(dump_paths) // 2 + 1 if len(dump_paths) > 2 else -1]
     rows = []
-    for ppc in (0.5 * control_kw["points_per_cell"], control_kw["points_per_cell"], 2 * control_kw["points_per_cell"]):
-        case = IBAMRCase(
-            fluid_density,
-            viscosity,
-            units=units,
-            surface=SurfaceParameters(offsets[-1], "cells", **surface_kw),
-            control=ControlVolume(**{**control_kw, "points_per_cell": ppc}),
-        )
-        ch = ibamr_chunk([probe], kin, frame, morph, case, finest=finest)
+    ppc0 = case.control.points_per_cell
+    for ppc in (0.5 * ppc0, ppc0, 2 * ppc0):
+        rule = replace(_at_offset(case, offsets[-1]), control=replace(case.control, points_per_cell=ppc))
+        ch = ibamr_chunk([probe], kin, frame, morph, rule, finest=finest)
         P = (ch.enclosed_momentum.values[0] * segment_lengths(ch)[:, None]).sum(0)
         rows.append({"points_per_cell": ppc, "enclosed_momentum": P.tolist()})
     ref = np.array(rows[-1]["enclosed_momentum"])
@@ -180,13 +153,10 @@ def ibamr_eel3d_internal_study(
     internal,
     *,
     internal_raw,
-    fluid_density,
-    viscosity,
-    units,
+    case: IBAMRCase,
     window=(0.04, 0.2),
     bins=10,
     band_cells=2.5,
-    pressure_reference=None,
     progress=None,
 ):
     """N, Q and M on IBAMR's eel from the inverse against the flow route (:mod:`fishbeam.fluid.ibamr.flowroute`).
@@ -209,12 +179,9 @@ def ibamr_eel3d_internal_study(
         kin,
         frame,
         morph,
-        units=units,
-        fluid_density=fluid_density,
-        viscosity=viscosity,
+        case=case,
         stations=stations,
         band_cells=band_cells,
-        pressure_reference=pressure_reference,
         progress=progress,
     )
     t = flow.time.values

@@ -147,31 +147,27 @@ def flow_internal_forces(
     frame: xr.Dataset,
     morph: xr.Dataset,
     *,
-    units,
-    fluid_density: float,
-    viscosity: float,
+    case,
     stations,
     band_cells: float = 2.5,
-    pressure_reference=None,
-    pressure="P",
-    velocity="U",
     progress=None,
 ) -> xr.Dataset:
     """N, Q and M (time, s) at ``stations`` [m] from the immersed boundary's force density, at every
     dump but those whose fluid is at rest while the body moves (an impulsive start); see the module.
 
+    ``case``: the trial's :class:`fishbeam.fluid.ibamr.extraction.IBAMRCase` (its fluid, CFD
+    units, pressure reference and variable names; the surface and control volume are not used).
+
     ``band_cells``: how far outside the skin the region reaches [finest cells]: the immersed
     boundary's kernel spreads the body's force about two cells beyond its outermost points. On
     IBAMR's eel3d run the whole body's balance (F and C at the tail, which IBAMR's own constraint
-    force puts at zero to 1e-14) closes best at 2.5 cells (see docs/method.md). ``pressure_reference``:
-    a :class:`fishbeam.fluid.ibamr.extraction.PressureReference` (default: the far field), subtracted as in
-    the fluid-force stage, so that both routes carry the same pressure level. Also returned: the
+    force puts at zero to 1e-14) closes best at 2.5 cells (see docs/method.md). The case's
+    ``pressure_reference`` is subtracted as in the fluid-force stage, so that both routes carry
+    the same pressure level. Also returned: the
     net force density over the whole region (``net_body_force``, the structure's total force on
     the fluid) and the region's size.
     """
-    from fishbeam.fluid.ibamr.extraction import PressureReference
-
-    reference = pressure_reference or PressureReference()
+    units, reference, pressure, velocity = case.units, case.pressure_reference, case.pressure, case.velocity
     ki, fi = KinematicsInterpolator(kin), FrameInterpolator(frame)
     morph = on_grid(morph, ki.s)
     stations = np.asarray(stations, float)
@@ -197,9 +193,8 @@ def flow_internal_forces(
                 f"the flow route differentiates the velocity across dumps: it needs 3 dumps (impulsive start "
                 f"left out), got {len(use)}"
             )
-        ctx = _Run(
-            dumps, times, samplers, geoms, hw, hh, p0, use, units, fluid_density, viscosity, stations, band_cells
-        )
+        rho, mu = case.fluid_density, case.viscosity
+        ctx = _Run(dumps, times, samplers, geoms, hw, hh, p0, use, units, rho, mu, stations, band_cells)
         rows = []
         for j, k in enumerate(use):
             rows.append(_one_dump(ctx, j))
