@@ -443,13 +443,18 @@ def test_report(ran):
 def test_data_error_reaches_the_console_and_leaves_no_output(project):
     """A kinematics file that is not NetCDF: the run stops, the console says which file and why
     (not only the log), and no output of the stage is left behind."""
+    from fishbeam.validation.reference.larva import LarvaTrial
+
     bad = project / "config" / "text_kinematics.nc"
     bad.write_text("time,s,x\n0,0,0\n")
+    morph = project / "config" / "broken_morphology.nc"
+    LarvaTrial().morphology().to_netcdf(morph)  # a good morphology, without making the bundled trial
     rows = (project / "config/trials.tsv").read_text().splitlines()
     row = (
         rows[2]
         .replace("larva-truth", "broken", 1)
         .replace("../results/bundled/larva/kinematics.nc", "text_kinematics.nc")
+        .replace("../results/bundled/larva/morphology.nc", morph.name)
     )
     manifest = project / "config" / "broken_trials.tsv"
     manifest.write_text(rows[0] + "\n" + row + "\n")
@@ -466,8 +471,10 @@ def test_data_error_reaches_the_console_and_leaves_no_output(project):
     finally:
         bad.unlink()
         manifest.unlink()
+        morph.unlink()
     assert r.returncode != 0
     out = r.stdout + r.stderr
+    assert _executed_rules(r) == {"fictitious_forces"}, out[-3000:]  # the failing stage alone
     assert re.search(
         r"fishbeam fictitious_forces \[trial=broken\]: ERROR: InputError: .*text_kinematics.nc: is not a "
         r"NetCDF file",
