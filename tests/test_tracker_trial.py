@@ -57,9 +57,25 @@ def test_a_deeplabcut_trial_runs_through_every_stage(tmp_path):
     manifest = tmp_path / "trials.tsv"
     manifest.write_text("\t".join(row) + "\n" + "\t".join(row.values()) + "\n")
     outputs = [f"results/larva-dlc/{f}" for f in ("internal_forces.nc", "power.nc", "maps.png", "uncertainty.nc")]
-    smk(project, *outputs, "--cores", "2", "--config", f"trials={manifest}")
+    # every stage, not the intervals' statistics: 5 noisy copies instead of the config's 100 (each
+    # recomputes the resistive forces); the calibration has its own test
+    few = tmp_path / "few_samples.yaml"
+    few.write_text("uncertainty:\n  tracking:\n    samples: 5\n")
+    smk(
+        project,
+        *outputs,
+        "--cores",
+        "2",
+        "--config",
+        f"trials={manifest}",
+        "--configfile",
+        "config/config.yaml",
+        str(few),
+    )
     with xr.open_dataset(project / "results/imported/larva-dlc/kinematics.nc") as kin:
         assert "DeepLabCut" in kin.attrs["source"]
         assert kin.attrs["points_filled"] == 5 and kin.attrs["points_below_likelihood"] == 3
+    with xr.open_dataset(project / "results/larva-dlc/uncertainty.nc") as unc:
+        assert unc.attrs["sources"] == "tracking, basis" and "bending_moment_tracking_sd" in unc
     with xr.open_dataset(project / outputs[0]) as inv:
         assert np.isfinite(inv.bending_moment.values).all() and float(abs(inv.bending_moment).max()) > 0
