@@ -114,7 +114,7 @@ def test_production_size_chunk_within_its_memory_request(cluster, tmp_path):
 
 # After the production test: by then the other worker has made the default run it compares with.
 def test_larva_trial_through_slurm_equals_local_run(cluster, ran, tmp_path):
-    """The bundled larva's stages through SLURM, its dumps in 5 fluid-force jobs (the local run has
+    """The bundled larva's stages through SLURM, its dumps in 3 fluid-force jobs (the local run has
     2): every job completes in SLURM's own records and the outputs equal the local run's bytes.
     The bundled trial itself (its synthetic dumps: a minute of one core) is the local run's,
     copied with its times; the gather is a checkpoint, so one still runs through SLURM."""
@@ -123,7 +123,7 @@ def test_larva_trial_through_slurm_equals_local_run(cluster, ran, tmp_path):
     shutil.copytree(local / "results/bundled/larva", project / "results/bundled/larva")
     targets = ["larva/fluid_forces.nc", "larva/internal_forces.nc", "larva/power.nc", "larva-truth/internal_forces.nc"]
     extra = tmp_path / "chunks.yaml"
-    extra.write_text("fluid:\n  dumps_per_chunk: 6\n")  # 5 fluid-force jobs of the 29 dumps
+    extra.write_text("fluid:\n  dumps_per_chunk: 10\n")  # 3 fluid-force jobs of the 29 dumps (2 locally)
     t0 = time.time()
     r = smk(
         project,
@@ -140,7 +140,7 @@ def test_larva_trial_through_slurm_equals_local_run(cluster, ran, tmp_path):
     run_id = re.search(r"SLURM run ID: ([0-9a-f-]{36})", log)
     assert run_id, log[-3000:]
     jobs = _submitted(log)
-    assert sum(rule == "fluid_forces_chunk" for _, rule in jobs) == 5, log[-3000:]
+    assert sum(rule == "fluid_forces_chunk" for _, rule in jobs) == 3, log[-3000:]
     assert "fluid_forces" in {rule for _, rule in jobs} and "bundled_larva" not in {rule for _, rule in jobs}
     time.sleep(2)
     assert len(_completed_jobs(run_id.group(1))) == len(jobs)
