@@ -15,7 +15,8 @@ from conftest import copy_project, default_run_console, planned_rules, smk
 pytestmark = pytest.mark.slow
 # The tests that edit or re-run the default run's project (the `ran` fixture) live in this one
 # file: pytest-xdist's --dist loadfile runs a file on one worker, so no two of them touch that
-# project at once. The SLURM tests (tests/test_slurm.py) only read it, from the other worker.
+# project at once. The SLURM tests (tests/test_slurm.py) only read it, from the other worker:
+# the larva's and larva-truth's results and the bundled larva, which no test here may rewrite.
 
 
 def test_dry_run_plans_the_whole_dag(tmp_path):
@@ -556,11 +557,12 @@ def test_uncertainty_refuses_a_nominal_result_its_inputs_do_not_give(ran):
 def test_a_job_runs_alone_in_one_python_process(ran):
     """workflow/scripts/_standalone.py: the job that makes a file, run outside the scheduler (for
     pdb or a profiler) with the snakemake object a job gets, writes the bytes the workflow wrote,
-    also for a gather whose inputs a checkpoint decides; a file no rule makes is named."""
+    also for a gather whose inputs a checkpoint decides; a file no rule makes is named. (Not the
+    larva's own files: tests/test_slurm.py reads those from the other worker meanwhile.)"""
     import sys
 
     project, _ = ran
-    for rel in ("results/larva/power.nc", "results/larva/fluid_forces.nc"):
+    for rel in ("results/larva-rft/power.nc", "results/larva/uncertainty/fluid_forces_offset2.nc"):
         path = project / rel
         before, st = path.read_bytes(), path.stat()
         path.unlink()
