@@ -52,7 +52,7 @@ def dump_files(folder):
 
 def _produced_here(path):
     """Files under results/ are made by this workflow (the bundled trial); they need not exist yet."""
-    return _manifest._produced_here(path, os.getcwd())
+    return _manifest.produced_here(path, os.getcwd())
 
 
 TRIALS = _manifest.load_manifest(config["trials"], TRIAL_SCHEMA)  # read, typed and validated by its schema

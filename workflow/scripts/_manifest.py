@@ -129,7 +129,7 @@ def load_manifest(path, schema: jsonschema.Draft202012Validator, cwd=None) -> di
             if not row[col]:
                 fail(f"column '{col}' is empty but fluid_source is '{row['fluid_source']}'", trial)
             full = os.path.normpath(os.path.join(path.parent, row[col]))
-            if not os.path.exists(full) and not _produced_here(full, cwd):
+            if not os.path.exists(full) and not produced_here(full, cwd):
                 fail(f"column '{col}': {full} does not exist", trial)
             row[col] = os.path.relpath(full, cwd)
         if row["kinematics_format"]:
@@ -148,6 +148,6 @@ def load_manifest(path, schema: jsonschema.Draft202012Validator, cwd=None) -> di
     return rows
 
 
-def _produced_here(path, cwd) -> bool:
+def produced_here(path, cwd) -> bool:
     """Files under results/ are made by this workflow (the bundled trial); they need not exist yet."""
     return os.path.relpath(path, cwd).split(os.sep)[0] == "results"

@@ -29,9 +29,6 @@ def job_object(target: str, configfiles=(), root: Path = ROOT):
     """The ``snakemake`` object of the job that makes ``target`` (a path relative to ``root``),
     and the path of its script."""
     from snakemake.api import SnakemakeApi  # first: snakemake.dag and snakemake.workflow import each other
-    import snakemake.dag
-    import snakemake.jobs
-    from snakemake.script import Snakemake
     from snakemake.settings.types import ConfigSettings, DAGSettings, OutputSettings, ResourceSettings
 
     configfiles = [Path(f).resolve() for f in configfiles]
@@ -40,20 +37,23 @@ def job_object(target: str, configfiles=(), root: Path = ROOT):
         wf = api.workflow(ResourceSettings(), ConfigSettings(configfiles=configfiles), snakefile=Path("Snakefile"))
         wf.dag(DAGSettings(targets={target}))
         workflow = wf._workflow  # the workflow parsed, as `snakemake` parses it
-        return _job(workflow, target, snakemake.dag, snakemake.jobs, Snakemake)
+        return _job(workflow, target)
 
 
-def _job(workflow, target, dag_module, jobs_module, Snakemake):
+def _job(workflow, target):
     workflow.global_resources = {}
     rules = [r for r in workflow.rules if r.script and r.is_producer(target)]
     if not rules:
         raise SystemExit(f"{target}: no rule with a script makes this file")
     rule = rules[0]
+    import snakemake.dag  # after snakemake.api (job_object): the two import each other
+    import snakemake.jobs
     from snakemake.io import is_flagged
+    from snakemake.script import Snakemake
 
-    dag = dag_module.DAG(workflow, rules=[rule])
+    dag = snakemake.dag.DAG(workflow, rules=[rule])
     while True:  # inputs a checkpoint decides: its outputs are taken as made if they exist, as a run takes them
-        job = jobs_module.Job(rule, dag, rule.get_wildcards(target), targetfile=target)
+        job = snakemake.jobs.Job(rule, dag, rule.get_wildcards(target), targetfile=target)
         pending = {str(f) for f in job.input if is_flagged(f, "checkpoint_target")}
         if not pending:
             break
