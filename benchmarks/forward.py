@@ -6,8 +6,11 @@
    system (``reduced``, the default: Newton on positions and normal forces); wall seconds per
    step and the ratios.
 2. The cantilever protocol (method section 5.1: ramp 5 s, hold 5 s), all tools in one process,
-   interleaved, minimum of ``REPEATS`` runs, wall seconds of the solve: fishbeam (reduced and
-   fast, backward Euler, dt 0.05 s) over node counts; Exudyn's ANCF cable in three set-ups
+   interleaved, minimum of ``REPEATS`` runs, wall seconds of the solve: fishbeam's finite volumes
+   (reduced and fast, backward Euler, dt 0.05 s; ``simulate``, output dataset included) over node
+   counts; fishbeam's fourth-order Hermite elements (``integrate_hermite``: the solve alone, as
+   for the peers; its output dataset, about 5 ms, is not counted) over element counts, with
+   their observed order; Exudyn's ANCF cable in three set-ups
    (A: its default generalised-alpha, spectral radius 0.9, dt 0.01 s; B: spectral radius 0 at
    fishbeam's step count, dt 0.05 s; C: B with reduced integration) over element counts;
    PyElastica (50 elements, dt 5e-7 s) on 0.01 s of the protocol, its cost extrapolated to the
@@ -16,9 +19,11 @@
    (log-log interpolation between the two grids that bracket 0.01 % and 0.001 % of the length);
    fishbeam's cost per step from 81 to 321 nodes.
 
-Last line: ``speedup <Exudyn B's cost over fishbeam's at 0.001 % of the length>`` (above 1:
-fishbeam is faster); without Exudyn installed (``pip install -e .[peers]``), the benchmark says
-so, measures fishbeam alone and ends with its ratio against the method's algorithm at n = 100.
+Second-to-last line: ``ratio to Exudyn's best <its best set-up's cost over fishbeam's best at
+0.001 % of the length>``; last line: ``speedup <Exudyn B's cost over fishbeam's best at 0.001 %
+of the length>`` (above 1: fishbeam is faster); without Exudyn installed (``pip install -e
+.[peers]``), the benchmark says so, measures fishbeam alone and ends with its ratio against the
+method's algorithm at n = 100.
 Run: .venv/bin/python benchmarks/forward.py
 """
 
@@ -31,6 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from fishbeam.mechanics.forward import simulate
+from fishbeam.mechanics.forward.hermite import integrate_hermite
 from fishbeam.validation.reference.beams import Cantilever
 from fishbeam.validation.reference.swimmer import SwimmerParameters
 
@@ -40,6 +46,8 @@ import peers  # noqa: E402
 REPEATS = 5
 TARGETS = (1e-4, 1e-5)  # tip error as a fraction of the length: 0.01 % and 0.001 %
 FISHBEAM_NODES = (21, 41, 81, 121, 161, 241, 321)
+HERMITE_ELEMENTS = (2, 3, 4, 5, 6, 8, 12)
+HERMITE = "fishbeam Hermite (4th order, backward Euler, dt 0.05 s)"
 EXUDYN_ELEMENTS = (4, 8, 16, 32, 64)
 EXUDYN_SETUPS = {
     "Exudyn A (default: rho_inf 0.9, dt 0.01 s)": dict(dt=0.01, spectral_radius=0.9),
@@ -94,9 +102,19 @@ def cantilever_comparison(have):
         ds = simulate(c.model(n), c.loads(n), c.duration, 0.05, save_every=10**6, jacobian=jacobian)
         return tip_error(c, ds.centreline.values[-1, -1], el), time.perf_counter() - t0, ds.attrs
 
+    def hermite(ne):
+        model, loads = c.hermite_model(ne), c.separable_loads()
+        t0 = time.perf_counter()
+        run = integrate_hermite(model, loads, c.duration, 0.05, save_every=10**6)
+        wall = time.perf_counter() - t0
+        return tip_error(c, run.q[-1, -4:-2], el), wall
+
+    hermite(4)  # compiles the kernel (or loads it from numba's cache) outside the timing
     steps = int(round(c.duration / 0.05))
     per_step_cost = {}
     for _ in range(REPEATS):  # interleaved: every tool and grid once per round
+        for ne in HERMITE_ELEMENTS:
+            runs.setdefault((HERMITE, ne), []).append(hermite(ne))
         for n in FISHBEAM_NODES:
             for jac in ("reduced", "fast"):
                 if jac == "fast" and n > 161:
@@ -137,6 +155,11 @@ def cantilever_comparison(have):
         matched[tool] = {t: matched_cost(pts, t) for t in TARGETS}
         cells = "  ".join(f"{100 * t:g} % l: " + (f"{v:.3f}" if v else "  n/a") for t, v in matched[tool].items())
         print(f"   {tool:48s} {cells}")
+    rows = sorted(table[HERMITE])
+    errs, grids = np.array([e for _, e, _ in rows]), np.array([g for g, _, _ in rows], float)
+    use = errs > 10 * errs.min()  # above the floor: the inextensible elastica vs the extensible beam
+    order = -np.polyfit(np.log(grids[use]), np.log(errs[use]), 1)[0]
+    print(f"\n   {HERMITE}: observed order {order:.2f} (tip error vs elements, {int(use.sum())} grids)")
     growth = per_step_cost[321] / per_step_cost[81]
     print(
         f"\n   fishbeam (reduced) cost per step: {1e3 * per_step_cost[81]:.2f} ms at 81 nodes, "
@@ -146,29 +169,32 @@ def cantilever_comparison(have):
     return matched
 
 
+def best_of(matched, prefix, target):
+    """(cost, set-up) of the cheapest set-up whose name starts with ``prefix`` at ``target``."""
+    return min(((v[target], k) for k, v in matched.items() if k.startswith(prefix) and v[target]), default=(None, None))
+
+
 def main():
     have = peers.available()
     ratios = method_comparison()
     matched = cantilever_comparison(have)
-    fb = matched["fishbeam reduced (backward Euler, dt 0.05 s)"]
     print(f"\nfishbeam reduced against the method's Jacobian at n = 100: {ratios[100]:.1f}x faster per step")
     if not have["exudyn"]:
         print("Exudyn is not installed (pip install -e .[peers]): fishbeam measured alone")
         print(f"speedup {ratios[100]:.1f}")
         return
     for target in TARGETS:
-        best = min(
-            ((v[target], k) for k, v in matched.items() if k.startswith("Exudyn") and v[target]), default=(None, None)
-        )
+        fb, fb_name = best_of(matched, "fishbeam", target)
+        ex, ex_name = best_of(matched, "Exudyn", target)
         b = matched["Exudyn B (rho_inf 0, dt 0.05 s)"][target]
-        if fb[target] and b:
-            print(f"at {100 * target:g} % l: Exudyn B / fishbeam = {b / fb[target]:.2f}", end="")
-        if fb[target] and best[0]:
-            print(f"; Exudyn's best ({best[1]}) / fishbeam = {best[0] / fb[target]:.2f}")
-        else:
-            print()
-    b = matched["Exudyn B (rho_inf 0, dt 0.05 s)"][TARGETS[1]]
-    print(f"speedup {b / fb[TARGETS[1]]:.2f}")
+        print(
+            f"at {100 * target:g} % l: fishbeam's best ({fb_name}) {fb:.4f} s; Exudyn B / it = {b / fb:.2f}; "
+            f"Exudyn's best ({ex_name}) / it = {ex / fb:.2f}"
+        )
+    fb, _ = best_of(matched, "fishbeam", TARGETS[1])
+    ex, _ = best_of(matched, "Exudyn", TARGETS[1])
+    print(f"ratio to Exudyn's best {ex / fb:.2f}")
+    print(f"speedup {matched['Exudyn B (rho_inf 0, dt 0.05 s)'][TARGETS[1]] / fb:.2f}")
 
 
 if __name__ == "__main__":

@@ -48,8 +48,9 @@ def _map(ax, t, s, values, title, unit, *, period, length, cmap="RdBu_r", symmet
 
 
 def cantilever_figure(sim, summary):
-    """Method Fig. S2A: the simulated beam over the static elastica."""
-    fig, ax = plt.subplots(figsize=(6, 4))
+    """Method Fig. S2A: the simulated beam over the static elastica (A) and the tip error of
+    both discretisations against their grids, with the observed orders (B)."""
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4), gridspec_kw={"width_ratios": [1.5, 1]})
     el = sim.elastica.values
     ax.plot(el[:, 0] * 1e3, el[:, 1] * 1e3, color="k", lw=3, alpha=0.3, label="static elastica (solve_bvp)")
     c = sim.centreline.values[-1]
@@ -68,8 +69,30 @@ def cantilever_figure(sim, summary):
     ax.set_aspect("equal")
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("y [mm]")
-    ax.set_title(f"Cantilever: tip error {100 * summary['error_fraction_of_length']:.4f} % of l")
+    ax.set_title(f"A: cantilever, tip error {100 * summary['error_fraction_of_length']:.4f} % of l")
     ax.legend(loc="lower left", fontsize=8)
+    fv = summary["refinement"]
+    he = summary.get("hermite", {}).get("refinement", [])
+    bx.loglog(
+        [r["n"] - 1 for r in fv],
+        [100 * r["error_fraction_of_length"] for r in fv],
+        "o-",
+        color="0.4",
+        label=f"finite volumes (segments), order {summary['observed_order']:.2f}",
+    )
+    if he:
+        bx.loglog(
+            [r["n_elements"] for r in he],
+            [100 * r["error_fraction_of_length"] for r in he],
+            "s-",
+            color="C0",
+            label=f"Hermite elements, order {summary['hermite']['observed_order']:.2f}",
+        )
+    bx.axhline(1e-3, color="r", lw=0.8, ls="--", label="0.001 % of l")
+    bx.set_xlabel("segments / elements along the ruler")
+    bx.set_ylabel("tip error [% of l]")
+    bx.set_title("B: convergence to the elastica")
+    bx.legend(fontsize=8)
     return fig
 
 

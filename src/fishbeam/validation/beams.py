@@ -10,19 +10,40 @@ import xarray as xr
 from fishbeam.body.frames import head_frame, world_to_head
 from fishbeam.io import attrs
 from fishbeam.mechanics.forward import simulate
+from fishbeam.mechanics.forward.hermite import integrate_hermite
 from fishbeam.mechanics.inverse import reconstruct
 from fishbeam.validation.reference.beams import Cantilever
 from fishbeam.validation.reference.swimmer import SwimmerParameters, reference_dataset, simulate_swimmer
 
 
+def observed_order(grid, errors, floor_factor=10.0):
+    """Slope of log(error) against log(grid) (negated), over the errors above ``floor_factor``
+    times the smallest (the floor where another error, here the inextensible elastica against
+    the extensible beam, takes over); NaN with fewer than two such grids."""
+    g, e = np.asarray(grid, float), np.asarray(errors, float)
+    use = e > floor_factor * e.min()
+    if use.sum() < 2:
+        return float("nan")
+    return float(-np.polyfit(np.log(g[use]), np.log(e[use]), 1)[0])
+
+
 def cantilever_study(
-    cantilever: Cantilever, n_default=41, refinement=(11, 21, 41, 81), dt=0.05, *, bar: float, progress=None
+    cantilever: Cantilever,
+    n_default=41,
+    refinement=(11, 21, 41, 81),
+    dt=0.05,
+    *,
+    bar: float,
+    hermite_refinement=(2, 3, 4, 6, 8),
+    progress=None,
 ):
-    """Method Fig. S2A: ramp-and-hold cantilever against the static elastica, with refinement.
+    """Method Fig. S2A: ramp-and-hold cantilever against the static elastica, with refinement
+    of the method's finite volumes (``refinement``, nodes) and of the fourth-order Hermite
+    elements (``hermite_refinement``, elements), each with its observed order.
 
     Backward Euler's own numerical dissipation settles the beam after the ramp (no damping is
     added). Returns the default-grid simulation and a summary with ``tip``, ``elastica_tip``,
-    ``error_fraction_of_length`` and ``refinement``.
+    ``error_fraction_of_length``, ``refinement``, ``observed_order`` and ``hermite``.
     """
     el = cantilever.elastica()
     runs = {}
@@ -46,6 +67,12 @@ def cantilever_study(
     errs = np.array([r["error_fraction_of_length"] for r in refine])
     ns = np.array([r["n"] for r in refine])
     order = np.polyfit(np.log(ns - 1), np.log(errs), 1)[0] if len(ns) > 1 else float("nan")
+    hermite = []
+    for ne in sorted(hermite_refinement):
+        run = integrate_hermite(cantilever.hermite_model(ne), cantilever.separable_loads(), cantilever.duration, dt)
+        tip_h = run.q[-1, -4:-2]
+        e = float(np.hypot(*(tip_h - el["tip"])) / cantilever.length)
+        hermite.append({"n_elements": ne, "error_fraction_of_length": e, "cpu_seconds": run.cpu_seconds})
     sim = runs[n_default]
     tip = sim.centreline.values[-1, -1]
     summary = {
@@ -62,6 +89,13 @@ def cantilever_study(
         "refinement": refine,
         "observed_order": float(-order),
         "settling": "backward-Euler numerical dissipation, no added damping",
+        "hermite": {
+            "refinement": hermite,
+            "observed_order": observed_order(
+                [h["n_elements"] for h in hermite], [h["error_fraction_of_length"] for h in hermite]
+            ),
+            "discretisation": "cubic Hermite elements, 2-point axial and 3-point bending Gauss rules",
+        },
     }
     sim = sim.copy()
     sim["elastica"] = (("s_elastica", "component"), np.stack([el["x"], el["y"]], -1), attrs("m", "static elastica"))

@@ -40,6 +40,11 @@ class EndCondition:
         """(theta, normal force, shear force) at the end node, None where extrapolated."""
         raise NotImplementedError
 
+    def held_dofs(self):
+        """Which of node 0's unknowns in Hermite elements (:mod:`.hermite`: 0 x, 1 y, 2 x', 3 y')
+        the condition holds at their reference values (straight along +x)."""
+        raise NotImplementedError
+
 
 class Free(EndCondition):
     """A free end: N = Q = M = 0."""
@@ -54,6 +59,9 @@ class Free(EndCondition):
 
     def node_values(self):
         return None, 0.0, 0.0
+
+    def held_dofs(self):
+        return ()
 
 
 class Clamped(EndCondition):
@@ -73,6 +81,9 @@ class Clamped(EndCondition):
 
     def node_values(self):
         return 0.0, None, None
+
+    def held_dofs(self):
+        return (0, 1, 3)  # position, and theta = 0 (y' = 0); x' (the stretch) stays free
 
 
 FREE, CLAMPED = Free(), Clamped()

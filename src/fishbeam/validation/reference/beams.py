@@ -10,6 +10,7 @@ from scipy.integrate import solve_bvp
 from scipy.optimize import brentq
 
 from fishbeam.mechanics.forward import CLAMPED, BeamModel, Loads
+from fishbeam.mechanics.forward.hermite import HermiteBeam, LoadTerm, SeparableLoads
 
 
 # beta_k l of a clamped-free Euler-Bernoulli beam: roots of 1 + cos(x) cosh(x) = 0
@@ -117,10 +118,31 @@ class Cantilever:
             self.length, n, self.area, self.second_moment, self.density, self.youngs_modulus, start=CLAMPED
         )
 
+    def hermite_model(self, n_elements: int, **kw) -> HermiteBeam:
+        """The ruler in ``n_elements`` Hermite elements (:mod:`fishbeam.mechanics.forward.hermite`)."""
+        rho, Y = self.density, self.youngs_modulus
+        A, I = self.area, self.second_moment
+        return HermiteBeam(self.length, n_elements, rho * A, rho * I, Y * A, Y * I, start=CLAMPED, **kw)
+
     def ramp(self, t):
-        """Smooth load factor: 0 -> 1 over ``ramp_time`` (half cosine), then 1."""
-        u = min(max(t / self.ramp_time, 0.0), 1.0)
-        return 0.5 * (1.0 - np.cos(np.pi * u))
+        """Smooth load factor: 0 -> 1 over ``ramp_time`` (half cosine), then 1 (scalar or array)."""
+        u = np.clip(np.asarray(t, float) / self.ramp_time, 0.0, 1.0)
+        r = 0.5 * (1.0 - np.cos(np.pi * u))
+        return float(r) if r.ndim == 0 else r
+
+    def separable_loads(self) -> SeparableLoads:
+        """The same loads as :meth:`loads` for the Hermite elements: the ramp times the
+        distributed load and the tip force."""
+        q = self.distributed_load
+        return SeparableLoads(
+            (
+                LoadTerm(
+                    self.ramp,
+                    force=lambda s: np.stack([np.zeros_like(s), np.full_like(s, -q)], -1),
+                    tip_force=(0.0, -self.tip_load),
+                ),
+            )
+        )
 
     def loads(self, n: int):
         """Load function t -> Loads: gravity-like distributed load and tip force, both -y."""

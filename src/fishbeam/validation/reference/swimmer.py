@@ -18,9 +18,10 @@ import numpy as np
 import xarray as xr
 from scipy.integrate import cumulative_trapezoid
 
-from fishbeam.body.morphology import larva_morphology
+from fishbeam.body.morphology import ellipse_area, ellipse_second_moment, larva_morphology, larva_profile
 from fishbeam.io import attrs
 from fishbeam.mechanics.forward import BeamModel, Loads, final_state, simulate
+from fishbeam.mechanics.forward.hermite import HermiteBeam, LoadTerm, SeparableLoads, hermite_dataset, integrate_hermite
 
 
 @dataclass
@@ -38,6 +39,8 @@ class SwimmerParameters:
     force_y: float = 1.0e-3  # A_y, N m-1 (S35)
     muscle_amplitude: float = 6.0e-10  # A_m, N m (S36)
     muscle: str = "bending_moment"  # or "distributed"
+    discretisation: str = "hermite"  # or "finite_volumes" (the method's, n_nodes nodes)
+    n_elements: int = 20  # Hermite elements (20: a node at the profile's widest point, s = 0.2 l)
     spinup_cycles: int = 11
     spinup_steps_per_cycle: int = 50
     steps_per_cycle: int = 1000
@@ -54,6 +57,50 @@ class SwimmerParameters:
 
     def muscle_profile(self, s):
         return 1.0 + np.sin(2 * np.pi * s / self.length - np.pi / 2)  # S36
+
+    def hermite_model(self) -> HermiteBeam:
+        """The same body in Hermite elements, its sections taken from the profile at any s."""
+        rho, Y = self.density, self.youngs_modulus
+
+        def wh(s):
+            g = larva_profile(np.asarray(s) / self.length)
+            return self.max_width * g, self.max_height * g
+
+        def area(s):
+            return ellipse_area(*wh(s))
+
+        def second_moment(s):
+            return ellipse_second_moment(*wh(s))
+
+        return HermiteBeam(
+            self.length,
+            self.n_elements,
+            rho_A=lambda s: rho * area(s),
+            rho_I=lambda s: rho * second_moment(s),
+            YA=lambda s: Y * area(s),
+            YI=lambda s: Y * second_moment(s),
+        )
+
+    def separable_loads(self) -> SeparableLoads:
+        """S34-S36 as time factors times profiles (the loads of :meth:`loads`, at any s)."""
+        w = 2 * np.pi * self.frequency
+        if self.muscle not in ("bending_moment", "distributed"):
+            raise ValueError(f"muscle must be 'bending_moment' or 'distributed', not {self.muscle!r}")
+        ax, ay, am = self.force_x, self.force_y, self.muscle_amplitude
+
+        def uniform(cx, cy):
+            return lambda s: np.stack([np.full_like(s, cx), np.full_like(s, cy)], -1)
+
+        muscle = {
+            "muscle_moment" if self.muscle == "bending_moment" else "moment": lambda s: am * self.muscle_profile(s)
+        }
+        return SeparableLoads(
+            (
+                LoadTerm(lambda t: np.sin(w * t), force=uniform(ax, 0.0)),  # S34
+                LoadTerm(lambda t: np.cos(w * t), force=uniform(0.0, ay)),  # S35
+                LoadTerm(lambda t: np.sin(w * t), **muscle),  # S36
+            )
+        )
 
     def loads(self):
         s = self.model().s
@@ -81,8 +128,15 @@ def simulate_swimmer(p: SwimmerParameters, progress=None) -> xr.Dataset:
     """Spin up with coarse steps for ``spinup_cycles`` cycles, then one fine cycle (+ margins).
 
     Backward Euler's own dissipation (strong at the coarse step, weak at the fine one) removes
-    the start-up transient; no physical damping is added.
+    the start-up transient; no physical damping is added. ``p.discretisation``: ``hermite``
+    (fourth order, :mod:`fishbeam.mechanics.forward.hermite`; fields at the ``n_nodes``
+    stations, N, Q and M from the balances) or ``finite_volumes`` (the method's, ``n_nodes``
+    nodes).
     """
+    if p.discretisation == "hermite":
+        return _simulate_hermite(p, progress)
+    if p.discretisation != "finite_volumes":
+        raise ValueError(f"discretisation must be 'hermite' or 'finite_volumes', not {p.discretisation!r}")
     T = 1.0 / p.frequency
     model, loads = p.model(), p.loads()
     spin = simulate(
@@ -104,6 +158,24 @@ def simulate_swimmer(p: SwimmerParameters, progress=None) -> xr.Dataset:
     fine.attrs["cycle_end"] = (p.spinup_cycles + 1) * T
     fine.attrs["spinup_dissipated_energy"] = float(spin.dissipated_energy[-1])
     return fine
+
+
+def _simulate_hermite(p: SwimmerParameters, progress=None) -> xr.Dataset:
+    T = 1.0 / p.frequency
+    model, loads = p.hermite_model(), p.separable_loads()
+    t0 = p.spinup_cycles * T - p.margin_fraction * T
+    spin = integrate_hermite(model, loads, t0, T / p.spinup_steps_per_cycle, save_every=10**9, progress=progress)
+    t0 = float(spin.time[-1])
+    dt = T / p.steps_per_cycle
+    n_margin = int(round(p.margin_fraction * p.steps_per_cycle))
+    t_end = t0 + (p.steps_per_cycle + 2 * n_margin) * dt
+    fine = integrate_hermite(model, loads, t_end, dt, initial=spin.final, t_start=t0, progress=progress)
+    ds = hermite_dataset(fine, p.morphology().s.values)
+    ds.attrs["cycle_start"] = p.spinup_cycles * T
+    ds.attrs["cycle_end"] = (p.spinup_cycles + 1) * T
+    dissipated = spin.work[-1] - (spin.kinetic[-1] - spin.kinetic[0]) - (spin.elastic[-1] - spin.elastic[0])
+    ds.attrs["spinup_dissipated_energy"] = float(dissipated)
+    return ds
 
 
 def reference_dataset(p: SwimmerParameters, sim: xr.Dataset) -> xr.Dataset:
