@@ -18,6 +18,8 @@
    Tip error in % of the length against the static elastica; the cost at matched accuracy
    (log-log interpolation between the two grids that bracket 0.01 % and 0.001 % of the length);
    fishbeam's cost per step from 81 to 321 nodes.
+3. The reference swimmer in Hermite elements: its run time, and the centreline and bending moment
+   at 10, 15 and 20 elements against 40, with the observed orders.
 
 Second-to-last line: ``ratio to Exudyn's best <its best set-up's cost over fishbeam's best at
 0.001 % of the length>``; last line: ``speedup <Exudyn B's cost over fishbeam's best at 0.001 %
@@ -38,7 +40,8 @@ import numpy as np
 from fishbeam.mechanics.forward import simulate
 from fishbeam.mechanics.forward.hermite import integrate_hermite
 from fishbeam.validation.reference.beams import Cantilever
-from fishbeam.validation.reference.swimmer import SwimmerParameters
+from fishbeam.validation.beams import hermite_convergence
+from fishbeam.validation.reference.swimmer import SwimmerParameters, reference_dataset, simulate_swimmer
 
 sys.path.insert(0, str(Path(__file__).parent))
 import peers  # noqa: E402
@@ -169,6 +172,27 @@ def cantilever_comparison(have):
     return matched
 
 
+def swimmer_convergence():
+    """The Hermite elements' observed order on the reference swimmer, against twice its elements."""
+    p = SwimmerParameters()
+    t0 = time.perf_counter()
+    ref = reference_dataset(p, simulate_swimmer(p))
+    wall = time.perf_counter() - t0
+    c = hermite_convergence(p, ref)
+    print(
+        f"\n3. reference swimmer in Hermite elements ({p.n_elements}: {wall:.2f} s for the spin-up and the kept cycle)"
+    )
+    print(f"   against {c['reference_n_elements']} elements, max over the kept cycle:")
+    for ne, ce, me in zip(
+        c["n_elements"], c["centreline_error_fraction_of_length"], c["bending_moment_error_percent_of_peak"]
+    ):
+        print(f"   {ne:4d} elements: centreline {ce:.3e} of l, bending moment {me:.4f} % of peak")
+    print(
+        f"   observed order: centreline {c['observed_order_centreline']:.2f}, "
+        f"bending moment {c['observed_order_bending_moment']:.2f}"
+    )
+
+
 def best_of(matched, prefix, target):
     """(cost, set-up) of the cheapest set-up whose name starts with ``prefix`` at ``target``."""
     return min(((v[target], k) for k, v in matched.items() if k.startswith(prefix) and v[target]), default=(None, None))
@@ -178,6 +202,7 @@ def main():
     have = peers.available()
     ratios = method_comparison()
     matched = cantilever_comparison(have)
+    swimmer_convergence()
     print(f"\nfishbeam reduced against the method's Jacobian at n = 100: {ratios[100]:.1f}x faster per step")
     if not have["exudyn"]:
         print("Exudyn is not installed (pip install -e .[peers]): fishbeam measured alone")

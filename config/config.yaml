@@ -82,6 +82,7 @@ validation:
   cantilever:
     n: 41
     refinement: [11, 21, 41, 81]
+    hermite_refinement: [2, 3, 4, 6, 8]  # elements of the fourth-order Hermite discretisation
     time_step: 0.05           # s
     bar_fraction_of_length: 0.002  # the tip's distance from the elastica's, accepted (fraction of l)
   swimmer:
@@ -95,6 +96,8 @@ validation:
     force_x: 2.0e-3           # A_x of S34, N m-1
     force_y: 1.0e-3           # A_y of S35, N m-1
     muscle_amplitude: 6.0e-10 # A_m of S36, N m
+    discretisation: hermite   # hermite (fourth order, n_elements) | finite_volumes (the method's, n_nodes)
+    n_elements: 20            # Hermite elements (a node at the profile's widest point, s = 0.2 l)
     spinup_cycles: 11
     spinup_steps_per_cycle: 50
     steps_per_cycle: 1000

@@ -198,3 +198,19 @@ def test_newton_failure_names_the_step():
     c = Cantilever()
     with pytest.raises(ConvergenceError, match=r"did not converge at step 1 \(t = 0.05 s\) in 1 iterations"):
         H.integrate_hermite(c.hermite_model(3), c.separable_loads(), 1.0, 0.05, max_iter=1, tol=1e-300)
+
+
+def test_internal_forces_from_the_balances_match_the_elastica_at_the_root():
+    """N, Q, M of the dataset come from the balances integrated from the free tip: at the clamp
+    of the settled cantilever the moment is the elastica's root moment, and the shear and normal
+    forces carry the whole load (tip force + distributed load, turned into the root section)."""
+    c = Cantilever()
+    el = c.elastica()
+    ds, _ = H.simulate_hermite(c.hermite_model(6), c.separable_loads(), c.duration, 0.05, save_every=10**6)
+    last = ds.isel(time=-1)
+    assert float(last.bending_moment[0]) == pytest.approx(el["root_moment"], rel=1e-5)
+    load = c.tip_load + c.distributed_load * c.length
+    F = np.hypot(float(last.normal_force[0]), float(last.shear_force[0]))
+    assert F == pytest.approx(load, rel=1e-9)
+    assert float(last.bending_moment[-1]) == 0.0
+    assert np.hypot(float(last.normal_force[-1]), float(last.shear_force[-1])) == pytest.approx(c.tip_load, rel=1e-12)

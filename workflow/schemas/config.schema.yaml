@@ -506,6 +506,14 @@ properties:
               minimum: 3
             minItems: 3
             description: node counts of the refinement study
+          hermite_refinement:
+            type: array
+            items:
+              type: integer
+              minimum: 1
+            minItems: 2
+            default: [2, 3, 4, 6, 8]
+            description: element counts of the fourth-order Hermite elements' refinement study
           time_step:
             type: number
             exclusiveMinimum: 0
@@ -550,6 +558,15 @@ properties:
           spinup_cycles:
             type: integer
             minimum: 0
+          discretisation:
+            enum: [hermite, finite_volumes]
+            default: hermite
+            description: fourth-order Hermite elements or the method's finite volumes (n_nodes nodes)
+          n_elements:
+            type: integer
+            minimum: 2
+            default: 20
+            description: Hermite elements (the fields are given at the n_nodes stations)
           spinup_steps_per_cycle:
             type: integer
             minimum: 4

@@ -15,6 +15,7 @@ sim, summary = cantilever_study(
     refinement=cfg["refinement"],
     dt=cfg["time_step"],
     bar=cfg["bar_fraction_of_length"],
+    hermite_refinement=cfg["hermite_refinement"],
     progress=log.info,
 )
 log.info("tip error %.3e of the length", summary["error_fraction_of_length"])

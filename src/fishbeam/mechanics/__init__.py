@@ -5,7 +5,8 @@
 ``inverse``      fit of N, Q, M to the balances (section 3)
 ``power``        S17-S19
 ``uncertainty``  uncertainty bands on N, Q and M (tracking noise, surface offset, spline basis)
-``forward``      backward Euler + scaled Newton-Raphson on ``beam`` (section 4)
+``forward``      backward Euler + scaled Newton-Raphson on ``beam`` (section 4): the method's
+                 finite volumes and fourth-order Hermite elements (``forward.hermite``)
 
 Nothing is imported here.
 """

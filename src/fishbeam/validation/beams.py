@@ -139,6 +139,34 @@ def reconstruct_reference(
     return frame, rec
 
 
+def hermite_convergence(p: SwimmerParameters, ref: xr.Dataset, fractions=(0.5, 0.75), refine=2):
+    """Observed order of the Hermite elements on the reference swimmer: the centreline and M over
+    the kept cycle at ``fractions`` of ``p.n_elements`` and at ``p.n_elements`` itself (``ref``),
+    against a run with ``refine`` times as many elements."""
+    fine = reference_dataset(
+        p, simulate_swimmer(SwimmerParameters(**{**p.__dict__, "n_elements": refine * p.n_elements}))
+    )
+    mask = cycle_mask(fine)
+    grids, runs = [], []
+    for f in fractions:
+        ne = max(2, int(round(f * p.n_elements)))
+        grids.append(ne)
+        runs.append(reference_dataset(p, simulate_swimmer(SwimmerParameters(**{**p.__dict__, "n_elements": ne}))))
+    grids.append(p.n_elements)
+    runs.append(ref)
+    L = p.length
+    cerr = [float(np.abs(r.centreline.values - fine.centreline.values)[mask].max() / L) for r in runs]
+    merr = [max_error_percent(fine.bending_moment, r.bending_moment, mask) for r in runs]
+    return {
+        "n_elements": grids,
+        "reference_n_elements": refine * p.n_elements,
+        "centreline_error_fraction_of_length": cerr,
+        "bending_moment_error_percent_of_peak": merr,
+        "observed_order_centreline": observed_order(grids, cerr, floor_factor=1.0),
+        "observed_order_bending_moment": observed_order(grids, merr, floor_factor=1.0),
+    }
+
+
 def swimmer_study(
     p: SwimmerParameters, scheme="backward", head_fraction=0.1, n_control=12, degree=5, *, bars: dict, progress=None
 ):

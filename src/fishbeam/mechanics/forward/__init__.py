@@ -29,6 +29,11 @@ Three solvers of the same equations (``simulate(..., jacobian=...)``):
 ``"method"`` the full system with every variable perturbed in turn and a dense solve, as the
     method did.
 
+A fourth-order discretisation of the same equations, :mod:`.hermite` (cubic Hermite elements,
+the kinematics of an ANCF cable, the whole time loop compiled by numba), is imported from its
+module (``from fishbeam.mechanics.forward.hermite import integrate_hermite``) so that the finite
+volumes do not load numba.
+
 ``benchmarks/forward.py`` measures them against each other and against Exudyn and PyElastica.
 """
 
