@@ -89,10 +89,15 @@ def cantilever_figure(sim, summary):
             label=f"Hermite elements, order {summary['hermite']['observed_order']:.2f}",
         )
     bx.axhline(1e-3, color="r", lw=0.8, ls="--", label="0.001 % of l")
+    ticks = [2, 4, 8, 16, 32, 64, 128]
+    bx.set_xticks(ticks, [str(t) for t in ticks])
+    bx.xaxis.set_minor_formatter(plt.NullFormatter())
     bx.set_xlabel("segments / elements along the ruler")
     bx.set_ylabel("tip error [% of l]")
     bx.set_title("B: convergence to the elastica")
-    bx.legend(fontsize=8)
+    lowest = min(100 * r["error_fraction_of_length"] for r in [*fv, *he])
+    bx.set_ylim(bottom=min(lowest, 1e-3) / 50)  # room for the legend below the curves
+    bx.legend(fontsize=8, loc="lower right")
     return fig
 
 
