@@ -312,6 +312,33 @@ def _point_angle(theta_old, c, s, xp, yp):
     return theta_old + _section_angle(c * xp + s * yp, c * yp - s * xp)
 
 
+@njit(cache=True)
+def _slope_at(q, o, dS):
+    """(x', y') at a point of the element whose unknowns start at ``q[o]``."""
+    xp = 0.0
+    yp = 0.0
+    for a in range(4):
+        xp += dS[a] * q[o + 2 * a]
+        yp += dS[a] * q[o + 2 * a + 1]
+    return xp, yp
+
+
+@njit(cache=True)
+def _derivatives_at(q, o, dS, d2S):
+    """(x', y', x'', y'') at a point of the element whose unknowns start at ``q[o]``, from the
+    shape functions' first and second derivatives there (4 each)."""
+    xp = 0.0
+    yp = 0.0
+    xpp = 0.0
+    ypp = 0.0
+    for a in range(4):
+        xp += dS[a] * q[o + 2 * a]
+        yp += dS[a] * q[o + 2 * a + 1]
+        xpp += d2S[a] * q[o + 2 * a]
+        ypp += d2S[a] * q[o + 2 * a + 1]
+    return xp, yp, xpp, ypp
+
+
 @njit(cache=True, fastmath=FAST)
 def _assemble(q, step, loads_now, elem, out, jac):
     """Residual R (n_dofs) of one backward-Euler step and, with ``jac``, its tangent J in band
@@ -353,11 +380,7 @@ def _assemble(q, step, loads_now, elem, out, jac):
                         Ke[2 * a + c, 2 * b + c] += m * idt2
         # axial term: -N d(eps) with N = -Y A eps (S20, S22), on z = (x', y')
         for g in range(wa.size):
-            xp = 0.0
-            yp = 0.0
-            for a in range(4):
-                xp += Sa[g, a] * q[o + 2 * a]
-                yp += Sa[g, a] * q[o + 2 * a + 1]
+            xp, yp = _slope_at(q, o, Sa[g])
             nr = np.hypot(xp, yp)
             N = _normal_force(YA[e, g], _axial_strain(xp, yp))
             w = wa[g]
@@ -381,15 +404,7 @@ def _assemble(q, step, loads_now, elem, out, jac):
         # bending -M d(theta') (S21), rotary inertia and distributed moment (rho I theta_tt - m)
         # d(theta) (S12), distributed force -f . dr; on z = (x', y', x'', y'')
         for g in range(wb.size):
-            xp = 0.0
-            yp = 0.0
-            xpp = 0.0
-            ypp = 0.0
-            for a in range(4):
-                xp += dSb[g, a] * q[o + 2 * a]
-                yp += dSb[g, a] * q[o + 2 * a + 1]
-                xpp += d2Sb[g, a] * q[o + 2 * a]
-                ypp += d2Sb[g, a] * q[o + 2 * a + 1]
+            xp, yp, xpp, ypp = _derivatives_at(q, o, dSb[g], d2Sb[g])
             w = wb[g]
             G = xp * xp + yp * yp
             iG = 1.0 / G
@@ -483,15 +498,7 @@ def _point_fields(q, elem, XP, YP, K):
     for e in range(ne):
         o = 4 * e
         for g in range(nb):
-            xp = 0.0
-            yp = 0.0
-            xpp = 0.0
-            ypp = 0.0
-            for a in range(4):
-                xp += dSb[g, a] * q[o + 2 * a]
-                yp += dSb[g, a] * q[o + 2 * a + 1]
-                xpp += d2Sb[g, a] * q[o + 2 * a]
-                ypp += d2Sb[g, a] * q[o + 2 * a + 1]
+            xp, yp, xpp, ypp = _derivatives_at(q, o, dSb[g], d2Sb[g])
             XP[e, g], YP[e, g] = xp, yp
             K[e, g] = (xp * ypp - yp * xpp) / (xp * xp + yp * yp)
 
@@ -512,11 +519,7 @@ def _energies(q, v, omega, elem):
                 for c in range(2):
                     kin += 0.5 * Me[e, a, b] * v[o + 2 * a + c] * v[o + 2 * b + c]
         for g in range(wa.size):
-            xp = 0.0
-            yp = 0.0
-            for a in range(4):
-                xp += Sa[g, a] * q[o + 2 * a]
-                yp += Sa[g, a] * q[o + 2 * a + 1]
+            xp, yp = _slope_at(q, o, Sa[g])
             eps = _axial_strain(xp, yp)
             ela += 0.5 * YA[e, g] * eps * eps * wa[g]
         for g in range(nb):
