@@ -791,7 +791,7 @@ def _element_data(model: HermiteBeam):
     )
 
 
-@dataclass
+@dataclass(kw_only=True)
 class HermiteRun:
     """What :func:`integrate_hermite` returns: the saved records and the final state.
 
@@ -890,7 +890,21 @@ def integrate_hermite(
     qf, vf, th, omf, ka, _ = state
     final = HermiteState(qf.copy(), vf.copy(), th.copy(), omf.copy(), ka.copy())
     return HermiteRun(
-        model, loads, float(t_start), float(dt), step, q, v, a, om, work, kin, ela, final, iterations, cpu
+        model=model,
+        loads=loads,
+        t_start=float(t_start),
+        dt=float(dt),
+        step=step,
+        q=q,
+        v=v,
+        a=a,
+        omega=om,
+        work=work,
+        kinetic=kin,
+        elastic=ela,
+        final=final,
+        newton_iterations=iterations,
+        cpu_seconds=cpu,
     )
 
 
