@@ -179,13 +179,6 @@ class HermiteBeam:
             out.append(B)
         return tuple(out)
 
-    def fields(self, q, s, orders=(0, 1, 2, 3)):
-        """r and its derivatives in s of the given orders at arc lengths ``s`` from unknowns
-        ``q`` (..., n_dofs): each (..., len(s), 2)."""
-        B = self.basis(s)
-        q2 = np.asarray(q, float).reshape(np.shape(q)[:-1] + (-1, 2))
-        return tuple(B[k] @ q2 for k in orders)
-
 
 @dataclass(frozen=True)
 class LoadTerm:
