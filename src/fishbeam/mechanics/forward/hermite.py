@@ -910,8 +910,16 @@ def simulate_hermite(model: HermiteBeam, loads: SeparableLoads, t_end: float, dt
 def _kinematics(model, B, q, v, a):
     """Position, velocity, acceleration, angle, curvature and theta_tt at the points of basis B."""
     B0, B1, B2, _ = B
-    Q, V, A = (np.asarray(x).reshape(x.shape[0], -1, 2) for x in (q, v, a))
-    r1, r2, v1, a1 = B1 @ Q, B2 @ Q, B1 @ V, B1 @ A
+
+    def at(Bk, x):
+        # (time, dof) -> (time, point, component) in one matrix product: time and component
+        # folded into the columns (a broadcast matmul would make one small product per time)
+        x = np.asarray(x, float)
+        n_t = x.shape[0]
+        cols = x.reshape(n_t, -1, 2).transpose(1, 0, 2).reshape(-1, 2 * n_t)
+        return (Bk @ cols).reshape(Bk.shape[0], n_t, 2).transpose(1, 0, 2)
+
+    r1, r2, v1, a1 = at(B1, q), at(B2, q), at(B1, v), at(B1, a)
     xp, yp = r1[..., 0], r1[..., 1]
     G = xp**2 + yp**2
     kappa = (xp * r2[..., 1] - yp * r2[..., 0]) / G
@@ -919,7 +927,7 @@ def _kinematics(model, B, q, v, a):
     th_t = (xp * v1[..., 1] - yp * v1[..., 0]) / G
     th_tt = (xp * a1[..., 1] - yp * a1[..., 0]) / G - 2 * th_t * (xp * v1[..., 0] + yp * v1[..., 1]) / G
     theta = np.unwrap(beam.section_angle(xp, yp), axis=-1)
-    return {"r": B0 @ Q, "v": B0 @ V, "a": B0 @ A, "theta": theta, "kappa": kappa, "theta_tt": th_tt, "r1": r1}
+    return {"r": at(B0, q), "v": at(B0, v), "a": at(B0, a), "theta": theta, "kappa": kappa, "theta_tt": th_tt, "r1": r1}
 
 
 def _from_the_tail(s, integrand):
