@@ -214,3 +214,32 @@ def test_internal_forces_from_the_balances_match_the_elastica_at_the_root():
     assert F == pytest.approx(load, rel=1e-9)
     assert float(last.bending_moment[-1]) == 0.0
     assert np.hypot(float(last.normal_force[-1]), float(last.shear_force[-1])) == pytest.approx(c.tip_load, rel=1e-12)
+
+
+def test_tail_integral_is_exact_for_the_interpolant_and_converges_at_its_order():
+    from fishbeam.mechanics.forward.quadrature import TailIntegral
+
+    rng = np.random.default_rng(3)
+    s = np.sort(np.concatenate([[0.0, 1.0], rng.uniform(0, 1, 9)]))  # uneven intervals
+    rule = TailIntegral(s, 6)
+    x = rule.points
+    assert np.array_equal(x[rule.at_stations], s)
+    for degree in range(6):  # the interpolant of degree 5 is exact
+        exact = (1.0 - x ** (degree + 1)) / (degree + 1)
+        assert np.abs(rule(x**degree) - exact).max() < 1e-14
+    # several fields at once (leading axes), and a smooth non-polynomial integrand: measured
+    # order 7 (4 -> 8 -> 16 intervals: 8.9e-8, 6.7e-10, 5.4e-12), asserted above 6
+    errors = []
+    for m in (4, 8, 16):
+        r = TailIntegral(np.linspace(0.0, 1.0, m + 1), 6)
+        g = np.stack([np.cos(5 * r.points), 2 * np.cos(5 * r.points)])
+        got = r(g)
+        exact = (np.sin(5.0) - np.sin(5 * r.points)) / 5
+        assert np.allclose(got[1], 2 * got[0], rtol=0, atol=1e-15)
+        errors.append(np.abs(got[0] - exact).max())
+    order = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all(order > 6), (errors, order)
+    with pytest.raises(ValueError, match="increasing"):
+        TailIntegral(np.array([0.0, 0.5, 0.5, 1.0]))
+    with pytest.raises(ValueError, match="points along s"):
+        rule(np.zeros(x.size + 1))

@@ -52,6 +52,7 @@ from fishbeam.io import attrs
 from fishbeam.mechanics import beam
 from fishbeam.mechanics.forward.model import FREE, EndCondition
 from fishbeam.mechanics.forward.newton import ConvergenceError
+from fishbeam.mechanics.forward.quadrature import TailIntegral
 
 # the beam's equations, compiled for the kernel (the same functions the finite volumes call)
 _axial_strain = njit(cache=True)(beam.axial_strain)
@@ -930,17 +931,11 @@ def _kinematics(model, B, q, v, a):
     return {"r": at(B0, q), "v": at(B0, v), "a": at(B0, a), "theta": theta, "kappa": kappa, "theta_tt": th_tt, "r1": r1}
 
 
-def _from_the_tail(s, integrand):
-    """int_s^l integrand ds' at every s (trapezoid on the grid ``s``, last axis)."""
-    seg = 0.5 * (integrand[..., 1:] + integrand[..., :-1]) * np.diff(s)
-    out = np.zeros_like(integrand)
-    out[..., :-1] = np.cumsum(seg[..., ::-1], axis=-1)[..., ::-1]
-    return out
-
-
-def balance_internal_forces(run: HermiteRun, stations, refine: int = 16):
+def balance_internal_forces(run: HermiteRun, stations, nodes_per_interval: int = 6):
     """N, Q, M (time, station) that balance the run's motion and loads, integrated from the free
-    end s = l (F(l) = tip force, M(l) = 0) on a grid ``refine`` times finer than the stations:
+    end s = l (F(l) = tip force, M(l) = 0) on ``nodes_per_interval`` Gauss-Lobatto nodes between
+    neighbouring stations (:class:`.quadrature.TailIntegral`: exact for the interpolant of that
+    degree, so the quadrature error is far below the elements'):
 
         F(s) = P + int_s^l (f - rho A r_tt) ds'                (S10-S11)
         N = -(F_x cos theta + F_y sin theta),  Q = F_x sin theta - F_y cos theta
@@ -954,9 +949,8 @@ def balance_internal_forces(run: HermiteRun, stations, refine: int = 16):
     model, loads = run.model, run.loads
     s = np.asarray(stations, float)
     edges = np.append(s, model.length) if s[-1] < model.length * (1 - 1e-12) else s
-    fine = np.concatenate([np.linspace(x0, x1, refine + 1)[:-1] for x0, x1 in zip(edges[:-1], edges[1:])])
-    fine = np.append(fine, edges[-1])
-    at = np.searchsorted(fine, s)  # the stations on the fine grid
+    tail = TailIntegral(edges, nodes_per_interval)
+    fine, at = tail.points, tail.at_stations[: s.size]
     k = _kinematics(model, model.basis(fine), run.q, run.v, run.a)
     if run.step.size > 2 and np.all(np.diff(run.step) == 1):
         # every step recorded: theta_tt by backward Euler from the angle's history, as the
@@ -970,11 +964,11 @@ def balance_internal_forces(run: HermiteRun, stations, refine: int = 16):
     moment = np.einsum("tk,ks->ts", fac, m)
     P = fac @ tip
     rA, rI = _profile(model.rho_A, fine), _profile(model.rho_I, fine)
-    F = P[:, None, :] + np.stack([_from_the_tail(fine, force[..., c] - rA * k["a"][..., c]) for c in range(2)], -1)
+    F = P[:, None, :] + tail(np.moveaxis(force - rA[:, None] * k["a"], -1, 0)).transpose(1, 2, 0)
     c_, s_ = np.cos(k["theta"]), np.sin(k["theta"])
     N = -(F[..., 0] * c_ + F[..., 1] * s_)
     Q = F[..., 0] * s_ - F[..., 1] * c_
-    M = _from_the_tail(fine, Q + rI * k["theta_tt"] - moment)
+    M = tail(Q + rI * k["theta_tt"] - moment)
     mus = np.einsum("tk,ks->ts", fac, mu)
     M_s21 = beam.hookean_bending_moment(_profile(model.YI, fine), k["kappa"]) + mus
     return N[:, at], Q[:, at], M[:, at], M_s21[:, at]
