@@ -31,6 +31,7 @@ def test_dry_run_plans_the_whole_dag(tmp_path):
         "trial_maps",
         "cantilever",
         "reference_swimmer",
+        "reference_swimmer_figures",
         "offset_study",
         "larva_comparison",
         "eel3d_inputs",

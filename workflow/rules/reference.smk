@@ -31,12 +31,6 @@ rule reference_swimmer:
         ref="results/validation/reference_swimmer.nc",
         rec="results/validation/reconstruction.nc",
         json="results/validation/reconstruction.json",
-        s2=report("results/validation/reference_swimmer.png", caption="../report/swimmer.rst", category="Validation"),
-        s2pdf="results/validation/reference_swimmer.pdf",
-        png=report(
-            "results/validation/reconstruction.png", caption="../report/reconstruction.rst", category="Validation"
-        ),
-        pdf="results/validation/reconstruction.pdf",
     log:
         "logs/validation/reference_swimmer.log",
     benchmark:
@@ -53,6 +47,34 @@ rule reference_swimmer:
         lib=lib_hash("reference_swimmer.py"),
     script:
         "../scripts/reference_swimmer.py"
+
+
+# the swimmer's figures from its files: a figure edit re-draws them without re-simulating
+rule reference_swimmer_figures:
+    input:
+        ref=rules.reference_swimmer.output.ref,
+        rec=rules.reference_swimmer.output.rec,
+        json=rules.reference_swimmer.output.json,
+    output:
+        s2=report("results/validation/reference_swimmer.png", caption="../report/swimmer.rst", category="Validation"),
+        s2pdf="results/validation/reference_swimmer.pdf",
+        png=report(
+            "results/validation/reconstruction.png", caption="../report/reconstruction.rst", category="Validation"
+        ),
+        pdf="results/validation/reconstruction.pdf",
+    log:
+        "logs/validation/reference_swimmer_figures.log",
+    benchmark:
+        "logs/validation/benchmarks/reference_swimmer_figures.tsv"
+    conda:
+        "../envs/fishbeam.yaml"
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        lib=lib_hash("reference_swimmer_figures.py"),
+    script:
+        "../scripts/reference_swimmer_figures.py"
 
 
 rule offset_study:

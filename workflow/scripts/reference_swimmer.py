@@ -1,8 +1,8 @@
-"""Reference swimmer (method section 5.2): simulate, reconstruct through the head frame, score."""
+"""Reference swimmer (method section 5.2): simulate, reconstruct through the head frame, score
+(its figures: reference_swimmer_figures.py)."""
 
 from _common import setup_logging
 
-from fishbeam import plots
 from fishbeam.io import save_dataset, write_json
 from fishbeam.validation.reference.swimmer import SwimmerParameters
 from fishbeam.validation.beams import swimmer_study
@@ -28,5 +28,3 @@ params = {**snakemake.params.cfg, "head_fraction": head_fraction, **spline}
 save_dataset(ref, snakemake.output.ref, "reference_swimmer", params)
 save_dataset(rec, snakemake.output.rec, "reconstruction", params)
 write_json(summary, snakemake.output.json)
-plots.save(plots.swimmer_figures(ref, rec), snakemake.output.s2, snakemake.output.s2pdf)
-plots.save(plots.reconstruction_figure(rec, summary), snakemake.output.png, snakemake.output.pdf)

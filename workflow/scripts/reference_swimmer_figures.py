@@ -1,0 +1,17 @@
+"""The reference swimmer's figures from its files: Figs. S2B-E (motion, moments) and S3
+(reference, reconstruction and their difference)."""
+
+import json
+
+import xarray as xr
+from _common import setup_logging
+
+from fishbeam import plots
+
+log = setup_logging(snakemake)
+with xr.open_dataset(snakemake.input.ref) as ref, xr.open_dataset(snakemake.input.rec) as rec:
+    ref, rec = ref.load(), rec.load()
+with open(snakemake.input.json) as f:
+    summary = json.load(f)
+plots.save(plots.swimmer_figures(ref, rec), snakemake.output.s2, snakemake.output.s2pdf)
+plots.save(plots.reconstruction_figure(rec, summary), snakemake.output.png, snakemake.output.pdf)
