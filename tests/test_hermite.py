@@ -176,6 +176,27 @@ def test_free_beam_driven_from_inside_keeps_its_momentum():
     assert ds.dissipated_energy.values[-1] > 0
 
 
+def test_a_run_continued_from_its_final_state_is_the_same_run():
+    """Stopping and continuing from the final state changes nothing: the continued run's rows,
+    its first included (the acceleration it starts with), equal the uninterrupted run's, and so
+    do the internal forces from the balances at that first row (they need its acceleration)."""
+    model = H.HermiteBeam(0.01, 6, 0.05, 1e-9, 100.0, 2e-6, start=FREE)
+    w = 2 * np.pi * 20.0
+    loads = H.SeparableLoads(
+        (H.LoadTerm(lambda t: np.sin(w * t), muscle_moment=lambda s: 2e-6 * np.sin(np.pi * s / 0.01) ** 2),)
+    )
+    whole = H.integrate_hermite(model, loads, 0.04, 1e-3)
+    first = H.integrate_hermite(model, loads, 0.02, 1e-3)
+    rest = H.integrate_hermite(model, loads, 0.04, 1e-3, initial=first.final, t_start=0.02)
+    assert np.abs(whole.a[20]).max() > 1.0  # the beam accelerates there
+    for name in ("q", "v", "a"):
+        np.testing.assert_allclose(getattr(rest, name), getattr(whole, name)[20:], rtol=0, atol=1e-9)
+    forces_whole = H.balance_internal_forces(whole, model.nodes)
+    forces_rest = H.balance_internal_forces(rest, model.nodes)
+    for fw, fr in zip(forces_whole[:3], forces_rest[:3]):  # N, Q, M (theta_tt from the nodes at row 0)
+        np.testing.assert_allclose(fr[0], fw[20], rtol=0, atol=1e-8 * np.abs(fw).max())
+
+
 def test_same_beam_as_the_finite_volumes():
     """The two discretisations of the same equations converge to the same extensible beam: the
     cantilever's tip from 12 Hermite elements and from 321 finite-volume nodes agree within the

@@ -229,20 +229,23 @@ class SeparableLoads:
 
 @dataclass
 class HermiteState:
-    """Unknowns (n_dofs,) and their velocity, and the section angle's backward-Euler history at
-    the bending quadrature points (n_elements, bending_points): angle and angular velocity."""
+    """Unknowns (n_dofs,), their velocity and acceleration (the last step's: a run continued
+    from this state records it with its first row, whose balances need it), and the section
+    angle's backward-Euler history at the bending quadrature points (n_elements,
+    bending_points): angle and angular velocity."""
 
     q: np.ndarray
     v: np.ndarray
     theta: np.ndarray
     omega: np.ndarray
     curvature: np.ndarray
+    a: np.ndarray
 
     @classmethod
     def at_rest(cls, model: HermiteBeam):
         shape = (model.n_elements, model.bending_points)
         z = np.zeros(shape)
-        return cls(model.reference_dofs(), np.zeros(model.n_dofs), z, z.copy(), z.copy())
+        return cls(model.reference_dofs(), np.zeros(model.n_dofs), z, z.copy(), z.copy(), np.zeros(model.n_dofs))
 
 
 # --------------------------------------------------------------------------------------------
@@ -681,7 +684,7 @@ def _run(state, elem, loads, control, bc):
     """Backward-Euler steps, each solved by :func:`_newton` from the old velocity's prediction.
     Returns (records, final state, Newton iterations, status: 0, or the step that did not
     converge)."""
-    q, v, th, om, ka, work = state
+    q, v, a, th, om, ka, work = state
     factors, fq, mq, muq, tipq = loads
     dt, save_every, tol, max_iter, offset, n_total = control
     YI = elem[8]
@@ -695,8 +698,7 @@ def _run(state, elem, loads, control, bc):
     out_e = np.empty((n_steps + 1, 3))  # work, kinetic, elastic
     out_step = np.empty(n_steps + 1, np.int64)
     ld = (np.empty((ne, nb, 2)), np.empty((ne, nb)), np.empty((ne, nb)), np.empty(2))
-    q, v, th, om, ka = q.copy(), v.copy(), th.copy(), om.copy(), ka.copy()
-    a = np.zeros(n)
+    q, v, a, th, om, ka = q.copy(), v.copy(), a.copy(), th.copy(), om.copy(), ka.copy()
     q0 = np.empty(n)
     v0 = np.empty(n)
     step = (q0, v0, th, om, np.cos(th), np.sin(th), dt)
@@ -725,7 +727,7 @@ def _run(state, elem, loads, control, bc):
             _record((out_q, out_v, out_a, out_om), k_save, (q, v, a, om))
             out_e[k_save, 0], out_e[k_save, 1], out_e[k_save, 2], out_step[k_save] = work, kin, ela, gi
             k_save += 1
-    final = (q, v, th, om, ka, work)
+    final = (q, v, a, th, om, ka, work)
     records = (out_q[:k_save], out_v[:k_save], out_a[:k_save], out_om[:k_save], out_e[:k_save], out_step[:k_save])
     return records, final, iterations, status
 
@@ -858,7 +860,7 @@ def integrate_hermite(
     factors = loads.factors(t_start + dt * np.arange(1, n_steps + 1))
     held = model.held()
     scale = np.tile([1.0 / model.h, 1.0 / model.h, 1.0, 1.0], model.n_elements + 1)
-    state = (st.q.astype(float), st.v.astype(float), st.theta, st.omega, st.curvature, 0.0)
+    state = (st.q.astype(float), st.v.astype(float), st.a.astype(float), st.theta, st.omega, st.curvature, 0.0)
     chunks = np.unique(np.linspace(0, n_steps, 21 if progress else 2).astype(int))
     parts, iterations = [], 0
     t0 = _time.process_time()
@@ -881,8 +883,8 @@ def integrate_hermite(
     cpu = _time.process_time() - t0
     q, v, a, om, energy, step = (np.concatenate([p[k] for p in parts]) for k in range(6))
     work, kin, ela = energy.T
-    qf, vf, th, omf, ka, _ = state
-    final = HermiteState(qf.copy(), vf.copy(), th.copy(), omf.copy(), ka.copy())
+    qf, vf, af, th, omf, ka, _ = state
+    final = HermiteState(qf.copy(), vf.copy(), th.copy(), omf.copy(), ka.copy(), af.copy())
     return HermiteRun(
         model=model,
         loads=loads,
