@@ -56,9 +56,7 @@ class TailIntegral:
         x, W = _reference(self.n_nodes)
         n, m = self.n_nodes, self.stations.size - 1
         half = 0.5 * np.diff(self.stations)
-        points = np.append(
-            (self.stations[:-1, None] + half[:, None] * (x[None, :-1] + 1.0)).ravel(), self.stations[-1]
-        )
+        points = np.append((self.stations[:-1, None] + half[:, None] * (x[None, :-1] + 1.0)).ravel(), self.stations[-1])
         # interval i holds points i (n - 1) ... i (n - 1) + n - 1 (its ends shared with its neighbours)
         block = np.arange(m)[:, None] * (n - 1) + np.arange(n)[None, :]
         return points, block, half, W
