@@ -936,8 +936,8 @@ def _kinematics(model, B, q, v, a):
 def balance_internal_forces(run: HermiteRun, stations, nodes_per_interval: int = 6):
     """N, Q, M (time, station) that balance the run's motion and loads, integrated from the free
     end s = l (F(l) = tip force, M(l) = 0) on ``nodes_per_interval`` Gauss-Lobatto nodes between
-    neighbouring stations (:class:`.quadrature.TailIntegral`: exact for the interpolant of that
-    degree, so the quadrature error is far below the elements'):
+    neighbouring stations (:class:`.quadrature.TailIntegral`: exact for the interpolant of degree
+    ``nodes_per_interval - 1``, so the quadrature error is far below the elements'):
 
         F(s) = P + int_s^l (f - rho A r_tt) ds'                (S10-S11)
         N = -(F_x cos theta + F_y sin theta),  Q = F_x sin theta - F_y cos theta
