@@ -9,8 +9,7 @@ from _common import setup_logging
 from fishbeam import plots
 
 log = setup_logging(snakemake)
-with xr.open_dataset(snakemake.input.ref) as ref, xr.open_dataset(snakemake.input.rec) as rec:
-    ref, rec = ref.load(), rec.load()
+ref, rec = xr.load_dataset(snakemake.input.ref), xr.load_dataset(snakemake.input.rec)
 with open(snakemake.input.json) as f:
     summary = json.load(f)
 plots.save(plots.swimmer_figures(ref, rec), snakemake.output.s2, snakemake.output.s2pdf)
