@@ -193,7 +193,9 @@ def test_a_run_continued_from_its_final_state_is_the_same_run():
         np.testing.assert_allclose(getattr(rest, name), getattr(whole, name)[20:], rtol=0, atol=1e-9)
     forces_whole = H.balance_internal_forces(whole, model.nodes)
     forces_rest = H.balance_internal_forces(rest, model.nodes)
-    for fw, fr in zip(forces_whole[:3], forces_rest[:3]):  # N, Q, M (theta_tt from the nodes at row 0)
+    # N, Q, M; the continued run's row 0 takes theta_tt from the nodal accelerations, the whole
+    # run's row 20 from the angle's history (the rotary term is small here)
+    for fw, fr in zip(forces_whole[:3], forces_rest[:3]):
         np.testing.assert_allclose(fr[0], fw[20], rtol=0, atol=1e-8 * np.abs(fw).max())
 
 

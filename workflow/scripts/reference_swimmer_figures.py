@@ -3,13 +3,13 @@
 
 import json
 
-import xarray as xr
 from _common import setup_logging
 
 from fishbeam import plots
+from fishbeam.io import read_netcdf
 
 log = setup_logging(snakemake)
-ref, rec = xr.load_dataset(snakemake.input.ref), xr.load_dataset(snakemake.input.rec)
+ref, rec = read_netcdf(snakemake.input.ref), read_netcdf(snakemake.input.rec)
 with open(snakemake.input.json) as f:
     summary = json.load(f)
 plots.save(plots.swimmer_figures(ref, rec), snakemake.output.s2, snakemake.output.s2pdf)

@@ -4,8 +4,9 @@ The balances of :func:`.hermite.balance_internal_forces` integrate smooth fields
 polynomials and the load and section profiles) from s = l towards the head, twice in a row (the
 force, then the moment of the shear force). On ``n`` Lobatto nodes per interval between the
 stations the integral from every node to the interval's end is that of the degree ``n - 1``
-interpolant, exact for polynomials of that degree (error O(h^n) per interval for smooth
-integrands), where the trapezoid rule needs a grid many times finer for the same accuracy.
+interpolant, exact for polynomials of that degree (on a smooth integrand with 6 nodes the
+error falls at order 7 with the interval, tested), where the trapezoid rule needs a grid many
+times finer for the same accuracy.
 """
 
 from __future__ import annotations
@@ -28,9 +29,8 @@ def _reference(n: int):
     V = legendre.legvander(x, n - 1)  # V[j, m] = P_m(x_j)
     anti = np.stack([legendre.legval(x, legendre.legint(np.eye(n)[m])) for m in range(n)], axis=1)
     # the interpolant of g is sum_m c_m P_m with c = V^-1 g; integrate each P_m from x_j to 1
-    W = ((anti[-1] - anti) @ np.linalg.inv(V)).copy()
-    W[-1] = 0.0
-    return x, W
+    # (the last row, from 1 to 1, is exactly zero)
+    return x, (anti[-1] - anti) @ np.linalg.inv(V)
 
 
 @dataclass(frozen=True)
