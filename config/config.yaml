@@ -14,6 +14,22 @@ checks:  # acceptance checks: a changed value re-runs nothing (jobs read it when
   finest_level_fraction: 1.0     # ibamr trials: share of surface faces that must lie in the finest level
   fluid_coverage_tolerance: 0.05 # precomputed fluid forces must reach within this many body lengths of each end
   max_offset_cells: 4.0          # ibamr trials: offsets beyond the studied 0-4 cells are warned about
+  # what a fish in water can be (refused outside, with the numbers; widen a range for a deliberate exception)
+  section_fraction_range: [0.005, 0.5]   # largest section width and height over the body length
+  section_ellipse_factor: 2.0    # a given area or second moment within this factor of the ellipse's
+  body_density_range: [500.0, 2000.0]    # kg m-3 (SI trials)
+  fluid_density_range: [900.0, 1100.0]   # kg m-3 (SI trials; water 998-1025)
+  viscosity_range: [2.5e-4, 2.0e-3]      # Pa s (SI trials; water 0-80 C)
+  density_ratio_range: [0.5, 2.0]        # body density over fluid density (every trial)
+  beat_frequency_range: [0.2, 150.0]     # Hz, the tail beat of the kinematics (SI trials)
+  max_speed_lengths: 500.0       # fastest centreline point, body lengths per second (SI trials)
+  max_tracking_noise_fraction: 0.25  # tracking-noise sd over the tail's lateral amplitude
+  max_interior_misfit: 0.5       # ibamr trials with the control volume: the fluid inside the body must follow it
+  max_time_offset_fraction: 0.02 # ibamr trials: kinematics and dumps out of step by more (of a beat) are refused
+  max_fit_condition: 1.0e+6      # inverse: condition number of the fit (more control points than the data fix)
+  max_out_of_plane_fraction: 0.01  # warned: the centreline's distance from its plane over the body length
+  max_out_of_plane_force_fraction: 0.03  # warned: the fluid force out of the plane over the in-plane force
+  max_smoothing_fraction: 0.1    # warned: a smoothing's time scale over the beat period
 
 # kinematics from tracker files (manifest column kinematics_format; per recording: kinematics_import)
 import_kinematics:
@@ -22,6 +38,9 @@ import_kinematics:
   max_gap: 5                  # longest gap filled, frames (longer ones are refused, frames named)
   length_tolerance: 0.1       # largest accepted |frame midline length / body length - 1|
   smoothing: 0.0              # Gaussian smoothing of the keypoints in time, s (0: none)
+  min_keypoints: 6            # fewest keypoints per frame (fewer cannot carry the curvature; refused)
+  check_order: true           # refuse keypoints listed tail first (the tail swings more than the snout)
+  length_range: [1.0e-4, 10.0]  # m: body lengths accepted (a scale left out makes pixels metres)
 
 # head frame and time derivatives of the kinematics (S13-S15)
 frames:

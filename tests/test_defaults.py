@@ -7,6 +7,7 @@ import inspect
 import yaml
 from conftest import ROOT
 
+from fishbeam.body.plausibility import Plausibility
 from fishbeam.body.trackers import ImportSettings
 from fishbeam.fluid.ibamr.extraction import ControlVolume, GridChecks, IBAMRCase, PressureReference, SurfaceParameters
 from fishbeam.fluid.ibamr.surface import body_surface
@@ -55,7 +56,14 @@ def test_fluid_extraction_defaults_are_the_config():
 
 def test_acceptance_checks_are_the_config():
     c = CONFIG["checks"]
-    same(defaults(TrialChecks), c, {k.name: k.name for k in dataclasses.fields(TrialChecks)})
+    own = [k.name for k in dataclasses.fields(TrialChecks) if k.name != "plausible"]
+    same(defaults(TrialChecks), c, {k: k for k in own})
+    assert TrialChecks().plausible == Plausibility()
+    lists = {k: list(v) if isinstance(v, tuple) else v for k, v in defaults(Plausibility).items()}
+    same(lists, c, {k.name: k.name for k in dataclasses.fields(Plausibility)})
+    same(defaults(fluid_stage.fluid_forces), c, {"max_interior_misfit": "max_interior_misfit"})
+    same(defaults(inverse_stage.internal_forces), c, {"max_fit_condition": "max_fit_condition"})
+    same(defaults(frames_stage.fictitious), c, {"max_smoothing_fraction": "max_smoothing_fraction"})
     same(defaults(GridChecks), c, {k.name: k.name for k in dataclasses.fields(GridChecks)})
     tol = {"coverage_tolerance": c["fluid_coverage_tolerance"]}
     same(defaults(precomputed), tol)
@@ -83,7 +91,8 @@ def test_reduced_order_defaults_are_the_config():
 
 
 def test_tracker_import_and_uncertainty_defaults_are_the_config():
-    same(defaults(ImportSettings), CONFIG["import_kinematics"])
+    lib = {k: list(v) if isinstance(v, tuple) else v for k, v in defaults(ImportSettings).items()}
+    same(lib, CONFIG["import_kinematics"])
     t = CONFIG["uncertainty"]["tracking"]
     same(defaults(TrackingNoise), t, {"keypoints": "keypoints", "correlation_time": "correlation_time"})
     assert list(defaults(TrackingNoise)["components"]) == t["components"]

@@ -346,10 +346,11 @@ def test_offset_below_one_and_a_half_cells_warns(stokeslet_dumps):
     assert ff.attrs["surface_offset_in_finest_cells"] == pytest.approx(2e-5 / (b.max_width / 16))
 
 
-def test_interior_velocity_is_reported_and_a_stokeslet_interior_warns_with_the_control_volume(tmp_path):
+def test_interior_velocity_is_reported_and_a_stokeslet_interior_is_refused_with_the_control_volume(tmp_path):
     """The bundled larva's flow (regularised Stokeslets) does not move with the body inside it:
     every dump reports a misfit far above the immersed-boundary eel's (0.04-0.08 measured), and
-    with the control volume switched on the gather says that the correction does not apply."""
+    with the control volume switched on the gather refuses it, naming the override (issue 34:
+    it warned, and M came out 32 times too large)."""
     from fishbeam.fluid.ibamr.gather import INTERIOR_MISFIT, gather_ibamr
     from fishbeam.fluid.ibamr.extraction import ibamr_chunk
     from fishbeam.body.frames import orientation_dataset
@@ -370,8 +371,10 @@ def test_interior_velocity_is_reported_and_a_stokeslet_interior_warns_with_the_c
         warnings.simplefilter("error", UserWarning)
         gather_ibamr([off])
     on = ibamr_chunk(*args, IBAMRCase(**fluid, surface=surface, control=ControlVolume(True, 0.5)))
-    with pytest.warns(UserWarning, match="does not move with it"):
+    with pytest.raises(InputError, match="does not move with it.*control_volume column to false"):
         gather_ibamr([on])
+    worst = float(on.interior_velocity_misfit.max())
+    assert gather_ibamr([on], 1.01 * worst).sizes["time"] == on.sizes["time"]  # accepted when raised past it
 
 
 @pytest.mark.parametrize(

@@ -52,9 +52,16 @@ def test_summary_reports_this_runs_warnings_and_says_why_a_missed_bar_does_not_f
     new.write_text("2026 fishbeam x: WARNING the offset is large\n2026 fishbeam x: INFO fine\n")
     old.write_text("2026 fishbeam y: WARNING left behind by another run\n")
     os.utime(old, (start - 3600, start - 3600))
-    text = _summary.run_summary(["larva"], [("cantilever", False, "tip error")], logs, since=start)
-    assert "fishbeam: results in results/<trial>/ for larva;" in text
+    results = tmp_path / "results"
+    for trial, when in (("larva", start + 1), ("eel3d", start - 3600)):  # eel3d: an earlier run's
+        (results / trial).mkdir(parents=True)
+        f = results / trial / "power.nc"
+        f.write_text("x")
+        os.utime(f, (when, when))
+    text = _summary.run_summary(["larva", "eel3d"], [("cantilever", False, "tip error")], logs, start, results)
+    assert "fishbeam: results in results/<trial>/ for larva;" in text  # not eel3d: this run did not make it
     assert "  FAIL cantilever: tip error" in text and "missed its bar" in text
     assert "the offset is large" in text and "left behind" not in text
-    quiet = _summary.run_summary(["larva"], [], tmp_path / "none", since=start)
+    quiet = _summary.run_summary(["larva"], [], tmp_path / "none", since=start, results_folder=tmp_path / "none")
     assert "no validation target ran in this run" in quiet and quiet.endswith("warnings raised: none")
+    assert "no trial's results written in this run" in quiet

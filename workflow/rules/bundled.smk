@@ -5,10 +5,11 @@
 
 checkpoint bundled_larva:
     output:
-        kinematics="results/bundled/larva/kinematics.nc",
-        morphology="results/bundled/larva/morphology.nc",
-        truth="results/bundled/larva/true_fluid_forces.nc",
-        dumps=directory("results/bundled/larva/viz_larva"),
+        # the paths are _manifest.BUNDLED's: the manifest's only inputs that need not exist yet
+        kinematics=_manifest.BUNDLED["larva"]["kinematics"],
+        morphology=_manifest.BUNDLED["larva"]["morphology"],
+        truth=_manifest.BUNDLED["larva"]["truth"],
+        dumps=directory(_manifest.BUNDLED["larva"]["dumps"]),
     log:
         "logs/bundled/larva.log",
     benchmark:
@@ -35,8 +36,8 @@ rule eel3d_inputs:
         trans=f"{config['validation']['ibamr_eel3d']['run']}/Eel3d/Eel3d_Trans_vel_struct_no_0",
         dump=f"{config['validation']['ibamr_eel3d']['run']}/viz_eel3d/visit_dump.00000/summary.samrai",
     output:
-        kinematics="results/bundled/eel3d/kinematics.nc",
-        morphology="results/bundled/eel3d/morphology.nc",
+        kinematics=_manifest.BUNDLED["eel3d"]["kinematics"],
+        morphology=_manifest.BUNDLED["eel3d"]["morphology"],
     log:
         "logs/bundled/eel3d.log",
     benchmark:

@@ -14,6 +14,7 @@ sys.path.insert(0, str(Path(workflow.basedir) / "workflow" / "scripts"))
 import _codehash  # noqa: E402  (the workflow's code hash, importable and tested on its own)
 import _summary  # noqa: E402  (the end-of-run summary and the targets' verdicts, likewise)
 import _manifest  # noqa: E402  (the trial manifest read and validated by its schema, likewise)
+import _configtypes  # noqa: E402  (config values typed as the schema declares, likewise)
 
 FLOAT = __import__("re").compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)$")
 
@@ -29,7 +30,9 @@ def _yaml_numbers(node):
     return node
 
 
-config.update(_yaml_numbers(dict(config)))
+with open(Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml") as _fh:
+    # nested --config overrides arrive as text, and YAML 1.1 reads 2e-5 as text: typed by the schema
+    config.update(_configtypes.coerce(dict(config), yaml.safe_load(_fh)))
 validate(config, schema="../schemas/config.schema.yaml")
 
 BASE = Path(workflow.basedir)
@@ -97,8 +100,28 @@ def trial_units(w):
     }
 
 
-def trial_dumps(w):
-    return dump_files(TRIALS[w.trial]["dumps"])
+def _dump_folders(folder):
+    """The dump folders of a trial, in the order fishbeam.fluid.ibamr.reader.list_dumps gives."""
+    if os.path.isfile(os.path.join(folder, "summary.samrai")):
+        return [Path(folder)]
+    found = [p for p in Path(folder).iterdir() if p.is_dir() and re.fullmatch(r"visit_dump\.\d+", p.name)]
+    return sorted(found, key=lambda p: int(p.name.split(".")[1]))
+
+
+def chunk_dumps(w):
+    """The inputs of one fluid-force chunk: every file of its own dumps, and the summary of every
+    other dump (the grid that fixes the offset in finest cells): a changed dump re-extracts its
+    own chunk only. A folder this workflow makes itself (the bundled larva) is its own input."""
+    folder = TRIALS[w.trial]["dumps"]
+    if _produced_here(folder) or not os.path.isdir(folder):
+        return [folder]
+    dumps = _dump_folders(folder)
+    chunk = int(w.chunk)
+    mine = dumps[chunk * DUMPS_PER_CHUNK : (chunk + 1) * DUMPS_PER_CHUNK]
+    files = [str(p / "summary.samrai") for p in dumps if p not in mine and (p / "summary.samrai").exists()]
+    for p in mine:
+        files += sorted(str(f) for f in p.rglob("*") if f.is_file())
+    return sorted(files)
 
 
 def dump_count(trial):

@@ -7,7 +7,7 @@
 
 rule fluid_forces_chunk:
     input:
-        dumps=trial_dumps,
+        dumps=chunk_dumps,
         kinematics=trial_file("kinematics"),
         morphology=trial_file("morphology"),
         frame=rules.fictitious_forces.output[0],

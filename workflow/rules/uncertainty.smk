@@ -4,7 +4,7 @@
 
 rule fluid_forces_offset_chunk:
     input:
-        dumps=trial_dumps,
+        dumps=chunk_dumps,
         kinematics=trial_file("kinematics"),
         morphology=trial_file("morphology"),
         frame=rules.fictitious_forces.output[0],

@@ -65,6 +65,105 @@ properties:
         exclusiveMinimum: 0
         default: 4.0
         description: ibamr trials, surface offsets beyond this many finest cells (past the offset studies) are warned about
+      section_fraction_range:
+        type: array
+        items:
+          type: number
+          minimum: 0
+        minItems: 2
+        maxItems: 2
+        default: [0.005, 0.5]
+        description: 'largest section width and height over the body length (outside: refused, with the numbers)'
+      section_ellipse_factor:
+        type: number
+        exclusiveMinimum: 0
+        default: 2.0
+        description: a given area or second moment, integrated along the body, within this factor of the ellipse of width and height
+      body_density_range:
+        type: array
+        items:
+          type: number
+          minimum: 0
+        minItems: 2
+        maxItems: 2
+        default: [500.0, 2000.0]
+        description: tissue density of SI trials, kg m-3
+      fluid_density_range:
+        type: array
+        items:
+          type: number
+          minimum: 0
+        minItems: 2
+        maxItems: 2
+        default: [900.0, 1100.0]
+        description: fluid density of SI trials, kg m-3 (water 998-1025)
+      viscosity_range:
+        type: array
+        items:
+          type: number
+          minimum: 0
+        minItems: 2
+        maxItems: 2
+        default: [0.00025, 0.002]
+        description: dynamic viscosity of SI trials, Pa s (water from 0 to 80 C)
+      density_ratio_range:
+        type: array
+        items:
+          type: number
+          minimum: 0
+        minItems: 2
+        maxItems: 2
+        default: [0.5, 2.0]
+        description: body density over fluid density, every trial
+      beat_frequency_range:
+        type: array
+        items:
+          type: number
+          minimum: 0
+        minItems: 2
+        maxItems: 2
+        default: [0.2, 150.0]
+        description: tail-beat frequency of the kinematics of SI trials, Hz
+      max_speed_lengths:
+        type: number
+        exclusiveMinimum: 0
+        default: 500.0
+        description: fastest centreline point of SI trials, body lengths per second
+      max_tracking_noise_fraction:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.25
+        description: tracking-noise standard deviation over the tail's lateral amplitude
+      max_interior_misfit:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.5
+        description: 'ibamr trials with the control volume: largest interior-velocity misfit (the fluid inside the body must follow it)'
+      max_time_offset_fraction:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.02
+        description: 'ibamr trials: largest offset between kinematics and dumps, fraction of the beat period (measured where the fluid inside the body follows it)'
+      max_fit_condition:
+        type: number
+        exclusiveMinimum: 0
+        default: 1000000.0
+        description: 'inverse: largest condition number of the spline fit (more control points than the nodes fix)'
+      max_out_of_plane_fraction:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.01
+        description: 'warned beyond: the centreline''s distance from its deformation plane over the body length'
+      max_out_of_plane_force_fraction:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.03
+        description: 'warned beyond: the fluid force normal to the deformation plane over the in-plane fluid force'
+      max_smoothing_fraction:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.1
+        description: 'warned beyond: the time scale of a smoothing (tracker import, head-frame spline) over the beat period'
   import_kinematics:
     type: object
     additionalProperties: false
@@ -97,6 +196,24 @@ properties:
         type: number
         minimum: 0
         description: standard deviation of a Gaussian smoothing of the keypoints in time [s] (0 means none)
+      min_keypoints:
+        type: integer
+        minimum: 3
+        default: 6
+        description: fewest keypoints per frame accepted (fewer cannot carry the curvature the inverse's basis resolves)
+      check_order:
+        type: boolean
+        default: true
+        description: refuse keypoints listed tail first (a swimming fish's tail swings more than its snout)
+      length_range:
+        type: array
+        items:
+          type: number
+          exclusiveMinimum: 0
+        minItems: 2
+        maxItems: 2
+        default: [1.0e-4, 10.0]
+        description: body lengths accepted [m] (a scale left out makes pixels metres)
   frames:
     type: object
     additionalProperties: false
@@ -149,7 +266,10 @@ properties:
         description: 'spline degree (method: 5, quintic)'
       fixed_ends:
         type: boolean
-        description: end control values fixed at 0 (free ends)
+        const: true
+        description: >-
+          end control values fixed at 0 (a fish's free ends carry no N, Q, M); false is refused:
+          the balances then fix N, Q and M only up to a constant force and moment
       solver:
         enum:
         - linear

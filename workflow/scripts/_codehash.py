@@ -6,6 +6,8 @@ job when the code it runs changes, and only then:
 - the modules are found from the import statements (absolute and relative, at any depth of the
   file), followed transitively through ``src/fishbeam`` and through the helper modules of
   ``workflow/scripts`` a script imports (``_common``), so the list cannot drift from the code;
+- those helper modules' own code counts too (an edit of ``_common``'s unit handling re-runs every
+  job whose script imports it), the script itself being Snakemake's to track;
 - a module's code is its syntax tree without docstrings (:func:`code_fingerprint`): editing a
   comment, a docstring or the layout re-runs nothing.
 
@@ -83,16 +85,29 @@ def _local_modules(path: Path) -> set:
     return {here / f"{n}.py" for n in names if (here / f"{n}.py").exists()}
 
 
+def _script_files(base: Path, script: str) -> set:
+    """The script and the ``workflow/scripts`` helper modules it imports, transitively."""
+    files, todo = set(), [Path(base) / "workflow" / "scripts" / script]
+    while todo:
+        f = todo.pop()
+        if f not in files:
+            files.add(f)
+            todo.extend(_local_modules(f))
+    return files
+
+
+def helper_modules(base: Path, script: str) -> list:
+    """The ``workflow/scripts`` helper modules (``_common.py``, ...) the script ``script`` imports,
+    transitively, as file names (the script itself not among them)."""
+    own = Path(base) / "workflow" / "scripts" / script
+    return sorted(f.name for f in _script_files(base, script) if f != own)
+
+
 def library_modules(base: Path, script: str) -> list:
     """Every fishbeam module the workflow script ``script`` imports, transitively, as paths
     relative to ``base/src/fishbeam`` (with the ``__init__.py`` of every package on the way)."""
     lib = Path(base) / "src" / "fishbeam"
-    files, todo_files = set(), [Path(base) / "workflow" / "scripts" / script]
-    while todo_files:
-        f = todo_files.pop()
-        if f not in files:
-            files.add(f)
-            todo_files.extend(_local_modules(f))
+    files = _script_files(base, script)
     todo = set().union(*(_imports(lib, f, "") for f in files))
     seen = {"fishbeam"}
     while todo:
@@ -135,12 +150,14 @@ def _file_fingerprint(path: str, stamp: tuple) -> str:
 
 
 def lib_hash(base: Path, script: str) -> str:
-    """Hash (16 hex digits) of the names and code fingerprints of the library modules the
-    workflow script ``script`` imports."""
+    """Hash (16 hex digits) of the names and code fingerprints of the library modules and the
+    workflow helper modules the workflow script ``script`` imports."""
     lib = Path(base) / "src" / "fishbeam"
+    scripts = Path(base) / "workflow" / "scripts"
     h = hashlib.sha256()
-    for m in library_modules(base, script):
-        h.update(m.encode())
-        st = (lib / m).stat()
-        h.update(_file_fingerprint(str(lib / m), (st.st_mtime_ns, st.st_size)).encode())
+    for folder, names in ((lib, library_modules(base, script)), (scripts, helper_modules(base, script))):
+        for m in names:
+            h.update(m.encode())
+            st = (folder / m).stat()
+            h.update(_file_fingerprint(str(folder / m), (st.st_mtime_ns, st.st_size)).encode())
     return h.hexdigest()[:16]

@@ -57,3 +57,13 @@ def cfd_units(params):
 def unit_attributes(params):
     """Global attributes that label a trial's outputs with its unit system."""
     return {"unit_system": cfd_units(params).label}
+
+
+def nondimensional(params) -> bool:
+    """Whether a trial's CFD run is nondimensional (the rule's ``units`` param)."""
+    return bool(params.units["nondimensional"])
+
+
+def fluid_properties(params):
+    """(fluid density [kg m-3], viscosity [Pa s]) of a trial from the rule's ``fluid`` param."""
+    return params.fluid["fluid_density"], params.fluid["viscosity"]

@@ -95,8 +95,11 @@ def load_manifest(path, schema: jsonschema.Draft202012Validator, cwd=None) -> di
 
     if not path.exists():
         fail("file does not exist (config key 'trials')")
+    if path.is_dir():
+        fail("is a folder, not a tab-separated table (config key 'trials' names the manifest file)")
     try:
-        with open(path, newline="", encoding="utf-8") as fh:
+        # utf-8-sig: a byte-order mark (as some spreadsheets write) is not part of the first column's name
+        with open(path, newline="", encoding="utf-8-sig") as fh:
             table = [
                 r for r in csv.reader(fh, delimiter="\t") if any(c.strip() for c in r) and not r[0].startswith("#")
             ]
@@ -128,9 +131,21 @@ def load_manifest(path, schema: jsonschema.Draft202012Validator, cwd=None) -> di
                 continue
             if not row[col]:
                 fail(f"column '{col}' is empty but fluid_source is '{row['fluid_source']}'", trial)
+            if any(c in row[col] for c in "{}"):
+                fail(
+                    f"column '{col}': {row[col]} has a brace ({{ or }}), which Snakemake reads as a wildcard "
+                    "in file names: rename the file or folder",
+                    trial,
+                )
             full = os.path.normpath(os.path.join(path.parent, row[col]))
-            if not os.path.exists(full) and not produced_here(full, cwd):
+            if produced_here(full, cwd):
+                pass
+            elif not os.path.exists(full):
                 fail(f"column '{col}': {full} does not exist", trial)
+            elif col == "dumps" and not os.path.isdir(full):
+                fail(f"column 'dumps': {full} is a file, not a folder of IBAMR dumps (visit_dump.NNNNN)", trial)
+            elif col != "dumps" and os.path.isdir(full):
+                fail(f"column '{col}': {full} is a folder, not a file", trial)
             row[col] = os.path.relpath(full, cwd)
         if row["kinematics_format"]:
             if row["kinematics_import"]:
@@ -148,6 +163,24 @@ def load_manifest(path, schema: jsonschema.Draft202012Validator, cwd=None) -> di
     return rows
 
 
+# what the bundled rules (workflow/rules/bundled.smk, which take their outputs from here) write:
+# the only inputs of a trial that this workflow makes itself, and so need not exist yet
+BUNDLED = {
+    "larva": {
+        "kinematics": "results/bundled/larva/kinematics.nc",
+        "morphology": "results/bundled/larva/morphology.nc",
+        "truth": "results/bundled/larva/true_fluid_forces.nc",
+        "dumps": "results/bundled/larva/viz_larva",
+    },
+    "eel3d": {
+        "kinematics": "results/bundled/eel3d/kinematics.nc",
+        "morphology": "results/bundled/eel3d/morphology.nc",
+    },
+}
+_BUNDLED_PATHS = {os.path.normpath(p) for files in BUNDLED.values() for p in files.values()}
+
+
 def produced_here(path, cwd) -> bool:
-    """Files under results/ are made by this workflow (the bundled trial); they need not exist yet."""
-    return os.path.relpath(path, cwd).split(os.sep)[0] == "results"
+    """Whether ``path`` is one of the bundled trials' files, which this workflow writes itself (so
+    they need not exist yet); any other input, under results/ or not, must exist."""
+    return os.path.normpath(os.path.relpath(path, cwd)) in _BUNDLED_PATHS

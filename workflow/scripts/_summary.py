@@ -89,13 +89,24 @@ def validation_verdicts(folder="results/validation", wanted=None, since=None) ->
     return out
 
 
-def run_summary(trials, verdicts, log_folder="logs", since=None) -> str:
-    """What a run made: where the results are, the verdicts of the validation targets it wrote, and
-    the warnings in the logs it wrote (written since ``since``); nothing another run left behind."""
-    lines = [
-        "",
-        "fishbeam: results in results/<trial>/ for " + ", ".join(trials) + "; validation in results/validation/",
-    ]
+def trials_made(trials, results_folder="results", since=None) -> list:
+    """The trials of ``trials`` that have a file in ``results_folder/<trial>/`` written since
+    ``since`` (this run's), in manifest order."""
+    made = []
+    for t in trials:
+        folder = Path(results_folder) / t
+        if folder.is_dir() and any(f.is_file() and written_since(f, since) for f in folder.rglob("*")):
+            made.append(t)
+    return made
+
+
+def run_summary(trials, verdicts, log_folder="logs", since=None, results_folder="results") -> str:
+    """What a run made: where the results of the trials it wrote are, the verdicts of the validation
+    targets it wrote, and the warnings in the logs it wrote (written since ``since``); nothing
+    another run left behind."""
+    made = trials_made(trials, results_folder, since)
+    where = ("results in results/<trial>/ for " + ", ".join(made)) if made else "no trial's results written in this run"
+    lines = ["", f"fishbeam: {where}; validation in results/validation/"]
     for name, ok, text in verdicts:
         lines.append(f"  {'PASS' if ok else 'FAIL'} {name}: {text}")
     if not verdicts:

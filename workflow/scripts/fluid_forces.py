@@ -1,7 +1,7 @@
 """A trial's fluid_forces.nc from its fluid source (fishbeam.stages.fluid.fluid_forces chooses)."""
 
 import xarray as xr
-from _common import setup_logging, unit_attributes
+from _common import fluid_properties, nondimensional, setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
 from fishbeam.fluid.reduced_order import ResistiveCoefficients
@@ -20,9 +20,16 @@ def load(path):
 c = snakemake.config["checks"]  # acceptance checks: not a param, so changing one re-runs nothing
 kin = morph = None
 if "morphology" in i.keys():
-    kin, morph = open_trial(i.kinematics, i.morphology, TrialChecks.from_config(c))
+    uses_fluid = p.source in ("rft", "ebt")  # the fluid's properties enter these forces
+    kin, morph = open_trial(
+        i.kinematics,
+        i.morphology,
+        TrialChecks.from_config(c),
+        nondimensional=nondimensional(p),
+        fluid=fluid_properties(p) if uses_fluid else None,
+    )
 elif "kinematics" in i.keys():
-    kin = open_kinematics_checked(i.kinematics, TrialChecks.from_config(c))
+    kin = open_kinematics_checked(i.kinematics, TrialChecks.from_config(c), nondimensional=nondimensional(p))
 r = p.reduced
 ds = fluid_forces(
     p.source,
@@ -38,6 +45,7 @@ ds = fluid_forces(
     else None,
     derivative_scheme=p.derivative_scheme,
     coverage_tolerance=c["fluid_coverage_tolerance"],
+    max_interior_misfit=c["max_interior_misfit"],
 )
 ds.attrs.update(unit_attributes(p))
 log.info("fluid forces at %d times", ds.sizes["time"])

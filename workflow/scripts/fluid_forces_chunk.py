@@ -3,7 +3,7 @@
 import logging
 
 import xarray as xr
-from _common import cfd_units, setup_logging
+from _common import cfd_units, fluid_properties, nondimensional, setup_logging
 
 from fishbeam.fluid.ibamr.extraction import ControlVolume, GridChecks, IBAMRCase, PressureReference, SurfaceParameters
 from fishbeam.io import save_dataset
@@ -13,7 +13,9 @@ from fishbeam.stages.trial import TrialChecks, open_trial
 log = setup_logging(snakemake)
 i, p = snakemake.input, snakemake.params
 c = snakemake.config["checks"]  # acceptance checks: not a param, so changing one re-runs nothing
-kin, morph = open_trial(i.kinematics, i.morphology, TrialChecks.from_config(c))
+kin, morph = open_trial(
+    i.kinematics, i.morphology, TrialChecks.from_config(c), nondimensional=nondimensional(p), fluid=fluid_properties(p)
+)
 with xr.open_dataset(i.frame) as fr:
     frame = fr.load()
 ds = fluid_chunk(

@@ -9,7 +9,10 @@ log = setup_logging(snakemake)
 p = snakemake.params
 
 
-ds = fluid_forces("ibamr", chunks=[read_netcdf(c) for c in snakemake.input.chunks])
+c = snakemake.config["checks"]  # acceptance checks: not a param, so changing one re-runs nothing
+ds = fluid_forces(
+    "ibamr", chunks=[read_netcdf(f) for f in snakemake.input.chunks], max_interior_misfit=c["max_interior_misfit"]
+)
 ds.attrs.update(unit_attributes(p))
 log.info("fluid forces at offset %s at %d times", p.surface["offset"], ds.sizes["time"])
 save_dataset(ds, snakemake.output[0], "fluid_forces", {**p.surface, **p.control, **p.variables, **p.fluid, **p.units})

@@ -9,7 +9,8 @@ log = setup_logging(snakemake)
 p = snakemake.params
 source = snakemake.input.get("settings", "config import_kinematics")
 settings = settings_from_mapping(p.settings, str(source))
-kin = import_kinematics(snakemake.input.tracks, p.format, settings)
+c = snakemake.config["checks"]  # acceptance checks: not a param, so changing one re-runs nothing
+kin = import_kinematics(snakemake.input.tracks, p.format, settings, max_smoothing_fraction=c["max_smoothing_fraction"])
 log.info(
     "%d frames, body length %.6g m (raw lengths %s), %d points filled, %d below the likelihood threshold",
     kin.sizes["time"],

@@ -9,6 +9,7 @@ from fishbeam.stages.inverse import internal_forces
 
 log = setup_logging(snakemake)
 inv = snakemake.params.inverse
+c = snakemake.config["checks"]  # acceptance checks: not a param, so changing one re-runs nothing
 with xr.open_dataset(snakemake.input.fictitious) as fr, xr.open_dataset(snakemake.input.fluid) as fl:
     ds = internal_forces(
         fr.load(),
@@ -18,6 +19,7 @@ with xr.open_dataset(snakemake.input.fictitious) as fr, xr.open_dataset(snakemak
         inv["spline_degree"],
         inv["fixed_ends"],
         solver=inv["solver"],
+        max_fit_condition=c["max_fit_condition"],
     )
 ds.attrs.update(unit_attributes(snakemake.params))
 log.info("reconstructed %d time steps; max |M| = %.3g N m", ds.sizes["time"], float(abs(ds.bending_moment).max()))

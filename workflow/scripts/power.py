@@ -1,7 +1,7 @@
 """Power of a trial (S17-S19)."""
 
 import xarray as xr
-from _common import setup_logging, unit_attributes
+from _common import nondimensional, setup_logging, unit_attributes
 
 from fishbeam.io import save_dataset
 from fishbeam.stages.power import power
@@ -10,7 +10,9 @@ from fishbeam.stages.trial import TrialChecks, open_trial
 log = setup_logging(snakemake)
 p = snakemake.params
 c = snakemake.config["checks"]  # acceptance checks: not a param, so changing one re-runs nothing
-kin, morph = open_trial(snakemake.input.kinematics, snakemake.input.morphology, TrialChecks.from_config(c))
+kin, morph = open_trial(
+    snakemake.input.kinematics, snakemake.input.morphology, TrialChecks.from_config(c), nondimensional=nondimensional(p)
+)
 with xr.open_dataset(snakemake.input.fluid) as fl:
     ds = power(
         kin,

@@ -3,8 +3,9 @@
 import re
 
 import xarray as xr
-from _common import setup_logging, unit_attributes
+from _common import nondimensional, setup_logging, unit_attributes
 
+from fishbeam.body.plausibility import check_tracking_noise
 from fishbeam.io import save_dataset
 from fishbeam.fluid.reduced_order import ResistiveCoefficients
 from fishbeam.stages.trial import TrialChecks, open_trial
@@ -13,7 +14,7 @@ from fishbeam.mechanics.uncertainty import TrackingNoise, trial_uncertainty
 log = setup_logging(snakemake)
 p, i = snakemake.params, snakemake.input
 c = snakemake.config["checks"]  # acceptance checks: not a param, so changing one re-runs nothing
-kin, morph = open_trial(i.kinematics, i.morphology, TrialChecks.from_config(c))
+kin, morph = open_trial(i.kinematics, i.morphology, TrialChecks.from_config(c), nondimensional=nondimensional(p))
 
 
 def load(path):
@@ -23,6 +24,8 @@ def load(path):
 
 tr = p.tracking
 noise = TrackingNoise(tr["sd"], tr["keypoints"], tr["correlation_time"], tuple(tr["components"]))
+if tr["samples"]:
+    check_tracking_noise(noise.sd, kin, TrialChecks.from_config(c).plausible, f"{i.kinematics} (tracking noise)")
 r = p.reduced
 offsets = {re.search(r"offset([\d.]+)\.nc$", f).group(1): load(f) for f in i.offsets}
 ds = trial_uncertainty(

@@ -22,9 +22,10 @@ from __future__ import annotations
 
 import numpy as np
 import xarray as xr
-from scipy.interpolate import make_interp_spline
+from scipy.interpolate import make_interp_spline, make_smoothing_spline
 
 from fishbeam.body.derivatives import time_derivatives
+from fishbeam.body.signals import warn_smoothing
 from fishbeam.io import InputError, attrs
 
 
@@ -157,7 +158,14 @@ def spatial_derivatives(xy, s):
 
 
 def head_frame(
-    kin: xr.Dataset, morph: xr.Dataset, head_fraction=0.1, plane="global", scheme="central", smoothing=0.0
+    kin: xr.Dataset,
+    morph: xr.Dataset,
+    head_fraction=0.1,
+    plane="global",
+    scheme="central",
+    smoothing=0.0,
+    *,
+    max_smoothing_fraction=0.1,
 ) -> xr.Dataset:
     """The body in the head frame and the fictitious forces (S13-S15).
 
@@ -168,6 +176,9 @@ def head_frame(
     morph : Dataset with ``area``, ``second_moment``, ``density`` on the same ``s``.
     head_fraction, plane : see :func:`derive_orientation`.
     scheme, smoothing : time-derivative scheme (:func:`fishbeam.body.derivatives.time_derivatives`).
+    max_smoothing_fraction : a smoothing spline that damps the tail angle's swing as a smoothing of
+        more than this fraction of a beat does is warned about
+        (:func:`fishbeam.body.signals.warn_smoothing`).
 
     Returns
     -------
@@ -206,6 +217,15 @@ def head_frame(
 
     theta, dtheta = spatial_derivatives(X[..., :2], s)
     theta_t, theta_tt = time_derivatives(theta, t, scheme, smoothing)
+    if scheme == "spline" and smoothing > 0:  # what the penalty does to the motion it differentiates
+        tail = theta[:, -1] - theta[:, 0]
+        warn_smoothing(
+            t,
+            tail,
+            make_smoothing_spline(t, tail, lam=smoothing)(t),
+            max_smoothing_fraction,
+            f"frames.smoothing {smoothing:g} (derivative_scheme spline)",
+        )
     xi = X[..., 0] - s[None, :]  # S5
     eta = X[..., 1]
 

@@ -1,4 +1,6 @@
-"""Small signal utilities for figures and summaries."""
+"""Small signal utilities for figures, summaries and the checks of a smoothing."""
+
+import warnings
 
 import numpy as np
 
@@ -20,3 +22,36 @@ def dominant_period(times, signal):
         return None
     f = freqs[1 + int(np.argmax(spec[1:]))]
     return float(1.0 / f) if f >= 0.9 / window else None
+
+
+def swing(signal) -> float:
+    """Peak-to-peak range of a signal (time first; the largest over its other axes)."""
+    x = np.asarray(signal, float)
+    return float(np.max(np.ptp(x.reshape(x.shape[0], -1), axis=0)))
+
+
+def smoothing_damping_bound(fraction) -> float:
+    """The swing ratio a Gaussian smoothing of ``fraction`` of a period leaves of a sinusoid,
+    ``exp(-(2 pi fraction)^2 / 2)``: 0.82 for a tenth of a period."""
+    return float(np.exp(-0.5 * (2 * np.pi * fraction) ** 2))
+
+
+def warn_smoothing(times, raw, smoothed, max_fraction, what):
+    """Warn when a smoothing damps a signal's swing (``raw`` against ``smoothed``, time first) as
+    much as a Gaussian smoothing longer than ``max_fraction`` of a beat damps a sinusoid, with the
+    beat period where the record shows one. Works on records of any length: the swing lost is
+    measured, not inferred from a period (a record shorter than a beat has none). Returns the
+    ratio of the swings."""
+    before, after = swing(raw), swing(smoothed)
+    ratio = after / before if before > 0 else 1.0
+    bound = smoothing_damping_bound(max_fraction)
+    if ratio < bound:
+        period = dominant_period(times, raw) if np.size(times) >= 4 else None
+        beat = f"; the beat period of the record is {period:.4g} s" if period is not None else ""
+        warnings.warn(
+            f"{what} damps the tail's swing to {100 * ratio:.3g} % of its range ({before:.4g} -> {after:.4g}), "
+            f"as a smoothing longer than {max_fraction:g} of a beat does (checks.max_smoothing_fraction){beat}: "
+            "it removes the undulation itself, and the moments with it",
+            stacklevel=3,
+        )
+    return ratio

@@ -28,7 +28,6 @@ module turns them into a ``kinematics.nc`` (:mod:`fishbeam.body.kinematics`):
 from __future__ import annotations
 
 import re
-import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -38,7 +37,7 @@ import xarray as xr
 from scipy.interpolate import CubicSpline, make_interp_spline
 from scipy.ndimage import gaussian_filter1d
 
-from fishbeam.body.signals import dominant_period
+from fishbeam.body.signals import warn_smoothing
 from fishbeam.io import InputError, attrs
 
 FORMATS = ("dlc", "sleap", "csv", "npy")
@@ -75,6 +74,10 @@ class ImportSettings:
     max_gap : longest gap filled [frames]
     smoothing : Gaussian standard deviation in time [s] (0: none)
     frames : (first, last) frames kept, inclusive (None: all)
+    min_keypoints : fewest keypoints per frame accepted (a midline through 3 keypoints put the
+        curvature peak at 5.8 times the true one, the bending moment 28 % off)
+    check_order : refuse keypoints listed tail first (the tail swings more than the snout)
+    length_range : (low, high) body lengths accepted [m] (a scale left out makes pixels metres)
     """
 
     fps: float | None = None
@@ -89,6 +92,9 @@ class ImportSettings:
     max_gap: int = 5
     smoothing: float = 0.0
     frames: tuple | None = None
+    min_keypoints: int = 6
+    check_order: bool = True
+    length_range: tuple = (1e-4, 10.0)
 
     def __post_init__(self):
         if self.fps is not None and not (np.isfinite(self.fps) and self.fps > 0):
@@ -101,6 +107,12 @@ class ImportSettings:
             raise InputError(f"import settings: length must be positive (m), got {self.length!r}")
         if self.max_gap < 0 or self.smoothing < 0 or not (0 <= self.min_likelihood <= 1):
             raise InputError("import settings: max_gap and smoothing must be >= 0, min_likelihood in [0, 1]")
+        if self.min_keypoints < 3:
+            raise InputError(f"import settings: min_keypoints must be at least 3, got {self.min_keypoints}")
+        if len(self.length_range) != 2 or not (0 < self.length_range[0] < self.length_range[1]):
+            raise InputError(
+                f"import settings: length_range must be (low, high) with 0 < low < high m, got {self.length_range!r}"
+            )
 
 
 # -- reading ---------------------------------------------------------------------------------
@@ -308,9 +320,11 @@ def _runs(mask):
     return list(zip(np.flatnonzero(d == 1), np.flatnonzero(d == -1)))
 
 
-def clean(tr: Tracks, settings: ImportSettings, path="tracks") -> Tracks:
+def clean(tr: Tracks, settings: ImportSettings, path="tracks", *, max_smoothing_fraction=0.1) -> Tracks:
     """Frames kept, times checked, scale and orientation applied, low-likelihood points dropped
-    and gaps filled (see the module docstring). Returns new tracks in metres."""
+    and gaps filled (see the module docstring). Returns new tracks in metres. A smoothing that
+    damps the tail's swing as one longer than ``max_smoothing_fraction`` of a beat does is warned
+    about (:func:`fishbeam.body.signals.warn_smoothing`), on records of any length."""
     t, pts = tr.time.copy(), tr.points.copy()
     conf = tr.confidence.copy() if tr.confidence is not None else None
     if settings.frames is not None:
@@ -359,15 +373,15 @@ def clean(tr: Tracks, settings: ImportSettings, path="tracks") -> Tracks:
             longest = max([longest] + [b - a for a, b in _runs(missing[:, j])])
     if settings.smoothing > 0:
         dt = float(np.median(np.diff(t)))
-        period = dominant_period(t, pts[:, -1, :2] - pts[:, 0, :2])  # tail about the snout
-        if period is not None and settings.smoothing > 0.1 * period:
-            warnings.warn(
-                f"{path}: smoothing {settings.smoothing:.4g} s is more than a tenth of the beat period "
-                f"found in the tracks ({period:.4g} s): it damps the undulation itself; use at most "
-                f"{0.1 * period:.3g} s",
-                stacklevel=2,
-            )
-        pts = gaussian_filter1d(pts, settings.smoothing / dt, axis=0, mode="nearest")
+        smoothed = gaussian_filter1d(pts, settings.smoothing / dt, axis=0, mode="nearest")
+        warn_smoothing(
+            t,
+            pts[:, -1, :2] - pts[:, 0, :2],  # tail about the snout
+            smoothed[:, -1, :2] - smoothed[:, 0, :2],
+            max_smoothing_fraction,
+            f"{path}: smoothing {settings.smoothing:.4g} s (import setting 'smoothing')",
+        )
+        pts = smoothed
     notes = dict(tr.notes)
     notes.update(
         {
@@ -402,6 +416,26 @@ def _check_order(pts, keypoints, first, path, max_turn_deg=120.0):
         )
 
 
+def _check_snout_first(pts, keypoints, path, ratio=1.5):
+    """Refuse keypoints listed tail first: a swimming fish's tail swings about its body's mean
+    axis more than its snout does (the amplitude envelope grows towards the tail). The lateral
+    excursion of the first and last keypoint about each frame's principal axis through the
+    keypoints' centre, over time; refused when the first's is ``ratio`` times the last's."""
+    rel = pts - pts.mean(axis=1, keepdims=True)
+    lateral = np.empty(pts.shape[:2])
+    for f in range(pts.shape[0]):
+        _, _, vt = np.linalg.svd(rel[f], full_matrices=False)
+        axis = vt[0]
+        lateral[f] = np.linalg.norm(rel[f] - np.outer(rel[f] @ axis, axis), axis=-1)
+    swing = lateral.std(axis=0) + lateral.mean(axis=0)
+    if swing[0] > ratio * swing[-1]:
+        raise InputError(
+            f"{path}: keypoint '{keypoints[0]}' swings {swing[0] / swing[-1]:.2g} times as far from the body's axis "
+            f"as '{keypoints[-1]}': the keypoints look listed tail first. List them snout first (keypoints: "
+            f"{', '.join(reversed(keypoints))}), or set the import setting check_order: false if this is right"
+        )
+
+
 def _frame_curve(p):
     """Cubic spline through one frame's keypoints (chord-length parameter) and its arc length."""
     chord = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))])
@@ -419,12 +453,25 @@ def resample(tr: Tracks, settings: ImportSettings, path="tracks"):
     per-frame raw lengths and the length used."""
     pts = tr.points
     first = tr.notes.get("first_frame", 0)
-    if len(tr.keypoints) < 3:
-        raise InputError(f"{path}: {len(tr.keypoints)} keypoints; a midline needs at least 3")
+    if len(tr.keypoints) < settings.min_keypoints:
+        raise InputError(
+            f"{path}: {len(tr.keypoints)} keypoints per frame; a midline needs at least {settings.min_keypoints} "
+            "(import setting min_keypoints) to carry the curvature the inverse's spline basis resolves "
+            "(through 3 keypoints the curvature peak came out 5.8 times the true one)"
+        )
     _check_order(pts, tr.keypoints, first, path)
+    if settings.check_order:
+        _check_snout_first(pts, tr.keypoints, path)
     curves = [_frame_curve(p) for p in pts]
     raw = np.array([arc[-1] for _, _, arc in curves])
     length = settings.length if settings.length is not None else float(np.median(raw))
+    lo, hi = settings.length_range
+    if not (lo <= length <= hi):
+        raise InputError(
+            f"{path}: the body is {length:.4g} m long ({'given' if settings.length is not None else 'median frame'}; "
+            f"scale {settings.scale:g} m per file unit): a fish is {lo:g}-{hi:g} m (import setting length_range); "
+            "is the scale (metres per pixel, --scale) given?"
+        )
     off = np.abs(raw / length - 1.0)
     bad = np.flatnonzero(off > settings.length_tolerance)
     if bad.size:
@@ -492,10 +539,10 @@ def to_kinematics(tr: Tracks, settings: ImportSettings, path="tracks") -> xr.Dat
     return ds
 
 
-def import_kinematics(path, fmt: str, settings: ImportSettings) -> xr.Dataset:
+def import_kinematics(path, fmt: str, settings: ImportSettings, *, max_smoothing_fraction=0.1) -> xr.Dataset:
     """A tracker file to ``kinematics.nc``: read, clean, resample (see the module docstring)."""
     tr = read_tracks(path, fmt, settings)
-    return to_kinematics(clean(tr, settings, path), settings, path)
+    return to_kinematics(clean(tr, settings, path, max_smoothing_fraction=max_smoothing_fraction), settings, path)
 
 
 def settings_from_mapping(values: dict, source="import settings") -> ImportSettings:
@@ -524,13 +571,21 @@ def settings_from_mapping(values: dict, source="import settings") -> ImportSetti
                 f"{source}: frames must be two frame numbers 'first,last' with 0 <= first <= last, "
                 f"got {','.join(frames)!r}"
             )
+    if kw.get("length_range") is not None:
+        try:
+            kw["length_range"] = tuple(float(v) for v in kw["length_range"])
+        except (TypeError, ValueError) as exc:
+            raise InputError(f"{source}: length_range must be two lengths [low, high] in m ({exc})") from None
+    for key in ("y_down", "check_order"):
+        if key in kw and not isinstance(kw[key], bool):
+            raise InputError(f"{source}: {key} must be true or false (a YAML boolean, unquoted), got {kw[key]!r}")
     if "y_down" in kw and not isinstance(kw["y_down"], bool):
         raise InputError(f"{source}: y_down must be true or false (a YAML boolean, unquoted), got {kw['y_down']!r}")
     try:
         for key in ("fps", "scale", "length", "length_tolerance", "min_likelihood", "smoothing"):
             if kw.get(key) is not None:
                 kw[key] = float(kw[key])
-        for key in ("n_nodes", "max_gap"):
+        for key in ("n_nodes", "max_gap", "min_keypoints"):
             if kw.get(key) is not None:
                 kw[key] = int(kw[key])
     except (TypeError, ValueError) as exc:

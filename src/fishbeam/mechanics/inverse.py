@@ -144,6 +144,47 @@ class _System:
         return AtA, Aty.reshape(nt, 3 * nk)
 
 
+def condition_numbers(system: _System) -> np.ndarray:
+    """Condition number of the nondimensional least-squares matrix A at every time (nt,), from
+    the eigenvalues of A^T A (inf where A has fewer independent rows than unknowns: a spline
+    basis with more control values than the evaluation points fix)."""
+    AtA, _ = system.normal_equations()
+    ev = np.linalg.eigvalsh(AtA)
+    lo, hi = ev[:, 0], ev[:, -1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cond = np.sqrt(hi / lo)
+    return np.where(lo > 1e-14 * hi, cond, np.inf)
+
+
+def check_fit(system: _System, max_condition: float, source="inverse dynamics"):
+    """Refuse a fit the data cannot support: more free control values per distribution than
+    evaluation points along the body, or a least-squares matrix conditioned worse than
+    ``max_condition`` (the control values then follow the noise of the loads, not the loads)."""
+    n_free, ns = system.nk, system.ns
+    spline = system.spline
+    if not spline.fixed_ends:
+        raise InputError(
+            f"{source}: free ends (inverse.fixed_ends: false) leave N, Q and M fixed by the balances only up to "
+            "a constant force and moment (their s-derivatives are what S10-S12 give), three unknowns no data "
+            "can fix; a fish's free ends carry no N, Q, M, and fixed_ends: true (the method's) says so"
+        )
+    if n_free > ns:
+        raise InputError(
+            f"{source}: {spline.n_control} control points ({n_free} free values per distribution) on "
+            f"{ns} nodes along the body: the balances at {ns} nodes cannot fix them (inverse.n_control "
+            f"at most {ns + (2 if spline.fixed_ends else 0)} here, the method's 12)"
+        )
+    cond = condition_numbers(system)
+    worst = int(np.argmax(cond))
+    if not cond[worst] <= max_condition:
+        raise InputError(
+            f"{source}: the spline fit is conditioned {cond[worst]:.3g} at time index {worst} (at most "
+            f"{max_condition:.3g}, checks.max_fit_condition): {spline.n_control} control points on {ns} nodes "
+            "are more than the data can fix; use fewer (inverse.n_control, the method's 12)"
+        )
+    return cond
+
+
 def solve_linear(system: _System):
     """All time steps at once: batched normal equations of the nondimensional least-squares
     problem (well conditioned: cond(A) ~ 20 on the reference swimmer, so forming A^T A loses
@@ -182,7 +223,16 @@ def body_state(frame: xr.Dataset, morph: xr.Dataset, force, moment) -> BodyState
 
 
 def reconstruct(
-    frame: xr.Dataset, morph: xr.Dataset, force, moment, n_control=12, degree=5, *, fixed_ends=True, solver="linear"
+    frame: xr.Dataset,
+    morph: xr.Dataset,
+    force,
+    moment,
+    n_control=12,
+    degree=5,
+    *,
+    fixed_ends=True,
+    solver="linear",
+    max_condition=1e6,
 ) -> xr.Dataset:
     """Internal forces and moments along the body at every time (``internal_forces.nc``).
 
@@ -196,6 +246,7 @@ def reconstruct(
     moment : (time, s) total external moment per unit length [N]
     n_control, degree, fixed_ends : the spline (method: 12, 5, True)
     solver : {"linear", "lm"}
+    max_condition : largest condition number of the fit accepted (:func:`check_fit`)
 
     Returns
     -------
@@ -211,6 +262,7 @@ def reconstruct(
     spline = ControlSpline(float(s[-1]), n_control, degree, fixed_ends)
     body = body_state(frame, morph, force, moment)
     system = _System(body, s, spline)
+    cond = check_fit(system, max_condition)
     c = SOLVERS[solver](system)
     cN, cQ, cM = system.split(c)
     B, dB = system.B, system.dB
@@ -227,6 +279,7 @@ def reconstruct(
             "normal_force_control": (("time", "control"), ctrl(cN), attrs("N", "control-point values of N")),
             "shear_force_control": (("time", "control"), ctrl(cQ), attrs("N", "control-point values of Q")),
             "bending_moment_control": (("time", "control"), ctrl(cM), attrs("N m", "control-point values of M")),
+            "fit_condition": (("time",), cond, attrs("1", "condition number of the nondimensional spline fit")),
         },
         coords={
             "time": frame.time,

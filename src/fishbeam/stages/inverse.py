@@ -12,12 +12,21 @@ from fishbeam.mechanics import inverse as _inverse
 
 
 def internal_forces(
-    frame: xr.Dataset, fluid: xr.Dataset, morph, n_control=12, spline_degree=5, fixed_ends=True, *, solver="linear"
+    frame: xr.Dataset,
+    fluid: xr.Dataset,
+    morph,
+    n_control=12,
+    spline_degree=5,
+    fixed_ends=True,
+    *,
+    solver="linear",
+    max_fit_condition=1e6,
 ) -> xr.Dataset:
     """Inverse dynamics at the kinematics times the fluid forces cover (``internal_forces.nc``).
 
     The world-frame fluid forces are interpolated to the kinematics' (time, s) grid and rotated
-    into the head frame of ``frame`` (the fictitious-force stage's output): the one rotation."""
+    into the head frame of ``frame`` (the fictitious-force stage's output): the one rotation. A
+    fit the data cannot support is refused (:func:`fishbeam.mechanics.inverse.check_fit`)."""
     mask = overlap(frame.time.values, fluid.time.values)
     fr = frame.isel(time=np.flatnonzero(mask))
     R = fr.head_orientation.transpose("time", "world", "axis").values
@@ -32,6 +41,7 @@ def internal_forces(
         spline_degree,
         fixed_ends=fixed_ends,
         solver=solver,
+        max_condition=max_fit_condition,
     )
     out["fluid_force"] = (
         ("time", "s", "component"),

@@ -88,10 +88,12 @@ class GridChecks:
         """From the config's ``checks:`` mapping (keys of other checks are ignored)."""
         return cls(**{k: float(checks[k]) for k in cls.__dataclass_fields__ if k in checks})
 
-    def body(self, length, max_width, finest, offset, source):
-        """Refuse a body the finest level does not resolve; warn past the studied offsets."""
+    def body(self, length, max_width, finest, offset, source, *, control_volume=True):
+        """Refuse a body the finest level does not resolve; warn past the studied offsets (what
+        that costs depends on whether the ``control_volume`` is on)."""
         cells = length / finest
-        if cells < self.min_body_cells or max_width / finest < self.min_width_cells:
+        # a body exactly the minimum long is not refused by the rounding of length / finest
+        if cells < self.min_body_cells * (1 - 1e-9) or max_width / finest < self.min_width_cells * (1 - 1e-9):
             raise InputError(
                 f"{source}: the body is {length:.4g} m long and at most {max_width:.4g} m wide, "
                 f"{cells:.3g} x {max_width / finest:.3g} finest cells of {finest:.4g} m (at least "
@@ -100,10 +102,14 @@ class GridChecks:
                 "cfd_length_unit and its dumps right?"
             )
         if offset / finest > self.max_offset_cells * (1 + 1e-9):
+            cost = (
+                "the control volume then holds fluid that does not move with the body"
+                if control_volume
+                else "the traction is then taken farther from the skin than they show to be accurate"
+            )
             warnings.warn(
                 f"{source}: surface offset {offset / finest:.3g} finest cells is beyond the "
-                f"{self.max_offset_cells:g} cells the offset studies cover (checks.max_offset_cells); "
-                "the control volume then holds fluid that does not move with the body",
+                f"{self.max_offset_cells:g} cells the offset studies cover (checks.max_offset_cells); {cost}",
                 stacklevel=3,
             )
 
@@ -547,13 +553,14 @@ def ibamr_chunk(
         if progress:
             progress("WARNING: " + msg)
     where = str(Path(dump_paths[0]).parent) if len(dump_paths) else "fluid forces"
-    checks.body(float(ki.s[-1]), float(morph.width.max()), finest, offset, where)
+    checks.body(float(ki.s[-1]), float(morph.width.max()), finest, offset, where, control_volume=control.enabled)
     counts = control.counts(morph, surface, offset, finest)
     rows = []
     for k, path in enumerate(dump_paths):
         with VisItDump.open(path) as dump:
             row = dump_terms(dump, ki, fi, morph, case, offset=offset, counts=counts, read_all=read_all)
             row.update(patches_read=len(dump.patches_read), patches_total=len(dump.patches), bytes_read=dump.bytes_read)
+            row["dump"] = str(path)
         rows.append(row)
         if progress:
             progress(
@@ -604,7 +611,11 @@ def _chunk_dataset(rows, surface, offset, finest, control, *, units, counts) -> 
         return xr.Dataset()
     t = np.array([r["time"] for r in rows])
     if np.any(np.diff(t) <= 0):
-        raise InputError("two dumps have the same time")
+        i = int(np.flatnonzero(np.diff(t) <= 0)[0])
+        raise InputError(
+            f"{rows[i].get('dump', 'a dump')} and {rows[i + 1].get('dump', 'another')} have the same time "
+            f"({t[i]:.9g} s): the same dump twice, or dumps of two runs in one folder?"
+        )
     ts3, ts = ("time", "s", "component_world"), ("time", "s")
     data = {}
     for name, (unit, long_name) in _SEGMENT_VECTORS.items():

@@ -3,7 +3,6 @@ control volume's time derivatives taken across dumps."""
 
 from __future__ import annotations
 
-import warnings
 
 import numpy as np
 import xarray as xr
@@ -56,12 +55,12 @@ def gather_ibamr(chunks, interior_misfit=INTERIOR_MISFIT) -> xr.Dataset:
     if "interior_velocity_misfit" in ds:
         worst = float(np.nanmax(ds.interior_velocity_misfit.values, initial=0.0))
         if control and worst > interior_misfit:
-            warnings.warn(
+            raise InputError(
                 f"the fluid inside the body does not move with it (interior-velocity misfit up to {worst:.2f} "
-                f"of the body's speed, beyond {interior_misfit}): the moving control volume assumes an "
-                "immersed-boundary interior that does, and its correction does not apply to this flow "
-                "(set the trial's control_volume to false)",
-                stacklevel=2,
+                f"of the body's speed, beyond {interior_misfit:g}, checks.max_interior_misfit): the moving control "
+                "volume assumes an immersed-boundary interior that does, and its correction does not apply to "
+                "this flow. Set the trial's control_volume column to false (the method's raw traction), or raise "
+                "checks.max_interior_misfit if this is deliberate"
             )
     t, s = ds.time.values, ds.s.values
     ds_seg = segment_lengths(ds)

@@ -184,6 +184,7 @@ class VisItDump:
                     f"{f.filename}: dataset '{key}' has {flat.size} values, the summary's patch box "
                     f"needs {int(np.prod(shape))}"
                 )
+            _check_finite(flat, f.filename, key, variable)
             out[..., k] = flat.reshape(shape, order="F")
             self.bytes_read += flat.nbytes
         self.patches_read.add(patch.index)
@@ -212,6 +213,7 @@ class VisItDump:
                 raise InputError(f"{f.filename}: dataset '{key}' is missing") from exc
             except OSError as exc:
                 raise InputError(f"{f.filename}: dataset '{key}' cannot be read (truncated file?): {exc}") from exc
+            _check_finite(vals, f.filename, key, variable)
             out[order, k] = vals[back]
             self.bytes_read += vals.nbytes
         return out
@@ -271,6 +273,17 @@ class VisItDump:
                 for v in self.variables.values()
             ],
         }
+
+
+def _check_finite(values, filename, key, variable):
+    """NaN or inf in a dump's data is the CFD run's (diverged, or a damaged file), not a place the
+    sampler may pass over: an InputError naming the file, the dataset and the variable."""
+    bad = ~np.isfinite(values)
+    if bad.any():
+        raise InputError(
+            f"{filename}: dataset '{key}' (variable '{variable}') holds {int(bad.sum())} NaN/inf value(s) of "
+            f"{bad.size}: did the CFD run diverge, or is the dump damaged?"
+        )
 
 
 def list_dumps(path) -> list[Path]:
