@@ -8,7 +8,8 @@ trials: config/trials.tsv
 checks:  # acceptance checks: a changed value re-runs nothing (jobs read it when they run)
   arc_length_tolerance: 0.05     # the centreline's own length against its s coordinate
   morphology_extent_tolerance: 0.02  # the morphology's s range against the body's length
-  time_step_tolerance: 0.01      # every time step of the kinematics against their median (gaps refused)
+  time_step_tolerance: 0.01      # every time step of the kinematics against their median (within it: even)
+  time_step_jump_tolerance: 0.25 # uneven steps must vary smoothly: each against its neighbours' (gaps refused)
   min_body_cells: 20.0           # ibamr trials: body length in finest cells, at least (else refused)
   min_width_cells: 2.0           # ibamr trials: largest section width in finest cells, at least
   finest_level_fraction: 1.0     # ibamr trials: share of surface faces that must lie in the finest level
@@ -30,6 +31,7 @@ checks:  # acceptance checks: a changed value re-runs nothing (jobs read it when
   max_out_of_plane_fraction: 0.01  # warned: the centreline's distance from its plane over the body length
   max_out_of_plane_force_fraction: 0.03  # warned: the fluid force out of the plane over the in-plane force
   max_smoothing_fraction: 0.1    # warned: a smoothing's time scale over the beat period
+  min_time_coverage: 0.75        # warned: fluid forces covering less of the kinematics' times
 
 # kinematics from tracker files (manifest column kinematics_format; per recording: kinematics_import)
 import_kinematics:

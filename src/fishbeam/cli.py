@@ -24,7 +24,7 @@ import sys
 from fishbeam.body.eel3d import eel_inputs, table_names
 from fishbeam.body.trackers import FORMATS, import_kinematics, settings_from_mapping
 from fishbeam.fluid.ibamr.reader import VisItDump, list_dumps
-from fishbeam.io import InputError, save_dataset
+from fishbeam.io import InputError, OutputError, save_dataset
 
 
 def _fmt(v):
@@ -91,14 +91,24 @@ def eel3d_inputs(args) -> int:
             list_dumps(viz[0])[0],
             console_log=run / "console.log",
         )
-    except InputError as exc:
+        out = Path(args.out_dir)
+        save_dataset(kin, out / "kinematics.nc", "eel3d_inputs", info)
+        save_dataset(morph, out / "morphology.nc", "eel3d_inputs", info)
+    except (InputError, OSError) as exc:
         sys.stderr.write(f"fishbeam eel3d-inputs: {exc}\n")
         return 2
-    out = Path(args.out_dir)
-    save_dataset(kin, out / "kinematics.nc", "eel3d_inputs", info)
-    save_dataset(morph, out / "morphology.nc", "eel3d_inputs", info)
     sys.stdout.write(f"wrote {out / 'kinematics.nc'} ({kin.sizes['time']} times) and {out / 'morphology.nc'}\n")
     return 0
+
+
+def _check_output(out, inputs):
+    """Refuse an output path that is one of the inputs (it would overwrite the tracker's file) or
+    a folder, before anything is read."""
+    for p in inputs:
+        if p.exists() and out.exists() and out.resolve() == p.resolve():
+            raise OutputError(f"{out}: is the input file itself; writing it would overwrite it (give another -o)")
+    if out.is_dir():
+        raise OutputError(f"{out}: is a folder; give the kinematics.nc file to write (-o)")
 
 
 def import_kinematics_cmd(args) -> int:
@@ -131,11 +141,12 @@ def import_kinematics_cmd(args) -> int:
         if args.y_up:
             values["y_down"] = False
         settings = settings_from_mapping(values, args.settings or "command line")
+        _check_output(Path(args.output), [Path(args.file)] + ([Path(args.settings)] if args.settings else []))
         kin = import_kinematics(args.file, args.format, settings)
+        save_dataset(kin, Path(args.output), "import_kinematics", {"format": args.format, **settings.__dict__})
     except (InputError, OSError) as exc:
         sys.stderr.write(f"fishbeam import-kinematics: {exc}\n")
         return 2
-    save_dataset(kin, Path(args.output), "import_kinematics", {"format": args.format, **settings.__dict__})
     sys.stdout.write(
         f"wrote {args.output}: {kin.sizes['time']} frames, {kin.sizes['s']} nodes, body length "
         f"{kin.attrs['body_length']:.6g} m (raw lengths {kin.attrs['raw_length_relative_range']}), "

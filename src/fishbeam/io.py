@@ -8,8 +8,10 @@ half-written output behind.
 
 from __future__ import annotations
 
+import errno
 import json
 import os
+import shutil
 import tempfile
 from pathlib import Path
 from typing import Mapping
@@ -22,6 +24,28 @@ from fishbeam import __version__
 
 class InputError(ValueError):
     """Bad user input: the message names the file, the variable and the problem."""
+
+
+class OutputError(OSError):
+    """An output that cannot be written: the message names the file and the cause (a folder
+    that is not writable, a full disk, an output that would overwrite an input)."""
+
+
+def _write_failure(path, exc) -> OutputError:
+    """An :class:`OutputError` for a failed write of ``path``, saying why in words: netCDF4 reports
+    a full disk or a read-only folder as "NetCDF: HDF error"."""
+    folder = Path(path).parent
+    try:
+        free = shutil.disk_usage(folder).free
+    except OSError:
+        free = None
+    if isinstance(exc, OSError) and exc.errno == errno.ENOSPC or (free is not None and free < 1 << 20):
+        why = f"the disk is full ({free if free is not None else 0} bytes free in {folder})"
+    elif not os.access(folder, os.W_OK):
+        why = f"the folder {folder} is not writable"
+    else:
+        why = f"{type(exc).__name__}: {exc}"
+    return OutputError(f"{path}: cannot be written: {why}; nothing was left behind")
 
 
 # Accepted spellings of the units fishbeam uses; anything else is an error, not a guess.
@@ -133,10 +157,16 @@ def _permissions(path):
 
 
 def atomic_path(path):
-    """A temporary path beside ``path`` for writing it atomically (see :func:`replace`)."""
+    """A temporary path beside ``path`` for writing it atomically (see :func:`replace`); an
+    :class:`OutputError` where ``path`` is a folder or its folder cannot be written."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".part" + path.suffix, dir=path.parent)
+    if path.is_dir():
+        raise OutputError(f"{path}: is a folder; give the file to write")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".part" + path.suffix, dir=path.parent)
+    except OSError as exc:
+        raise _write_failure(path, exc) from None
     os.close(fd)
     return tmp
 
@@ -218,6 +248,10 @@ def save_dataset(ds: xr.Dataset, path: str | os.PathLike, stage: str, params: Ma
     try:
         ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
         replace(tmp, path)
+    except (OSError, RuntimeError) as exc:  # netCDF4 raises RuntimeError("NetCDF: HDF error") on a full disk
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise _write_failure(path, exc) from exc
     except BaseException:
         if os.path.exists(tmp):
             os.remove(tmp)
@@ -232,6 +266,10 @@ def write_json(data: Mapping, path: str | os.PathLike) -> Path:
     try:
         Path(tmp).write_text(json.dumps(_jsonable(dict(data)), indent=2, sort_keys=True) + "\n")
         replace(tmp, path)
+    except OSError as exc:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise _write_failure(path, exc) from exc
     except BaseException:
         if os.path.exists(tmp):
             os.remove(tmp)

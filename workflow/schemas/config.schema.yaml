@@ -38,6 +38,11 @@ properties:
         exclusiveMinimum: 0
         default: 0.01
         description: relative tolerance of every time step of the kinematics against their median (a hole in the record is refused)
+      time_step_jump_tolerance:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.25
+        description: where the time steps vary, relative tolerance of every step against the median of its four neighbours (a hole or a repeated frame is refused; a CFL-limited run's smoothly varying steps are accepted)
       min_body_cells:
         type: number
         minimum: 0
@@ -164,6 +169,12 @@ properties:
         exclusiveMinimum: 0
         default: 0.1
         description: 'warned beyond: the time scale of a smoothing (tracker import, head-frame spline) over the beat period'
+      min_time_coverage:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.75
+        description: 'warned below: the share of the kinematics'' times the fluid forces cover (the outputs hold only those)'
   import_kinematics:
     type: object
     additionalProperties: false

@@ -23,6 +23,7 @@ ds = fictitious(
     f["derivative_scheme"],
     f["smoothing"],
     max_smoothing_fraction=c["max_smoothing_fraction"],
+    max_out_of_plane_fraction=c["max_out_of_plane_fraction"],
 )
 ds.attrs.update(unit_attributes(snakemake.params))
 log.info("max distance from the deformation plane: %.3g m", float(abs(ds.out_of_plane).max()))

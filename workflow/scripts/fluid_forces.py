@@ -46,6 +46,7 @@ ds = fluid_forces(
     derivative_scheme=p.derivative_scheme,
     coverage_tolerance=c["fluid_coverage_tolerance"],
     max_interior_misfit=c["max_interior_misfit"],
+    max_time_offset_fraction=c["max_time_offset_fraction"],
 )
 ds.attrs.update(unit_attributes(p))
 log.info("fluid forces at %d times", ds.sizes["time"])

@@ -11,7 +11,10 @@ p = snakemake.params
 
 c = snakemake.config["checks"]  # acceptance checks: not a param, so changing one re-runs nothing
 ds = fluid_forces(
-    "ibamr", chunks=[read_netcdf(f) for f in snakemake.input.chunks], max_interior_misfit=c["max_interior_misfit"]
+    "ibamr",
+    chunks=[read_netcdf(f) for f in snakemake.input.chunks],
+    max_interior_misfit=c["max_interior_misfit"],
+    max_time_offset_fraction=c["max_time_offset_fraction"],
 )
 ds.attrs.update(unit_attributes(p))
 log.info("fluid forces at offset %s at %d times", p.surface["offset"], ds.sizes["time"])

@@ -20,6 +20,8 @@ with xr.open_dataset(snakemake.input.fictitious) as fr, xr.open_dataset(snakemak
         inv["fixed_ends"],
         solver=inv["solver"],
         max_fit_condition=c["max_fit_condition"],
+        max_out_of_plane_force_fraction=c["max_out_of_plane_force_fraction"],
+        min_time_coverage=c["min_time_coverage"],
     )
 ds.attrs.update(unit_attributes(snakemake.params))
 log.info("reconstructed %d time steps; max |M| = %.3g N m", ds.sizes["time"], float(abs(ds.bending_moment).max()))

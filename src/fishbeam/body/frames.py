@@ -145,16 +145,31 @@ def _vee(omega_hat):
     return np.stack([a[..., 2, 1], a[..., 0, 2], a[..., 1, 0]], axis=-1)
 
 
+def _s_derivative_matrices(s):
+    """(D1, D2): the quintic interpolating spline's first and second s-derivatives at the nodes
+    as (ns, ns) matrices (the spline is linear in the data: the spline of each unit vector)."""
+    spl = make_interp_spline(s, np.eye(s.size), k=5 if s.size > 5 else 3)
+    return spl.derivative(1)(s), spl.derivative(2)(s)
+
+
 def spatial_derivatives(xy, s):
     """theta (S6) and dtheta/ds of planar curves xy (nt, ns, 2) by a quintic spline in s."""
-    # the interpolating spline is linear in the data: its derivatives at the nodes are two
-    # (ns, ns) matrices (the spline of each unit vector) applied to every curve at once
-    spl = make_interp_spline(s, np.eye(s.size), k=5 if s.size > 5 else 3)
-    d1 = np.matmul(spl.derivative(1)(s), xy)
-    d2 = np.matmul(spl.derivative(2)(s), xy)
+    D1, D2 = _s_derivative_matrices(s)
+    d1 = np.matmul(D1, xy)
+    d2 = np.matmul(D2, xy)
     theta = np.unwrap(np.arctan2(d1[..., 1], d1[..., 0]), axis=0)
     dtheta = (d1[..., 0] * d2[..., 1] - d1[..., 1] * d2[..., 0]) / (d1[..., 0] ** 2 + d1[..., 1] ** 2)
     return theta, dtheta
+
+
+def tangent_projection(X, s):
+    """Length of the unit tangent's projection onto the deformation plane, (nt, ns): the
+    in-plane part of the tangent of head-frame curves X (nt, ns, 3) over its length (1 for a
+    body in its plane, cos of the tangent's angle out of it otherwise)."""
+    D1, _ = _s_derivative_matrices(s)
+    d = np.matmul(D1, X)
+    inplane = np.hypot(d[..., 0], d[..., 1])
+    return inplane / np.sqrt(inplane**2 + d[..., 2] ** 2)
 
 
 def head_frame(
@@ -250,6 +265,11 @@ def head_frame(
             "theta_t": da(theta_t, "s-1", "dtheta/dt"),
             "theta_tt": da(theta_tt, "s-2", "d2theta/dt2"),
             "out_of_plane": da(X[..., 2], "m", "centreline distance from the deformation plane"),
+            "tangent_projection": da(
+                tangent_projection(X, s),
+                "1",
+                "length of the unit tangent's projection onto the deformation plane (the lever arm of Q in S16)",
+            ),
             "fictitious_acceleration": da(a_add[..., :2], "m s-2", "a_add of S14", ts2, frame=head),
             "head_position": (("time", "component_world"), origin, attrs("m", "snout position", frame="world")),
             "head_orientation": (("time", "world", "axis"), R, attrs("1", "head axes (columns) in world coordinates")),

@@ -65,23 +65,38 @@ def check_arc_length(kin: xr.Dataset, tolerance: float, source: str):
         )
 
 
-def check_time_steps(kin: xr.Dataset, tolerance: float, source: str):
-    """Every time step within ``tolerance`` (relative) of the median step: the time derivatives
-    assume evenly spaced samples, so a hole in the record (frames missing with their times) or a
-    duplicated frame is refused, naming the times."""
+def check_time_steps(kin: xr.Dataset, tolerance: float, source: str, jump_tolerance: float = 0.25) -> str:
+    """A record without holes or repeated frames: every time step within ``tolerance``
+    (relative) of the median step (evenly spaced), or, where the steps vary, varying smoothly:
+    each step within ``jump_tolerance`` of the median of its four neighbours. A CFD run whose time
+    step is limited by its CFL number samples the body at such steps, and the time derivatives are
+    exact for them (:mod:`fishbeam.body.derivatives`: second order on uneven steps); a frame
+    missing with its time doubles one step against its neighbours and is refused, naming the
+    times. Returns how the steps were found (recorded by the stages)."""
     t = kin.time.values
     if t.size < 3:
-        return
+        return "evenly spaced"
     dt = np.diff(t)
     step = float(np.median(dt))
-    bad = np.flatnonzero(np.abs(dt / step - 1.0) > tolerance)
+    spread = np.abs(dt / step - 1.0)
+    if np.all(spread <= tolerance):
+        return "evenly spaced"
+    n = dt.size
+    local = np.array([np.median(np.delete(dt[max(0, i - 2) : i + 3], min(i, 2))) for i in range(n)]) if n > 1 else dt
+    jump = np.abs(dt / local - 1.0)
+    bad = np.flatnonzero(jump > jump_tolerance)
     if bad.size:
         i = int(bad[0])
         raise InputError(
-            f"{source}: coordinate 'time' is not evenly spaced: {t[i]:.6g} s is followed by {t[i + 1]:.6g} s, a step "
-            f"of {dt[i]:.4g} s against the median {step:.4g} s ({bad.size} such step(s); tolerance "
-            f"{100 * tolerance:g} %, checks.time_step_tolerance): a gap or a repeated frame in the record?"
+            f"{source}: coordinate 'time' has a hole or a repeated frame: {t[i]:.6g} s is followed by {t[i + 1]:.6g} "
+            f"s, a step of {dt[i]:.4g} s against {local[i]:.4g} s of its neighbours ({bad.size} such step(s); "
+            f"steps may vary smoothly, by at most {100 * jump_tolerance:g} % from one to the next, "
+            "checks.time_step_jump_tolerance)"
         )
+    return (
+        f"uneven, varying smoothly: steps {dt.min():.4g} .. {dt.max():.4g} s ({100 * spread.max():.3g} % from the "
+        "median; the time derivatives are second order on uneven steps)"
+    )
 
 
 def time_precision(times) -> float:

@@ -156,14 +156,21 @@ def _tail_signal(kin: xr.Dataset):
 def motion_descriptors(kin: xr.Dataset) -> dict:
     """The motion a plausibility check judges: ``beat_frequency`` [Hz] of the tail's lateral
     offset from the head's axis (None: the record holds less than about one beat),
-    ``tail_amplitude`` (half its range) [m] and ``max_speed`` of any centreline point [m s-1]."""
+    ``motion_period`` [s], the time scale of that offset on records of any length,
+    ``2 pi rms(d/dt) / rms(d2/dt2)`` (a sinusoid's period; meant for smooth, computed motion: it
+    follows the noise of tracked data), ``tail_amplitude`` (half its range) [m] and ``max_speed``
+    of any centreline point [m s-1]."""
     t = kin.time.values
     tail, _ = _tail_signal(kin)
     period = dominant_period(t, tail) if t.size >= 4 else None
     P = kin.centreline.transpose("time", "s", "component").values
     v = np.gradient(P, t, axis=0)
+    tv = np.gradient(tail, t)
+    ta = np.gradient(tv, t)
+    rms_a = float(np.sqrt(np.mean(ta**2)))
     return {
         "beat_frequency": None if period is None else 1.0 / period,
+        "motion_period": 2 * np.pi * float(np.sqrt(np.mean(tv**2))) / rms_a if rms_a > 0 else None,
         "tail_amplitude": 0.5 * float(np.ptp(tail)),
         "max_speed": float(np.linalg.norm(v, axis=-1).max()),
     }

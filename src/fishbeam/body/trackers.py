@@ -163,8 +163,10 @@ def _read_movement(path, fmt, settings):
     elif who not in individuals:
         raise InputError(f"{path}: individual '{who}' is not in the file (has: {', '.join(individuals)})")
     one = ds.sel(individuals=who)
-    pts = one.position.transpose("time", "keypoints", "space").values.astype(float)
-    conf = one.confidence.transpose("time", "keypoints").values.astype(float) if "confidence" in one else None
+    pts = _as_numbers(one.position.transpose("time", "keypoints", "space"), path, "position")
+    conf = (
+        _as_numbers(one.confidence.transpose("time", "keypoints"), path, "likelihood") if "confidence" in one else None
+    )
     if conf is not None and np.all(np.isnan(conf)):
         conf = None
     times = one.time.values.astype(float)
@@ -179,6 +181,26 @@ def _read_movement(path, fmt, settings):
         f"{_MOVEMENT_SOFTWARE[fmt]} ({path.name}, read by movement)",
         who,
     )
+
+
+def _as_numbers(da, path, what):
+    """A tracker's array as floats; a cell that is not a number (movement keeps a column with
+    text as text) is an error naming the file, the keypoint and the data row."""
+    values = da.values
+    try:
+        return values.astype(float)
+    except (TypeError, ValueError):
+        pass
+    flat = values.reshape(values.shape[0], values.shape[1], -1)
+    for row, k, c in np.ndindex(flat.shape):
+        try:
+            float(flat[row, k, c])
+        except (TypeError, ValueError):
+            keypoint = str(da.keypoints.values[k])
+            raise InputError(
+                f"{path}: keypoint '{keypoint}', data row {row + 1}: {what} '{flat[row, k, c]}' is not a number"
+            ) from None
+    return values.astype(float)
 
 
 def _dlc_frames(path, n_rows):

@@ -57,7 +57,8 @@ def on_kinematics_grid(fluid: xr.Dataset, times, s, orientation=None):
     """Fluid ``force_world`` and ``moment`` on (times, s) -> dict of arrays.
 
     With ``orientation`` (the head frame's rotation matrices at ``times``, (nt, 3, 3), columns
-    the head axes), also ``force``: the world force expressed in head axes, components x, y.
+    the head axes), also ``force``: the world force expressed in head axes, components x, y, and
+    ``force_normal``: its component along the plane's normal (z), which the plane model leaves out.
     """
     t_src, s_src = fluid.time.values, fluid.s.values
     out = {}
@@ -65,5 +66,6 @@ def on_kinematics_grid(fluid: xr.Dataset, times, s, orientation=None):
         v = fluid[name].transpose("time", "s", ...).values
         out[name] = _interp_s(_interp_time(v, t_src, times), s_src, s)
     if orientation is not None:
-        out["force"] = np.einsum("tji,tsj->tsi", np.asarray(orientation), out["force_world"])[..., :2]
+        head = np.einsum("tji,tsj->tsi", np.asarray(orientation), out["force_world"])
+        out["force"], out["force_normal"] = head[..., :2], head[..., 2]
     return out

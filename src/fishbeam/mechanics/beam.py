@@ -68,13 +68,17 @@ def force_balance_residual(rho_A, acceleration, dF_ds, f):
     return np.asarray(rho_A)[..., None] * acceleration - dF_ds - f
 
 
-def moment_balance_residual(rho_I, theta_tt, dM_ds, Q, m):
-    """Residual of S12 / S16 [N]: ``rho I theta_tt + dM/ds + Q - m``.
+def moment_balance_residual(rho_I, theta_tt, dM_ds, Q, m, lever=1.0):
+    """Residual of S12 / S16 [N]: ``rho I theta_tt + dM/ds + lever Q - m``.
 
     ``m`` is the sum of the distributed external moments per unit length (fluid, fictitious and,
     in S12, muscle). In S16 the muscle moment is absorbed in ``M`` (the 'bending moment').
+    ``lever`` is the length, per unit ``s``, of the arm over which the shear forces at the two
+    faces of an element turn it: 1 in the method's plane beam (S9: ``Q ds``); for a body that
+    leaves its deformation plane, the length of its unit tangent's projection onto that plane,
+    as the planar balance sees the element (S16 with the projected tangent's true length).
     """
-    return rho_I * theta_tt + dM_ds + Q - m
+    return rho_I * theta_tt + dM_ds + lever * Q - m
 
 
 def elastic_energy(YA, strain, ds_axial, YI, dtheta_ds, ds_bending):

@@ -41,6 +41,7 @@ class BodyState:
     rho_I: np.ndarray  # (s,)
     force: np.ndarray  # (time, s, 2) total external force per unit length
     moment: np.ndarray  # (time, s) total external moment per unit length
+    lever: np.ndarray | float = 1.0  # (time, s): the unit tangent's projection onto the plane (S16)
 
 
 def residuals(N, dN, Q, dQ, M, dM, *, b: BodyState, idx=slice(None)):
@@ -48,7 +49,8 @@ def residuals(N, dN, Q, dQ, M, dM, *, b: BodyState, idx=slice(None)):
     th, dth = b.theta[idx], b.dtheta_ds[idx]
     dF = beam.internal_force_derivative(N, dN, Q, dQ, th, dth)
     rf = beam.force_balance_residual(b.rho_A, b.acceleration[idx], dF, b.force[idx])
-    rm = beam.moment_balance_residual(b.rho_I, b.theta_tt[idx], dM, Q, b.moment[idx])
+    lever = b.lever[idx] if np.ndim(b.lever) else b.lever
+    rm = beam.moment_balance_residual(b.rho_I, b.theta_tt[idx], dM, Q, b.moment[idx], lever)
     return rf, rm
 
 
@@ -108,6 +110,7 @@ class _System:
             b.rho_I,
             np.zeros_like(b.force),
             np.zeros_like(b.moment),
+            b.lever,
         )
         L, F = self.length, self.F
         V, D = np.empty((nt, 3, 3, ns)), np.empty((nt, 3, 3, ns))
@@ -219,6 +222,8 @@ def body_state(frame: xr.Dataset, morph: xr.Dataset, force, moment) -> BodyState
         rho_I=(morph.density * morph.second_moment).values,
         force=np.asarray(force),
         moment=np.asarray(moment),
+        # S16 with the projected tangent's true length (1 in the plane; older files lack it)
+        lever=frame.tangent_projection.values if "tangent_projection" in frame else 1.0,
     )
 
 

@@ -23,6 +23,8 @@ of squares of the sources' half-widths.
 
 from __future__ import annotations
 
+import warnings
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -247,6 +249,11 @@ def trial_uncertainty(
     fluid_params = fluid_params or {}
 
     def solve(k, n_control=inverse["n_control"], fl=None):
+        with warnings.catch_warnings():  # the trial's own stages warn about its inputs, once, in their jobs
+            warnings.simplefilter("ignore")
+            return _solve(k, n_control, fl)
+
+    def _solve(k, n_control, fl):
         fr = fictitious(
             k, morph, frames["head_fraction"], frames["plane"], frames["derivative_scheme"], frames["smoothing"]
         )

@@ -24,17 +24,20 @@ def fluid_forces(
     derivative_scheme="central",
     coverage_tolerance=0.05,
     max_interior_misfit=0.5,
+    max_time_offset_fraction=0.02,
 ):
     """``fluid_forces.nc`` of a trial from its fluid source (see :mod:`fishbeam.fluid.dataset`).
 
     ``ibamr``: ``chunks`` (datasets from :func:`fishbeam.stages.ibamr.fluid_chunk`), refused with
-    the control volume on where the fluid inside the body does not follow it (``max_interior_misfit``);
+    the control volume on where the fluid inside the body does not follow it (``max_interior_misfit``),
+    and where kinematics and dumps are out of step by more than ``max_time_offset_fraction`` of a
+    beat (:func:`fishbeam.fluid.ibamr.gather.time_offset`);
     ``precomputed``: the file ``precomputed``, ``kin`` and ``coverage_tolerance`` (body lengths);
     ``rft``/``ebt``: ``kin``, ``frame``, ``morph``, ``fluid_density`` [kg m-3], ``viscosity``
     [Pa s], ``reduced`` and the derivative scheme.
     """
     if source == "ibamr":
-        return gather_ibamr(chunks, max_interior_misfit)
+        return gather_ibamr(chunks, max_interior_misfit, max_time_offset_fraction)
     if source == "precomputed":
         return read_precomputed(precomputed, kin, coverage_tolerance)
     if source in ("rft", "ebt"):

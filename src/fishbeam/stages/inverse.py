@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import xarray as xr
 
@@ -21,13 +23,26 @@ def internal_forces(
     *,
     solver="linear",
     max_fit_condition=1e6,
+    max_out_of_plane_force_fraction=0.03,
+    min_time_coverage=0.75,
 ) -> xr.Dataset:
     """Inverse dynamics at the kinematics times the fluid forces cover (``internal_forces.nc``).
 
     The world-frame fluid forces are interpolated to the kinematics' (time, s) grid and rotated
     into the head frame of ``frame`` (the fictitious-force stage's output): the one rotation. A
-    fit the data cannot support is refused (:func:`fishbeam.mechanics.inverse.check_fit`)."""
+    fit the data cannot support is refused (:func:`fishbeam.mechanics.inverse.check_fit`). The
+    fluid force normal to the plane, which the plane model leaves out, is kept as
+    ``fluid_force_normal`` and warned about where its rms exceeds ``max_out_of_plane_force_fraction``
+    of the in-plane force's. Fluid forces that cover less than ``min_time_coverage`` of the
+    kinematics' times are warned about (the outputs hold only the times they cover)."""
     mask = overlap(frame.time.values, fluid.time.values)
+    if mask.mean() < min_time_coverage:
+        warnings.warn(
+            f"the fluid forces cover {int(mask.sum())} of the {mask.size} kinematics times ({100 * mask.mean():.3g} %; "
+            f"below {100 * min_time_coverage:g} %, checks.min_time_coverage): N, Q, M and the power are only "
+            f"{times_used(mask, frame.time.values, fluid.time.values).split(': ', 1)[0]}",
+            stacklevel=2,
+        )
     fr = frame.isel(time=np.flatnonzero(mask))
     R = fr.head_orientation.transpose("time", "world", "axis").values
     loads = on_kinematics_grid(fluid, fr.time.values, fr.s.values, R)
@@ -48,6 +63,22 @@ def internal_forces(
         loads["force"],
         attrs("N m-1", "fluid force used (interpolated, head frame)", frame="head"),
     )
+    out["fluid_force_normal"] = (
+        ("time", "s"),
+        loads["force_normal"],
+        attrs("N m-1", "fluid force normal to the deformation plane (left out of the plane model)", frame="head"),
+    )
+    inplane = float(np.sqrt(np.mean(np.sum(loads["force"] ** 2, axis=-1))))
+    normal = float(np.sqrt(np.mean(loads["force_normal"] ** 2)))
+    ratio = normal / inplane if inplane > 0 else 0.0
+    out.attrs["fluid_force_out_of_plane_fraction"] = ratio
+    if ratio > max_out_of_plane_force_fraction:
+        warnings.warn(
+            f"the fluid force normal to the deformation plane is {100 * ratio:.3g} % of the in-plane one (rms; "
+            f"beyond {100 * max_out_of_plane_force_fraction:g} %, checks.max_out_of_plane_force_fraction): the "
+            "plane model leaves it out (fluid_force_normal in internal_forces.nc), and N, Q, M carry that error",
+            stacklevel=2,
+        )
     out["curvature"] = fr.curvature
     out.attrs["kinematics_times_used"] = times_used(mask, frame.time.values, fluid.time.values)
     out.attrs["fluid_force_interpolation"] = (

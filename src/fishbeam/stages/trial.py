@@ -15,13 +15,17 @@ class TrialChecks:
 
     arc_length_tolerance : the centreline's own length against its ``s`` coordinate
     morphology_extent_tolerance : the morphology's ``s`` range against the body's length
-    time_step_tolerance : every time step of the kinematics against their median (a hole or a
-        duplicated frame in the record is refused, naming the times)
+    time_step_tolerance : every time step of the kinematics against their median (within it: evenly
+        spaced)
+    time_step_jump_tolerance : where the steps vary, every step against its neighbours' (a hole or
+        a duplicated frame in the record is refused, naming the times; a CFL-limited CFD run's
+        smoothly varying steps are accepted)
     """
 
     arc_length_tolerance: float = 0.05
     morphology_extent_tolerance: float = 0.02
     time_step_tolerance: float = 0.01
+    time_step_jump_tolerance: float = 0.25
     plausible: Plausibility = field(default_factory=Plausibility)
 
     @classmethod
@@ -36,7 +40,9 @@ def open_kinematics_checked(path, checks: TrialChecks = TrialChecks(), *, nondim
     :func:`fishbeam.body.plausibility.check_motion`)."""
     kin = open_kinematics(path)
     check_arc_length(kin, checks.arc_length_tolerance, str(path))
-    check_time_steps(kin, checks.time_step_tolerance, str(path))
+    kin.attrs["time_steps"] = check_time_steps(
+        kin, checks.time_step_tolerance, str(path), checks.time_step_jump_tolerance
+    )
     check_motion(kin, checks.plausible, nondimensional=nondimensional, source=str(path))
     return kin
 

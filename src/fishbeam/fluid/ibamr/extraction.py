@@ -24,6 +24,7 @@ import numpy as np
 import xarray as xr
 
 from fishbeam.body.frames import orientation_dataset
+from fishbeam.body.plausibility import motion_descriptors
 from fishbeam.body.kinematics import FrameInterpolator, KinematicsInterpolator
 from fishbeam.body.morphology import on_grid
 from fishbeam.fluid.dataset import segment_bounds
@@ -318,6 +319,7 @@ def dump_terms(
     counts=(1, 1, 1),
     read_all=False,
     annulus_points_per_cell: float = 1.0,
+    probe_shifts=(0.0,),
 ) -> dict:
     """Every per-dump integral of one dump (SI, world frame; nothing differentiated in time), at
     the surface ``offset`` [m] of ``case`` with the control volume's quadrature ``counts``.
@@ -373,6 +375,14 @@ def dump_terms(
     u_f, gu, lu = _sample(u_sampler, centres, True, "the offset surface's face centres")
     checks.levels(np.minimum(lp, lu), dump.n_levels - 1, source)
     p = (p[:, 0] - p0) * units.pressure
+    # the same misfit with the kinematics shifted in time: where the interior follows the body, its
+    # minimum says whether kinematics and dumps are in step (fishbeam.fluid.ibamr.gather)
+    shifted = np.array(
+        [
+            interior_velocity_misfit(u_sampler, ki, t + tau, units) if ki.t[0] <= t + tau <= ki.t[-1] else np.nan
+            for tau in probe_shifts
+        ]
+    )
     misfit = interior_velocity_misfit(u_sampler, ki, t, units)
     t_p, t_f = traction(p, gu * units.velocity_gradient, mesh.face_normals, viscosity)
     area = mesh.area_faces[:, None]
@@ -392,6 +402,7 @@ def dump_terms(
         "surface_volume": float(mesh.volume),
         "pressure_reference": p0 * units.pressure,
         "interior_velocity_misfit": misfit,
+        "interior_velocity_misfit_shifted": shifted,
     }
     if control.enabled:
         n_seg = ds.size
@@ -468,6 +479,22 @@ def dump_terms(
             impulsive_start=int(at_rest and moving),
         )
     return out
+
+
+# kinematics time shifts probed by the interior-velocity misfit, in time_offset_reference units
+PROBE_STEPS = np.arange(-3, 4) * 0.01
+
+
+def time_offset_reference(kin: xr.Dataset):
+    """(time [s], what it is): the scale a time offset between kinematics and dumps is measured
+    in, the tail-beat period where the record holds a beat, else the time scale of the tail's
+    motion (:func:`fishbeam.body.plausibility.motion_descriptors`), else the record's duration."""
+    d = motion_descriptors(kin)
+    if d["beat_frequency"] is not None:
+        return 1.0 / d["beat_frequency"], "the tail-beat period"
+    if d["motion_period"] is not None:
+        return d["motion_period"], "the time scale of the tail's motion, 2 pi rms(v) / rms(a) (no whole beat recorded)"
+    return float(kin.time.values[-1] - kin.time.values[0]), "the kinematics' duration"
 
 
 def interior_velocity_misfit(sampler, ki: KinematicsInterpolator, t, units: CFDUnits) -> float:
@@ -555,10 +582,14 @@ def ibamr_chunk(
     where = str(Path(dump_paths[0]).parent) if len(dump_paths) else "fluid forces"
     checks.body(float(ki.s[-1]), float(morph.width.max()), finest, offset, where, control_volume=control.enabled)
     counts = control.counts(morph, surface, offset, finest)
+    period, period_source = time_offset_reference(kin)
+    shifts = PROBE_STEPS * period
     rows = []
     for k, path in enumerate(dump_paths):
         with VisItDump.open(path) as dump:
-            row = dump_terms(dump, ki, fi, morph, case, offset=offset, counts=counts, read_all=read_all)
+            row = dump_terms(
+                dump, ki, fi, morph, case, offset=offset, counts=counts, read_all=read_all, probe_shifts=shifts
+            )
             row.update(patches_read=len(dump.patches_read), patches_total=len(dump.patches), bytes_read=dump.bytes_read)
             row["dump"] = str(path)
         rows.append(row)
@@ -570,6 +601,14 @@ def ibamr_chunk(
     rows.sort(key=lambda r: r["time"])
     ds = _chunk_dataset(rows, surface, offset, finest, control, units=units, counts=counts)
     if rows:
+        ds = ds.assign_coords(probe_shift=("probe", shifts, attrs("s", "time shift of the kinematics probed")))
+        ds["interior_velocity_misfit_shifted"] = (
+            ("time", "probe"),
+            np.stack([r["interior_velocity_misfit_shifted"] for r in rows]),
+            attrs("1", "interior_velocity_misfit with the kinematics shifted by probe_shift (NaN: outside them)"),
+        )
+        ds.attrs["time_offset_reference"] = period
+        ds.attrs["time_offset_reference_source"] = period_source
         ds.attrs["pressure_reference"] = (
             f"{pressure_reference.value:.9g} (dump units)"
             if pressure_reference.kind == "value"

@@ -26,7 +26,38 @@ def concat_chunks(chunks) -> xr.Dataset:
 INTERIOR_MISFIT = 0.5  # interior-velocity misfit beyond which the control volume is said not to apply
 
 
-def gather_ibamr(chunks, interior_misfit=INTERIOR_MISFIT) -> xr.Dataset:
+def time_offset(ds: xr.Dataset, interior_misfit=INTERIOR_MISFIT):
+    """(offset [s] or None, how it was found): the shift of the kinematics in time at which the
+    fluid inside the body moves with the body best, from the misfit probed at shifts around each
+    dump's time (a parabola through the mean squared misfit of the dumps whose interior follows the
+    body; an offset at the edge of the probed range is a lower bound). None where no dump's
+    interior follows the body (a flow that does not move with the body inside it tells nothing)."""
+    if "interior_velocity_misfit_shifted" not in ds:
+        return None, "not probed"
+    m = ds.interior_velocity_misfit_shifted.transpose("time", "probe").values
+    tau = ds.probe_shift.values
+    with np.errstate(invalid="ignore"):
+        follows = np.nanmin(np.where(np.isfinite(m), m, np.inf), axis=1) < interior_misfit
+    m = m[follows]
+    if m.shape[0] == 0:
+        return None, "not measurable: the fluid inside the body does not follow it"
+    inside = np.all(np.isfinite(m), axis=1)  # dumps whose every probe lies inside the kinematics
+    if inside.any():
+        m = m[inside]
+    ok = np.all(np.isfinite(m), axis=0)
+    if ok.sum() < 3:
+        return None, "not measurable: too few probed shifts inside the kinematics"
+    mean = np.mean(m[:, ok] ** 2, axis=0)
+    t = tau[ok]
+    best = int(np.argmin(mean))
+    if best in (0, t.size - 1):
+        return float(t[best]), f"at least {abs(t[best]):.3g} s (the edge of the probed shifts)"
+    a, b, _ = np.polyfit(t, mean, 2)
+    vertex = -b / (2 * a) if a > 0 else float(t[best])
+    return float(np.clip(vertex, t[0], t[-1])), f"from {m.shape[0]} dump(s) whose interior follows the body"
+
+
+def gather_ibamr(chunks, interior_misfit=INTERIOR_MISFIT, max_time_offset_fraction=0.02) -> xr.Dataset:
     """``fluid_forces.nc`` of an ``ibamr`` trial from its chunks.
 
     With the control volume (the chunks say whether it was on): the force on the body per unit
@@ -41,6 +72,17 @@ def gather_ibamr(chunks, interior_misfit=INTERIOR_MISFIT) -> xr.Dataset:
     """
     ds = concat_chunks(chunks)
     control = bool(ds.attrs.get("control_volume", 0))
+    offset, how = time_offset(ds, interior_misfit)
+    ds.attrs["kinematics_time_offset"] = f"{offset:.6g} s ({how})" if offset is not None else how
+    reference = float(ds.attrs.get("time_offset_reference", np.nan))
+    if offset is not None and abs(offset) > max_time_offset_fraction * reference:
+        raise InputError(
+            f"the kinematics and the dumps are out of step: the fluid inside the body moves with the body best "
+            f"with the kinematics shifted by {offset:.4g} s ({how}), {abs(offset) / reference:.3g} of "
+            f"{ds.attrs.get('time_offset_reference_source', 'the reference time')} ({reference:.4g} s; at most "
+            f"{max_time_offset_fraction:g}, checks.max_time_offset_fraction): are the kinematics' times the "
+            "dumps' (the same origin and units)?"
+        )
     excluded = []
     if control and "impulsive_start" in ds:  # see the docstring
         start = ds.impulsive_start.values.astype(bool)
