@@ -86,3 +86,28 @@ def test_every_rule_script_hashes_and_the_hash_follows_the_code(tmp_path):
     amr.write_text(amr.read_text() + "\n_EDIT = 1\n")
     after = {s: _codehash.lib_hash(tmp_path, s) for s in scripts}
     assert {s for s in scripts if after[s] != before[s]} == users
+
+
+def test_a_helper_modules_code_is_hashed_too(tmp_path):
+    """workflow/scripts/_common.py's own code (the CFD units, the logging) reaches every job whose
+    script imports it: a functional edit re-runs them, a comment does not, and the revert gives
+    the hash back (issue 34: the length unit doubled there re-ran nothing, and M moved 49 %)."""
+    import shutil
+
+    for sub in ("src", "workflow/scripts"):
+        shutil.copytree(ROOT / sub, tmp_path / sub, ignore=shutil.ignore_patterns("__pycache__"))
+    scripts = sorted(p.name for p in (tmp_path / "workflow/scripts").glob("[!_]*.py"))
+    users = {s for s in scripts if "_common.py" in _codehash.helper_modules(tmp_path, s)}
+    assert {"fluid_forces_chunk.py", "internal_forces.py", "power.py"} <= users
+    before = {s: _codehash.lib_hash(tmp_path, s) for s in scripts}
+    common = tmp_path / "workflow/scripts/_common.py"
+    source = common.read_text()
+    common.write_text(source + "\n# a comment\n")
+    assert {s: _codehash.lib_hash(tmp_path, s) for s in scripts} == before
+    edited = source.replace('u["length"], u["time"]', '2 * u["length"], u["time"]')
+    assert edited != source
+    common.write_text(edited)
+    after = {s: _codehash.lib_hash(tmp_path, s) for s in scripts}
+    assert {s for s in scripts if after[s] != before[s]} == users
+    common.write_text(source)
+    assert {s: _codehash.lib_hash(tmp_path, s) for s in scripts} == before

@@ -341,12 +341,13 @@ def test_balance_of_a_known_field_around_the_real_eel_motion(tmp_path):
         finest=0.015625,
     )
     assert list(ch.impulsive_start.values) == [1, 0, 0, 0, 0, 0]
-    ff = gather_ibamr([ch])  # the dump at rest is neither a force time nor a stencil neighbour
+    # a prescribed linear field, not an interior that follows the eel: accepted as such (issue 34 refuses it by default)
+    ff = gather_ibamr([ch], np.inf)  # the dump at rest is neither a force time nor a stencil neighbour
     np.testing.assert_array_equal(ff.time.values, ch.time.values[1:])
     assert list(ff.rate_scheme.values) == ["forward3", "central3", "central3", "central3", "backward3"]
     assert ff.attrs["dumps_excluded"].startswith("t = 0:")
     with pytest.raises(InputError, match="impulsive start"):  # one dump left: nothing to differentiate
-        gather_ibamr([ch.isel(time=[0, 1])])
+        gather_ibamr([ch.isel(time=[0, 1])], np.inf)
     ch, times = ch.isel(time=slice(1, None)), times[1:]
     seg = segment_lengths(ch)[None, :, None]  # per segment, from the stored edges
 

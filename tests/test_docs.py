@@ -59,3 +59,20 @@ def test_every_schema_entry_describes_itself():
 
         walk(schema, "")
         assert not undocumented, f"{name}.schema.yaml entries without a description: {undocumented}"
+
+
+def test_report_captions_state_the_configs_values():
+    """The report's captions are rendered (Jinja, as Snakemake does) from the config in force: the
+    reconstruction's says the spline actually configured, not a hard-coded "12-point quintic"."""
+    from types import SimpleNamespace
+
+    import jinja2
+
+    cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    cfg["inverse"].update(n_control=10, spline_degree=3)
+    snakemake = SimpleNamespace(config=cfg, wildcards=SimpleNamespace(trial="larva"))
+    for rst in sorted((ROOT / "workflow/report").glob("*.rst")):
+        text = jinja2.Template(rst.read_text()).render(snakemake=snakemake)
+        assert "12-point" not in text and "quintic" not in text, rst.name
+        if rst.name == "reconstruction.rst":
+            assert "degree 3 over 10 control points" in " ".join(text.split())

@@ -240,3 +240,102 @@ def _cv(enabled):
     from fishbeam.fluid.ibamr.extraction import ControlVolume
 
     return ControlVolume(enabled)
+
+
+def _eel_case(control=True):
+    from fishbeam.fluid.ibamr.extraction import ControlVolume
+
+    return IBAMRCase(
+        1.0, 0.000139953646, CFDUnits(nondimensional=True), control=ControlVolume(control, body_volume=0.00339508)
+    )
+
+
+def test_kinematics_out_of_step_with_the_dumps_are_refused(eel):
+    """IBAMR's own fluid inside the eel moves with the body best at the kinematics' own times
+    (within 0.3 % of the tail motion's time scale, measured here); the same kinematics labelled
+    0.03 later (3.8 % of it) are refused, naming the offset (issue 34: 1 ms out of step put M off
+    by 9.5 % of its peak, silently)."""
+    from fishbeam.fluid.ibamr.extraction import fluid_forces
+
+    kin, morph, _ = eel
+    dumps = list_dumps(RUN / "viz_eel3d")[1:-1]  # t = 0.04 .. 0.16: inside the shifted kinematics too
+    ff = fluid_forces(dumps, kin, morph, _eel_case())
+    offset = float(ff.attrs["kinematics_time_offset"].split(" s")[0])
+    assert abs(offset) < 0.005 * ff.attrs["time_offset_reference"]
+    late = kin.assign_coords(time=("time", kin.time.values + 0.03, kin.time.attrs))
+    with pytest.raises(InputError, match=r"out of step: .* shifted by 0.02\d* s .*checks.max_time_offset_fraction"):
+        fluid_forces(dumps, late, morph, _eel_case())
+    # a flow whose interior does not follow the body cannot tell: said, not guessed
+    from fishbeam.fluid.ibamr.gather import time_offset
+
+    still = ff.copy()
+    still["interior_velocity_misfit_shifted"] = ff.interior_velocity_misfit_shifted * 0 + 5.0
+    assert time_offset(still)[0] is None and "does not follow it" in time_offset(still)[1]
+
+
+def test_a_run_whose_time_step_varies_goes_through_every_stage(tmp_path, eel):
+    """IBAMR's time step limited by its CFL number: the same run's tables with steps that vary
+    smoothly by 3 % (below dt_max) give kinematics that every stage takes, with the derivatives
+    second order on the uneven steps (issue 34: the project's own time-step check refused them)."""
+    import shutil
+
+    from fishbeam.stages.fluid import fluid_forces as fluid_stage
+    from fishbeam.stages.frames import fictitious
+    from fishbeam.stages.inverse import internal_forces
+    from fishbeam.stages.power import power
+    from fishbeam.stages.trial import TrialChecks, open_trial
+    from fishbeam.io import save_dataset
+
+    run = tmp_path / "run"
+    shutil.copytree(RUN, run, ignore=shutil.ignore_patterns("viz_eel3d"))
+    (run / "viz_eel3d").symlink_to(RUN / "viz_eel3d")
+    names = table_names(run)
+    t = np.loadtxt(names["rot"])[:, 0]
+    dt = np.diff(np.concatenate([[0.0], t]))
+    warped = np.cumsum(dt * (1 - 0.03 * np.sin(np.linspace(0, 3, t.size)) ** 2))
+    for key in ("com", "rot", "trans"):
+        table = np.loadtxt(names[key])
+        idx = np.searchsorted(t, table[:, 0] - 1e-9)
+        table[:, 0] = warped[np.clip(idx, 0, t.size - 1)]
+        np.savetxt(names[key], table, fmt="%.9g", delimiter="\t")
+    kin, morph, _ = eel_inputs(
+        run / "input3d_small", run / "eel3d.vertex", names["com"], names["rot"], names["trans"],
+        run / "viz_eel3d" / "visit_dump.00040", console_log=run / "console.log",
+    )  # fmt: skip
+    steps = np.diff(kin.time.values)
+    assert steps.max() / steps.min() > 1.02
+    save_dataset(kin, tmp_path / "kinematics.nc", "test")
+    save_dataset(morph, tmp_path / "morphology.nc", "test")
+    kin, morph = open_trial(tmp_path / "kinematics.nc", tmp_path / "morphology.nc", TrialChecks(), nondimensional=True)
+    assert kin.attrs["time_steps"].startswith("uneven, varying smoothly")
+    frame = fictitious(kin, morph)
+    fluid = fluid_stage("rft", kin=kin, frame=frame, morph=morph, fluid_density=1.0, viscosity=1.4e-4)
+    out = internal_forces(frame, fluid, morph)
+    pw = power(kin, morph, fluid)
+    assert np.isfinite(out.bending_moment.values).all() and np.isfinite(pw.fluid_power.values).all()
+
+
+def test_nan_in_a_dump_is_named_as_such(tmp_path, eel):
+    """NaN in the velocity where the surface samples was reported as faces outside the finest
+    level (the sampler passes over missing data): now the file, the dataset and the variable."""
+    import shutil
+
+    import h5py
+
+    from fishbeam.fluid.ibamr.extraction import fluid_forces
+
+    kin, morph, _ = eel
+    dump = tmp_path / "visit_dump.00080"
+    shutil.copytree(RUN / "viz_eel3d" / "visit_dump.00080", dump)
+    for f in dump.glob("processor_cluster.*.samrai"):
+        with h5py.File(f, "r+") as h:
+
+            def poison(name, obj):
+                if isinstance(obj, h5py.Dataset) and name.endswith("U.00") and "level.00002" in name:
+                    data = obj[()]
+                    data[data.size // 2] = np.nan
+                    obj[...] = data
+
+            h.visititems(poison)
+    with pytest.raises(InputError, match=r"dataset '.*U.00' \(variable 'U'\) holds 1 NaN/inf value"):
+        fluid_forces([dump], kin, morph, _eel_case(False))

@@ -203,7 +203,7 @@ def test_kinematics_with_a_hole_in_time_are_refused(tmp_path):
     )
     kin.to_netcdf(tmp_path / "hole.nc")
     with pytest.raises(
-        InputError, match=r"hole.nc: coordinate 'time' is not evenly spaced: 0.049 s is followed by 0.07 s"
+        InputError, match=r"hole.nc: coordinate 'time' has a hole or a repeated frame: 0.049 s is followed by 0.07 s"
     ):
         open_kinematics_checked(tmp_path / "hole.nc")
     kin.isel(time=slice(0, 50)).to_netcdf(tmp_path / "even.nc")

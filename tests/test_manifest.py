@@ -105,3 +105,41 @@ def test_missing_columns_empty_and_absent_files_are_named(tmp_path):
         _manifest.load_manifest(empty, SCHEMA, cwd=ROOT)
     with pytest.raises(_manifest.ManifestError, match="nothing.tsv: file does not exist"):
         _manifest.load_manifest(tmp_path / "nothing.tsv", SCHEMA, cwd=ROOT)
+
+
+@pytest.mark.parametrize(
+    "rows, message",
+    [
+        # a dumps folder under results/ that is not the bundled larva's: refused before anything is built
+        ([_edit("dumps", "../results/mine/viz")], r"trial 'larva', column 'dumps': \S+results/mine/viz does not exist"),
+        ([_edit("dumps", "trials.tsv")], r"column 'dumps': \S+trials.tsv is a file, not a folder of IBAMR dumps"),
+        ([_edit("morphology", ".")], r"column 'morphology': \S+config is a folder, not a file"),
+        ([_edit("kinematics", "../data/{fish}.nc")], r"column 'kinematics': ../data/\{fish\}.nc has a brace"),
+    ],
+)
+def test_paths_that_cannot_be_inputs_are_named(tmp_path, rows, message):
+    with pytest.raises(_manifest.ManifestError, match=message):
+        load(tmp_path, rows)
+
+
+def test_only_the_bundled_trials_files_may_be_missing():
+    assert _manifest.produced_here(ROOT / "results/bundled/larva/viz_larva", ROOT)
+    assert not _manifest.produced_here(ROOT / "results/larva/fluid_forces.nc", ROOT)
+    bundled = (ROOT / "workflow/rules/bundled.smk").read_text()
+    for files in _manifest.BUNDLED.values():  # the bundled rules write exactly these (their outputs name them)
+        for key in files:
+            assert any(f'_manifest.BUNDLED["{t}"]["{key}"]' in bundled for t in _manifest.BUNDLED)
+
+
+def test_a_byte_order_mark_is_not_part_of_the_first_column(tmp_path):
+    path = ROOT / "config" / f"test_{tmp_path.name}.tsv"
+    path.write_text("\ufeff" + "\n".join(["\t".join(HEADER), ROWS[1]]) + "\n", encoding="utf-8")
+    try:
+        assert list(_manifest.load_manifest(path, SCHEMA, cwd=ROOT)) == ["larva"]
+    finally:
+        path.unlink()
+
+
+def test_a_folder_given_as_the_manifest_is_named(tmp_path):
+    with pytest.raises(_manifest.ManifestError, match="is a folder, not a tab-separated table"):
+        _manifest.load_manifest(tmp_path, SCHEMA, cwd=ROOT)

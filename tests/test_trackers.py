@@ -166,7 +166,11 @@ def test_plain_csv_three_d_and_bad_files(motion, tmp_path):
     assert kin.attrs["planar"] == 0 and np.allclose(kin.centreline.values[..., 2], 1e-3)
     # an order that folds back
     with pytest.raises(InputError, match="folds back"):
-        import_kinematics(tmp_path / "p.csv", "csv", settings(scale=1.0, fps=None, keypoints=("k0", "k5", "k2", "k9")))
+        import_kinematics(
+            tmp_path / "p.csv",
+            "csv",
+            settings(scale=1.0, fps=None, keypoints=("k0", "k5", "k2", "k9"), min_keypoints=4),
+        )
     with pytest.raises(InputError, match=r"keypoint\(s\) fin not in the file"):
         import_kinematics(tmp_path / "p.csv", "csv", settings(fps=None, keypoints=("k0", "fin")))
     bad = dict(cols)
@@ -266,15 +270,17 @@ def test_library_and_workflow_share_the_import_defaults():
     cfg = yaml.safe_load((Path(__file__).parents[1] / "config/config.yaml").read_text())["import_kinematics"]
     defaults = ImportSettings()
     for key, value in cfg.items():
-        assert getattr(defaults, key) == value, key
+        got = getattr(defaults, key)
+        assert (list(got) if isinstance(got, tuple) else got) == value, key
 
 
-def test_smoothing_longer_than_a_tenth_of_the_beat_warns():
-    t = np.arange(200) / FPS  # 3.2 beats (the fixture's 60 frames hold less than one: no period, no warning)
+@pytest.mark.parametrize("frames", [200, 30])  # 3.2 beats, and less than half a beat (no period in it)
+def test_smoothing_longer_than_a_tenth_of_the_beat_warns_on_records_of_any_length(frames):
+    t = np.arange(frames) / FPS
     pixels = midline(np.linspace(0.0, L, len(KEYS)), t) / SCALE
     tr = Tracks(t, pixels, np.full(pixels.shape[:2], 0.98), list(KEYS), "test")
     period = 1.0 / 8.0  # the midline's beat frequency [Hz]
-    with pytest.warns(UserWarning, match="more than a tenth of the beat period"):
+    with pytest.warns(UserWarning, match=r"damps the tail's swing to \d+.* % of its range"):
         clean(tr, settings(smoothing=0.2 * period))
     import warnings as _w
 
@@ -311,3 +317,64 @@ def test_deeplabcut_frame_index_is_used(motion, tmp_path):
     skipped.to_hdf(tmp_path / "skipped.h5", key="df_with_missing", mode="w")
     h5 = import_kinematics(tmp_path / "skipped.h5", "dlc", settings())
     np.testing.assert_array_equal(h5.centreline.values, kin.centreline.values)
+
+
+def test_too_few_keypoints_for_the_basis_are_refused(motion, tmp_path):
+    """Three keypoints per frame: the midline through them put the curvature peak at 5.8 times the
+    true one (issue 34); refused below import_kinematics.min_keypoints."""
+    t, keys, _, _ = motion
+    np.save(tmp_path / "three.npy", keys[:, [0, 4, 9]])
+    with pytest.raises(InputError, match="3 keypoints per frame; a midline needs at least 6"):
+        import_kinematics(tmp_path / "three.npy", "npy", settings(scale=1.0, y_down=False, keypoints=None))
+    np.save(tmp_path / "six.npy", keys[:, [0, 2, 4, 6, 8, 9]])
+    import_kinematics(tmp_path / "six.npy", "npy", settings(scale=1.0, y_down=False, keypoints=None))
+
+
+def test_keypoints_listed_tail_first_are_refused(motion, tmp_path):
+    t, keys, _, _ = motion
+    np.save(tmp_path / "k.npy", keys)
+    ok = settings(scale=1.0, y_down=False, keypoints=None)
+    import_kinematics(tmp_path / "k.npy", "npy", ok)
+    np.save(tmp_path / "rev.npy", keys[:, ::-1])
+    with pytest.raises(InputError, match="look listed tail first. List them snout first"):
+        import_kinematics(tmp_path / "rev.npy", "npy", ok)
+    import_kinematics(tmp_path / "rev.npy", "npy", settings(scale=1.0, y_down=False, keypoints=None, check_order=False))
+
+
+def test_a_body_length_no_fish_has_is_refused(motion, tmp_path):
+    """--scale left out: pixels taken for metres, a 400 m long body (issue 34)."""
+    t, _, pixels, _ = motion
+    np.save(tmp_path / "px.npy", pixels)
+    with pytest.raises(InputError, match=r"the body is 400 m long .* is the scale .* given\?"):
+        import_kinematics(tmp_path / "px.npy", "npy", settings(scale=1.0, keypoints=None))
+    import_kinematics(tmp_path / "px.npy", "npy", settings(keypoints=None))  # with the scale: 4 mm
+
+
+def test_a_non_numeric_cell_of_a_deeplabcut_csv_is_named(motion, tmp_path):
+    pytest.importorskip("movement")
+    t, keys, pixels, lik = motion
+    write_dlc_csv(tmp_path / "a.csv", pixels, lik)
+    lines = (tmp_path / "a.csv").read_text().splitlines()
+    cells = lines[10].split(",")
+    cells[4] = "abc"  # keypoint k1's x in data row 8
+    lines[10] = ",".join(cells)
+    (tmp_path / "bad.csv").write_text("\n".join(lines) + "\n")
+    with pytest.raises(InputError, match=r"bad.csv: keypoint 'k1', data row 8: position 'abc' is not a number"):
+        import_kinematics(tmp_path / "bad.csv", "dlc", settings())
+
+
+def test_the_head_frames_smoothing_spline_that_damps_the_motion_warns():
+    """frames.smoothing 1e3 with the spline scheme took the tail's angle swing from 0.163 to 0.0023
+    rad (issue 34); a penalty that keeps it does not warn."""
+    import warnings as _w
+
+    from fishbeam.stages.frames import fictitious
+    from fishbeam.validation.reference.larva import LarvaTrial
+
+    larva = LarvaTrial(n_s=41, cycles=0.5)  # less than a beat: no period to compare with
+    kin, morph = larva.kinematics(), larva.morphology()
+    with pytest.warns(UserWarning, match=r"frames.smoothing 1000 .* damps the tail's swing to \d"):
+        fictitious(kin, morph, derivative_scheme="spline", smoothing=1e3)
+    with _w.catch_warnings():
+        _w.simplefilter("error")
+        fictitious(kin, morph, derivative_scheme="spline", smoothing=1e-12)

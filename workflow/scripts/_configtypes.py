@@ -28,18 +28,16 @@ def _scalar(text: str, types: set):
     low = text.strip().lower()
     if "boolean" in types and (low in _TRUE or low in _FALSE):
         return low in _TRUE
-    if "integer" in types:
-        try:
-            return int(low)
-        except ValueError:
-            pass
-    if "number" in types:
+    if types & {"integer", "number"}:
         try:
             value = float(low)
         except ValueError:
             return text
-        if math.isfinite(value):
-            return int(value) if "integer" in types and value.is_integer() else value
+        if not math.isfinite(value):
+            return text
+        if "integer" in types and value.is_integer():
+            return int(value)
+        return value if "number" in types else text
     return text
 
 

@@ -30,6 +30,16 @@ def swing(signal) -> float:
     return float(np.max(np.ptp(x.reshape(x.shape[0], -1), axis=0)))
 
 
+def _detrended(times, signal):
+    """The signal less its least-squares straight line in time (a smoothing may keep a record's
+    trend, shorter than a beat, while it removes the undulation about it)."""
+    x = np.asarray(signal, float).reshape(np.size(times), -1)
+    t = np.asarray(times, float)
+    A = np.stack([np.ones_like(t), t - t.mean()], -1)
+    coef, *_ = np.linalg.lstsq(A, x, rcond=None)
+    return x - A @ coef
+
+
 def smoothing_damping_bound(fraction) -> float:
     """The swing ratio a Gaussian smoothing of ``fraction`` of a period leaves of a sinusoid,
     ``exp(-(2 pi fraction)^2 / 2)``: 0.82 for a tenth of a period."""
@@ -37,12 +47,12 @@ def smoothing_damping_bound(fraction) -> float:
 
 
 def warn_smoothing(times, raw, smoothed, max_fraction, what):
-    """Warn when a smoothing damps a signal's swing (``raw`` against ``smoothed``, time first) as
-    much as a Gaussian smoothing longer than ``max_fraction`` of a beat damps a sinusoid, with the
-    beat period where the record shows one. Works on records of any length: the swing lost is
-    measured, not inferred from a period (a record shorter than a beat has none). Returns the
-    ratio of the swings."""
-    before, after = swing(raw), swing(smoothed)
+    """Warn when a smoothing damps a signal's swing about its straight-line trend (``raw`` against
+    ``smoothed``, time first) as much as a Gaussian smoothing longer than ``max_fraction`` of a
+    beat damps a sinusoid, with the beat period where the record shows one. Works on records of
+    any length: the swing lost is measured, not inferred from a period (a record shorter than a
+    beat has none). Returns the ratio of the swings."""
+    before, after = swing(_detrended(times, raw)), swing(_detrended(times, smoothed))
     ratio = after / before if before > 0 else 1.0
     bound = smoothing_damping_bound(max_fraction)
     if ratio < bound:

@@ -72,7 +72,7 @@ def gather_ibamr(chunks, interior_misfit=INTERIOR_MISFIT, max_time_offset_fracti
     """
     ds = concat_chunks(chunks)
     control = bool(ds.attrs.get("control_volume", 0))
-    offset, how = time_offset(ds, interior_misfit)
+    offset, how = time_offset(ds)  # measured where the interior follows the body, whatever is accepted
     ds.attrs["kinematics_time_offset"] = f"{offset:.6g} s ({how})" if offset is not None else how
     reference = float(ds.attrs.get("time_offset_reference", np.nan))
     if offset is not None and abs(offset) > max_time_offset_fraction * reference:
@@ -172,6 +172,8 @@ def gather_ibamr(chunks, interior_misfit=INTERIOR_MISFIT, max_time_offset_fracti
         **ds.attrs,
     )
     out.attrs["surface_offset_in_finest_cells"] = float(ds.attrs["surface_offset_in_finest_cells"])
+    if "probe_shift" in ds.coords:
+        out = out.assign_coords(probe_shift=ds.probe_shift)
     if excluded:
         out.attrs["dumps_excluded"] = (
             f"t = {', '.join(excluded)}: the fluid is at rest while the body moves (an impulsive start); "
