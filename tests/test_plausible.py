@@ -5,7 +5,6 @@ model cannot see is warned about; outputs that cannot be written are named with 
 Each case is one of the issue's rows: the bundled larva's inputs with one thing changed. Every
 test fails on 543c4f2, where the case ran through with exit 0 (or a traceback)."""
 
-import errno
 import subprocess
 import sys
 import warnings
@@ -349,15 +348,19 @@ def test_a_full_disk_is_named_and_leaves_nothing(small_disk):
     assert not list(small_disk.iterdir())
 
 
-def test_an_unwritable_folder_is_named(tmp_path, monkeypatch):
-    import tempfile
-
-    def refuse(*a, **k):
-        raise PermissionError(errno.EACCES, "Permission denied", str(tmp_path / "ro"))
-
-    monkeypatch.setattr(tempfile, "mkstemp", refuse)
-    with pytest.raises(OutputError, match=r"ro/power.nc: cannot be written: .*Permission denied"):
-        save_dataset(xr.Dataset({"x": ("a", [1.0])}), tmp_path / "ro" / "power.nc", "test")
+def test_a_read_only_folder_is_named(tmp_path):
+    """A results folder on a read-only file system (a tmpfs mounted read-only: even root cannot
+    write there): the file and the cause, no traceback of tempfile's."""
+    mnt = tmp_path / "ro"
+    mnt.mkdir()
+    r = subprocess.run(["mount", "-t", "tmpfs", "-o", "ro,size=64k", "tmpfs", str(mnt)], capture_output=True)
+    if r.returncode:
+        pytest.skip(f"cannot mount a tmpfs here: {r.stderr.decode().strip()}")
+    try:
+        with pytest.raises(OutputError, match=r"ro/power.nc: cannot be written: the folder .*ro is not writable"):
+            save_dataset(xr.Dataset({"x": ("a", [1.0])}), mnt / "power.nc", "test")
+    finally:
+        subprocess.run(["umount", "-l", str(mnt)], check=True)
 
 
 def test_an_output_that_is_a_folder_is_named(tmp_path):

@@ -39,10 +39,13 @@ def _write_failure(path, exc) -> OutputError:
         free = shutil.disk_usage(folder).free
     except OSError:
         free = None
-    if isinstance(exc, OSError) and exc.errno == errno.ENOSPC or (free is not None and free < 1 << 20):
+    code = exc.errno if isinstance(exc, OSError) else None
+    if code == errno.ENOSPC:
         why = f"the disk is full ({free if free is not None else 0} bytes free in {folder})"
-    elif not os.access(folder, os.W_OK):
+    elif code in (errno.EROFS, errno.EACCES, errno.EPERM) or not os.access(folder, os.W_OK):
         why = f"the folder {folder} is not writable"
+    elif free is not None and free < 1 << 20:  # netCDF4's "HDF error" hides the errno
+        why = f"the disk is full ({free} bytes free in {folder})"
     else:
         why = f"{type(exc).__name__}: {exc}"
     return OutputError(f"{path}: cannot be written: {why}; nothing was left behind")
