@@ -375,15 +375,19 @@ def dump_terms(
     u_f, gu, lu = _sample(u_sampler, centres, True, "the offset surface's face centres")
     checks.levels(np.minimum(lp, lu), dump.n_levels - 1, source)
     p = (p[:, 0] - p0) * units.pressure
+    misfit = interior_velocity_misfit(u_sampler, ki, t, units)
     # the same misfit with the kinematics shifted in time: where the interior follows the body, its
     # minimum says whether kinematics and dumps are in step (fishbeam.fluid.ibamr.gather)
     shifted = np.array(
         [
-            interior_velocity_misfit(u_sampler, ki, t + tau, units) if ki.t[0] <= t + tau <= ki.t[-1] else np.nan
+            misfit
+            if tau == 0
+            else interior_velocity_misfit(u_sampler, ki, t + tau, units)
+            if ki.t[0] <= t + tau <= ki.t[-1]
+            else np.nan
             for tau in probe_shifts
         ]
     )
-    misfit = interior_velocity_misfit(u_sampler, ki, t, units)
     t_p, t_f = traction(p, gu * units.velocity_gradient, mesh.face_normals, viscosity)
     area = mesh.area_faces[:, None]
     f_p, f_f = t_p * area, t_f * area
