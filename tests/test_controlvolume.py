@@ -68,7 +68,7 @@ def test_offset_surface_stays_at_the_offset_around_a_tail_edge_and_a_snout(offse
     to 0.68 of the offset."""
     from scipy.spatial import cKDTree
 
-    from fishbeam.body.eel3d import half_height, half_width
+    from fishbeam.adapters.eel3d import half_height, half_width
 
     s = np.linspace(0, 1, 65)
     w, h = 2 * half_width(s), 2 * half_height(s)
@@ -294,7 +294,7 @@ def test_balance_of_a_known_field_around_the_real_eel_motion(tmp_path):
     and the gather leaves it out of the forces and of every time derivative."""
     from pathlib import Path
 
-    from fishbeam.body.eel3d import eel_inputs, table_names
+    from fishbeam.adapters.eel3d import eel_inputs, table_names
     from fishbeam.body.frames import head_frame
     from fishbeam.validation.reference.dumps import uniform_hierarchy, write_dumps
 

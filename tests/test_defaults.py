@@ -8,7 +8,7 @@ import yaml
 from conftest import ROOT
 
 from fishbeam.body.plausibility import Plausibility
-from fishbeam.body.trackers import ImportSettings
+from fishbeam.adapters.trackers import ImportSettings
 from fishbeam.fluid.ibamr.extraction import ControlVolume, GridChecks, IBAMRCase, PressureReference, SurfaceParameters
 from fishbeam.fluid.ibamr.surface import body_surface
 from fishbeam.fluid.precomputed import precomputed

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fishbeam.body.eel3d import EelRun, eel_inputs, read_vertex, structure_volume, table_names
+from fishbeam.adapters.eel3d import EelRun, eel_inputs, read_vertex, structure_volume, table_names
 from fishbeam.fluid.ibamr.extraction import IBAMRCase, SurfaceParameters, finest_cell
 from fishbeam.units import CFDUnits
 from fishbeam.fluid.ibamr.reader import list_dumps

@@ -10,7 +10,7 @@ import pytest
 
 from fishbeam.io import InputError
 from fishbeam.body.kinematics import check_arc_length
-from fishbeam.body.trackers import ImportSettings, Tracks, clean, import_kinematics, resample
+from fishbeam.adapters.trackers import ImportSettings, Tracks, clean, import_kinematics, resample
 
 L = 4e-3  # body length [m]
 FPS = 500.0

@@ -127,7 +127,7 @@ def test_intervals_are_calibrated_on_the_reference_swimmer(swimmer):
     for seed in range(20):
         rng = np.random.default_rng(1000 + seed)
         record = unc.perturbed(ref[["centreline"]], noise.sample(ref.time.values, ref.s.values, rng))
-        nominal = unc._quantities(solve(record))
+        nominal = unc.quantities(solve(record))
         ens = unc.tracking_ensemble(record, noise, 40, seed, solve)
         for q in unc.QUANTITIES:
             b = unc.bootstrap_interval(nominal[q], ens[q], 0.9)

@@ -279,7 +279,7 @@ def test_library_edit_reruns_exactly_the_rules_that_import_it(ran):
         "fluid/ibamr/controlvolume.py",
         "fluid/dataset.py",
         "stages/frames.py",
-        "body/eel3d.py",
+        "adapters/eel3d.py",
     } <= set(modules)
     # the head-frame stage runs nothing of the fluid package (IBAMR reader, sampler, surface, ...)
     assert not any(m.startswith("fluid/") for m in imports["fictitious_forces"])
@@ -529,7 +529,8 @@ def test_uncertainty_refuses_a_nominal_result_its_inputs_do_not_give(ran):
 
     from fishbeam.fluid.reduced_order import ResistiveCoefficients
     from fishbeam.stages.trial import open_trial
-    from fishbeam.mechanics.uncertainty import TrackingNoise, trial_uncertainty
+    from fishbeam.mechanics.uncertainty import TrackingNoise
+    from fishbeam.stages.uncertainty import trial_uncertainty
     from fishbeam.io import InputError
 
     project, _ = ran

@@ -8,11 +8,11 @@ is reported.
 
 ``fishbeam import-kinematics FILE --format dlc|sleap|csv|npy [--settings YAML] [options] -o OUT``:
 ``kinematics.nc`` from a tracker's midline keypoints (DeepLabCut, SLEAP, plain CSV or NumPy), see
-:mod:`fishbeam.body.trackers`; every option is also a key of the settings file.
+:mod:`fishbeam.adapters.trackers`; every option is also a key of the settings file.
 
 ``fishbeam eel3d-inputs RUN_DIR OUT_DIR``: ``kinematics.nc`` and ``morphology.nc`` of a run of
 IBAMR's ConstraintIB eel3d example (its input file, ``eel3d.vertex``, ``console.log``, the
-``Eel3d/`` tables and a ``viz_*`` dump folder in RUN_DIR), see :mod:`fishbeam.body.eel3d`.
+``Eel3d/`` tables and a ``viz_*`` dump folder in RUN_DIR), see :mod:`fishbeam.adapters.eel3d`.
 """
 
 from __future__ import annotations
@@ -21,8 +21,8 @@ import argparse
 import json
 import sys
 
-from fishbeam.body.eel3d import eel_inputs, table_names
-from fishbeam.body.trackers import FORMATS, import_kinematics, settings_from_mapping
+from fishbeam.adapters.eel3d import eel_inputs, table_names
+from fishbeam.adapters.trackers import FORMATS, import_kinematics, settings_from_mapping
 from fishbeam.fluid.ibamr.reader import VisItDump, list_dumps
 from fishbeam.io import InputError, OutputError, save_dataset
 

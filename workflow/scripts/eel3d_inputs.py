@@ -2,7 +2,7 @@
 
 from _common import setup_logging
 
-from fishbeam.body.eel3d import eel_inputs
+from fishbeam.adapters.eel3d import eel_inputs
 from fishbeam.io import save_dataset
 
 log = setup_logging(snakemake)

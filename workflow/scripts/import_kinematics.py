@@ -1,9 +1,9 @@
-"""A trial's kinematics.nc from its tracker file (fishbeam.body.trackers)."""
+"""A trial's kinematics.nc from its tracker file (fishbeam.adapters.trackers)."""
 
 from _common import setup_logging
 
 from fishbeam.io import save_dataset
-from fishbeam.body.trackers import import_kinematics, settings_from_mapping
+from fishbeam.adapters.trackers import import_kinematics, settings_from_mapping
 
 log = setup_logging(snakemake)
 p = snakemake.params

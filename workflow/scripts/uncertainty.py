@@ -9,7 +9,8 @@ from fishbeam.body.plausibility import check_tracking_noise
 from fishbeam.io import save_dataset
 from fishbeam.fluid.reduced_order import ResistiveCoefficients
 from fishbeam.stages.trial import TrialChecks, open_trial
-from fishbeam.mechanics.uncertainty import TrackingNoise, trial_uncertainty
+from fishbeam.mechanics.uncertainty import TrackingNoise
+from fishbeam.stages.uncertainty import trial_uncertainty
 
 log = setup_logging(snakemake)
 p, i = snakemake.params, snakemake.input

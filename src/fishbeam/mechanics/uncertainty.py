@@ -1,7 +1,8 @@
 """How much of an N, Q, M map is real: uncertainty from tracking noise, surface offset and basis.
 
-Three sources, each propagated through the same stages as the trial itself and reported
-separately, then combined:
+The statistics of three sources, each propagated through the same stages as the trial itself
+(:func:`fishbeam.stages.uncertainty.trial_uncertainty` runs them) and reported separately, then
+combined:
 
 ``tracking``  Monte Carlo over the measured centreline: noise of a stated size is added
               (:class:`TrackingNoise`), and every sample goes again through the head frame, the
@@ -23,8 +24,6 @@ of squares of the sources' half-widths.
 
 from __future__ import annotations
 
-import warnings
-
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,11 +32,7 @@ from scipy.interpolate import make_interp_spline
 from scipy.ndimage import gaussian_filter1d
 from scipy.special import ndtri
 
-from fishbeam.fluid.reduced_order import ResistiveCoefficients
 from fishbeam.io import InputError, attrs
-from fishbeam.stages.fluid import fluid_forces
-from fishbeam.stages.frames import fictitious
-from fishbeam.stages.inverse import internal_forces
 
 QUANTITIES = {"normal_force": "N", "shear_force": "N", "bending_moment": "N m"}
 COMPONENTS = ("x", "y", "z")
@@ -109,7 +104,8 @@ def perturbed(kin: xr.Dataset, noise: np.ndarray) -> xr.Dataset:
     return out.assign_coords(component=list(COMPONENTS))
 
 
-def _quantities(ds: xr.Dataset) -> dict:
+def quantities(ds: xr.Dataset) -> dict:
+    """N, Q and M of an ``internal_forces.nc``-like dataset as (time, s) arrays."""
     return {q: ds[q].transpose("time", "s").values for q in QUANTITIES}
 
 
@@ -127,7 +123,7 @@ def tracking_ensemble(kin, noise: TrackingNoise, n_samples: int, seed: int, solv
     out = {q: [] for q in QUANTITIES}
     step = max(1, n_samples // 10)
     for k in range(n_samples):
-        res = _quantities(solve(perturbed(kin, noise.sample(t, s, rng))))
+        res = quantities(solve(perturbed(kin, noise.sample(t, s, rng))))
         for q in QUANTITIES:
             out[q].append(res[q])
         if progress and ((k + 1) % step == 0 or k + 1 == n_samples):
@@ -215,93 +211,3 @@ def coverage(truth, lower, upper, mask=None) -> float:
     """Fraction of values of ``truth`` inside [lower, upper] (where ``mask``)."""
     inside = (truth >= lower) & (truth <= upper)
     return float(inside[mask].mean() if mask is not None else inside.mean())
-
-
-def trial_uncertainty(
-    kin,
-    morph,
-    fluid: xr.Dataset,
-    nominal: xr.Dataset,
-    *,
-    source: str,
-    frames: dict,
-    inverse: dict,
-    settings: dict,
-    fluid_params: dict | None = None,
-    reduced: ResistiveCoefficients | None = None,
-    offset_fluids: dict | None = None,
-    progress=None,
-) -> xr.Dataset:
-    """``uncertainty.nc`` of a trial: the three sources through the trial's own stages.
-
-    Parameters
-    ----------
-    kin, morph, fluid, nominal : the trial's kinematics, morphology, ``fluid_forces.nc`` and
-        ``internal_forces.nc`` (the nominal result, checked against its inputs)
-    source : the trial's fluid source; ``rft``/``ebt`` forces are recomputed for every noisy copy
-        (they depend on the kinematics), CFD forces are the same for every copy
-    frames, inverse : the trial's ``frames`` and ``inverse`` settings (head_fraction, plane,
-        derivative_scheme, smoothing; n_control, spline_degree, fixed_ends, solver)
-    settings : ``level``, ``samples``, ``seed``, ``noise`` (a :class:`TrackingNoise` or None),
-        ``n_control`` (alternative control-point counts)
-    offset_fluids : {offset label: fluid_forces dataset at that offset} (IBAMR trials)
-    """
-    fluid_params = fluid_params or {}
-
-    def solve(k, n_control=inverse["n_control"], fl=None):
-        with warnings.catch_warnings():  # the trial's own stages warn about its inputs, once, in their jobs
-            warnings.simplefilter("ignore")
-            return _solve(k, n_control, fl)
-
-    def _solve(k, n_control, fl):
-        fr = fictitious(
-            k, morph, frames["head_fraction"], frames["plane"], frames["derivative_scheme"], frames["smoothing"]
-        )
-        if fl is None:
-            fl = (
-                fluid_forces(
-                    source,
-                    kin=k,
-                    frame=fr,
-                    morph=morph,
-                    reduced=reduced,
-                    derivative_scheme=frames["derivative_scheme"],
-                    **fluid_params,
-                )
-                if source in ("rft", "ebt")
-                else fluid
-            )
-        return internal_forces(
-            fr, fl, morph, n_control, inverse["spline_degree"], inverse["fixed_ends"], solver=inverse["solver"]
-        )
-
-    base = solve(kin)
-    x = _quantities(nominal)
-    for q, v in _quantities(base).items():
-        if v.shape != x[q].shape or not np.allclose(v, x[q], rtol=1e-9, atol=1e-12 * max(np.abs(v).max(), 1e-300)):
-            raise InputError(
-                f"internal_forces.nc: '{q}' differs from what its inputs (kinematics, morphology, fluid forces, "
-                "inverse settings) give now; re-run the internal_forces stage"
-            )
-    level = float(settings["level"])
-    sources = {}
-    noise = settings.get("noise")
-    if noise is not None and settings["samples"]:
-        ens = tracking_ensemble(kin, noise, int(settings["samples"]), int(settings["seed"]), solve, progress)
-        sources["tracking"] = {q: bootstrap_interval(x[q], ens[q], level) for q in QUANTITIES}
-    if offset_fluids:
-        alts = [_quantities(solve(kin, fl=f)) for f in offset_fluids.values()]
-        sources["offset"] = {q: choice_interval(x[q], [a[q] for a in alts], level) for q in QUANTITIES}
-    others = [n for n in settings.get("n_control", []) if n != inverse["n_control"]]
-    if others:
-        alts = [_quantities(solve(kin, n_control=n)) for n in others]
-        sources["basis"] = {q: choice_interval(x[q], [a[q] for a in alts], level) for q in QUANTITIES}
-    described = {
-        "level": level,
-        "samples": settings.get("samples"),
-        "seed": settings.get("seed"),
-        "noise": noise,
-        "offsets": ", ".join(map(str, offset_fluids or {})),
-        "n_control": ", ".join(map(str, [inverse["n_control"], *others])),
-    }
-    return uncertainty_dataset(nominal, sources, level, described)

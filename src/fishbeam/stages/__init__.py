@@ -8,6 +8,7 @@ follows exactly these imports, so editing the AMR sampler does not re-run the he
 ``fluid``    :func:`~fishbeam.stages.fluid.fluid_forces`: ``fluid_forces.nc`` from a trial's source
 ``inverse``  :func:`~fishbeam.stages.inverse.internal_forces`: N, Q, M (inverse dynamics)
 ``power``    :func:`~fishbeam.stages.power.power`: power, kinetic energy and its rate
+``uncertainty`` :func:`~fishbeam.stages.uncertainty.trial_uncertainty`: the bands of N, Q, M
 
 Nothing is imported here: importing one stage does not load the others.
 """
