@@ -69,7 +69,7 @@ fluid:
   velocity_variable: U
   pressure_reference: far_field # constant taken off the dumps' pressure: far_field (median on the domain's faces) | none | a number (dump units)
   dumps_per_chunk: 15         # dumps per fluid-force job (a trial's dumps split into blocks of this many)
-  job:                        # what one fluid-force job asks its scheduler for (measured: README, Benchmarks)
+  job:                        # what one fluid-force job asks its scheduler for (measured: docs/benchmarks.md)
     mem_mb: 1000              # peak 0.7 GB measured on l/250 dumps of 600 and 1800 patches
     seconds_per_dump: 20      # 2.5-3.6 s measured there; runtime = dumps in the job x this (at least 10 min)
   control_volume:             # forces on the body, not on the offset surface (moving control volume)

@@ -28,7 +28,7 @@ def test_cantilever_tip_within_bar_of_elastica(n):
     tip = ds.centreline.values[-1, -1]
     ref = c.elastica()["tip"]
     err = np.hypot(*(tip - ref)) / c.length
-    assert err < 0.002  # validation.md bar: 0.2 % of the length
+    assert err < 0.002  # the cantilever's bar (config validation.cantilever): 0.2 % of the length
     # and the root moment equals the elastica's (static equilibrium of the whole beam)
     assert ds.bending_moment.values[-1, 0] == pytest.approx(c.elastica()["root_moment"], rel=2e-3)
 

@@ -3,4 +3,4 @@ cores: 2
 printshellcmds: true
 rerun-incomplete: true
 keep-going: false
-max-checksum-file-size: 16MB  # a gather re-run byte-identical re-runs nothing after it (README, Re-running)
+max-checksum-file-size: 16MB  # a gather re-run byte-identical re-runs nothing after it (docs/workflow.md, Re-running one stage)

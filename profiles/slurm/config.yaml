@@ -7,7 +7,7 @@ latency-wait: 60              # s to wait for outputs to appear on a shared file
 retries: 1
 rerun-incomplete: true
 printshellcmds: true
-max-checksum-file-size: 16MB  # a gather re-run byte-identical re-runs nothing after it (README, Re-running)
+max-checksum-file-size: 16MB  # a gather re-run byte-identical re-runs nothing after it (docs/workflow.md, Re-running one stage)
 
 default-resources:
   slurm_account: "my_account"  # EDIT: your account (sbatch -A)

@@ -119,7 +119,7 @@ def cantilever_figure(sim, summary):
     return fig
 
 
-def swimmer_figures(ref, out):
+def swimmer_figures(ref):
     """Method Figs. S2B-E: motion, selected cycle by phase, elastic and muscle moment."""
     T = 1.0 / ref.attrs["frequency"]
     L = float(ref.s[-1])

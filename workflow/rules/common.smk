@@ -36,7 +36,6 @@ with open(Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"
 validate(config, schema="../schemas/config.schema.yaml")
 
 BASE = Path(workflow.basedir)
-LIB = BASE / "src" / "fishbeam"
 TRIAL_SCHEMA = _manifest.read_schema(BASE / "workflow" / "schemas" / "trials.schema.yaml")
 
 
@@ -62,10 +61,6 @@ TRIALS = _manifest.load_manifest(config["trials"], TRIAL_SCHEMA)  # read, typed 
 DUMPS_PER_CHUNK = config["fluid"]["dumps_per_chunk"]
 
 
-def trial(wildcards):
-    return TRIALS[wildcards.trial]
-
-
 def trial_file(column):
     return lambda w: TRIALS[w.trial][column]
 
@@ -75,10 +70,10 @@ def surface_params():
     return {k: f[k] for k in ("offset", "offset_unit", "n_segments", "rings_per_segment", "points_per_ring")}
 
 
-def control_volume_params(w):
-    """The control volume of a trial: on by default for ibamr trials (config fluid.control_volume),
-    the manifest's control_volume column overrides it per trial."""
-    row = TRIALS[w.trial]
+def control_volume_params(w, trial=None):
+    """The control volume of a trial (the job's, or ``trial``): on by default for ibamr trials
+    (config fluid.control_volume), the manifest's control_volume column overrides it per trial."""
+    row = TRIALS[trial or w.trial]
     cv = config["fluid"]["control_volume"]
     enabled = cv["enabled"] if row["control_volume"] is None else row["control_volume"]
     return {
@@ -88,6 +83,12 @@ def control_volume_params(w):
         "band_cells": cv["band_cells"],
         "body_volume": row["cfd_body_volume"],
     }
+
+
+def fluid_params(w, trial=None):
+    """The fluid of a trial (the job's, or ``trial``): its density and viscosity from the manifest."""
+    row = TRIALS[trial or w.trial]
+    return {k: row[k] for k in ("fluid_density", "viscosity")}
 
 
 def trial_units(w):
@@ -287,10 +288,6 @@ def tracking_noise_params(w):
         if row.get(col) is not None:
             tr[key] = row[col]
     return tr
-
-
-def imported_trials():
-    return [t for t, row in TRIALS.items() if row["kinematics_format"]]
 
 
 def import_settings(w):

@@ -30,7 +30,7 @@ rule fluid_forces_chunk:
         control=control_volume_params,
         variables={"pressure": config["fluid"]["pressure_variable"], "velocity": config["fluid"]["velocity_variable"]},
         pressure_reference=config["fluid"]["pressure_reference"],
-        fluid=lambda w: {k: TRIALS[w.trial][k] for k in ("fluid_density", "viscosity")},
+        fluid=fluid_params,
         units=trial_units,
         lib=lib_hash("fluid_forces_chunk.py"),
     script:
@@ -53,7 +53,7 @@ checkpoint fluid_forces:
         runtime=20,
     params:
         source=lambda w: TRIALS[w.trial]["fluid_source"],
-        fluid=lambda w: {k: TRIALS[w.trial][k] for k in ("fluid_density", "viscosity")},
+        fluid=fluid_params,
         reduced=lambda w: (config["reduced_order"] if TRIALS[w.trial]["fluid_source"] in ("rft", "ebt") else {}),
         derivative_scheme=config["frames"]["derivative_scheme"],
         units=trial_units,

@@ -188,8 +188,8 @@ rule ibamr_eel3d:
         cfg=config["validation"]["ibamr_eel3d"],
         reused=lambda w: [str(o) for o in eel3d_offset_sources()],
         surface={k: v for k, v in surface_params().items() if k not in ("offset", "offset_unit")},
-        control=lambda w: control_volume_params(type("W", (), {"trial": EEL["trial"]})),
-        fluid=lambda w: {k: TRIALS[EEL["trial"]][k] for k in ("fluid_density", "viscosity")},
+        control=lambda w: control_volume_params(w, EEL["trial"]),
+        fluid=lambda w: fluid_params(w, EEL["trial"]),
         lib=lib_hash("ibamr_eel3d.py"),
     script:
         "../scripts/ibamr_eel3d.py"
@@ -226,7 +226,7 @@ rule ibamr_eel3d_internal:
         cfg=config["validation"]["ibamr_eel3d"],
         inverse=config["inverse"],
         pressure_reference=config["fluid"]["pressure_reference"],
-        fluid=lambda w: {k: TRIALS[EEL["trial"]][k] for k in ("fluid_density", "viscosity")},
+        fluid=lambda w: fluid_params(w, EEL["trial"]),
         lib=lib_hash("ibamr_eel3d_internal.py"),
     script:
         "../scripts/ibamr_eel3d_internal.py"

@@ -27,7 +27,7 @@ rule fluid_forces_offset_chunk:
         control=control_volume_params,
         variables={"pressure": config["fluid"]["pressure_variable"], "velocity": config["fluid"]["velocity_variable"]},
         pressure_reference=config["fluid"]["pressure_reference"],
-        fluid=lambda w: {k: TRIALS[w.trial][k] for k in ("fluid_density", "viscosity")},
+        fluid=fluid_params,
         units=trial_units,
         lib=lib_hash("fluid_forces_chunk.py"),
     script:
@@ -52,7 +52,7 @@ checkpoint fluid_forces_offset:
         surface=lambda w: {**surface_params(), "offset": float(w.offset)},
         control=control_volume_params,
         variables={"pressure": config["fluid"]["pressure_variable"], "velocity": config["fluid"]["velocity_variable"]},
-        fluid=lambda w: {k: TRIALS[w.trial][k] for k in ("fluid_density", "viscosity")},
+        fluid=fluid_params,
         units=trial_units,
         lib=lib_hash("fluid_forces_offset.py"),
     script:
@@ -84,7 +84,7 @@ rule uncertainty:
         n_control=config["uncertainty"]["n_control"],
         tracking=tracking_noise_params,
         source=lambda w: TRIALS[w.trial]["fluid_source"],
-        fluid=lambda w: {k: TRIALS[w.trial][k] for k in ("fluid_density", "viscosity")},
+        fluid=fluid_params,
         reduced=lambda w: (config["reduced_order"] if TRIALS[w.trial]["fluid_source"] in ("rft", "ebt") else {}),
         units=trial_units,
         lib=lib_hash("uncertainty.py"),

@@ -37,7 +37,7 @@ case = IBAMRCase(  # the eel's fluid in IBAMR's nondimensional units; the offset
 )
 forces.update(eel3d_forces(dumps, kin, frame, morph, case=case, offsets=missing, progress=log.info))
 summary = ibamr_eel3d_study(
-    dumps, kin, frame, morph, case=case, drag_table=drag, forces=forces, window=tuple(cfg["window"]), progress=log.info
+    dumps, kin, frame, morph, case=case, drag_table=drag, forces=forces, window=tuple(cfg["window"])
 )
 for row in summary["offsets"]:
     log.info(

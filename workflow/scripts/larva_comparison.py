@@ -18,7 +18,7 @@ summary = map_differences(truth, {"cfd": cfd}, names)["cfd"]
 summary["note"] = (
     "reference: reconstruction from minus the Stokeslet line density (the truth); compared: from the "
     "forces extracted from the IBAMR-format dumps of the same regularised-Stokeslet flow. A Stokeslet's "
-    "traction spreads over a few body radii (validation.md), so the two differ by that spreading, "
+    "traction spreads over a few body radii (docs/method.md), so the two differ by that spreading, "
     "not only by extraction error."
 )
 for q in names:

@@ -12,5 +12,5 @@ log = setup_logging(snakemake)
 ref, rec = read_netcdf(snakemake.input.ref), read_netcdf(snakemake.input.rec)
 with open(snakemake.input.json) as f:
     summary = json.load(f)
-plots.save(plots.swimmer_figures(ref, rec), snakemake.output.s2, snakemake.output.s2pdf)
+plots.save(plots.swimmer_figures(ref), snakemake.output.s2, snakemake.output.s2pdf)
 plots.save(plots.reconstruction_figure(rec, summary), snakemake.output.png, snakemake.output.pdf)

@@ -72,7 +72,6 @@ def ibamr_eel3d_study(
     drag_table,
     forces,
     window=(0.04, 0.2),
-    progress=None,
 ):
     """Net fluid force on IBAMR's eel against IBAMR's own momentum-balance force.
 

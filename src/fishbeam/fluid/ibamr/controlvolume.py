@@ -6,9 +6,12 @@ the force of the fluid on the body. The momentum balance of the shell gives it (
 2017, J. Comput. Phys. 347, applied here to the body-conforming volume inside ``S`` cut into the
 same segments as the faces):
 
-    F_body = F_S - Flux_S - d/dt (P_inside - P_body)
+    F_body = F_S - Flux_S + F_annulus - d/dt (P_inside - P_body)
 
 * ``F_S``: traction over ``S`` (:mod:`fishbeam.fluid.ibamr.traction`);
+* ``F_annulus``: per segment, the stress and momentum the segment's shell gets from its
+  neighbours through the annular faces between the skin and ``S`` at the segment's edges (zero
+  over the whole body; the gather, :func:`fishbeam.fluid.ibamr.gather.gather_ibamr`, adds it);
 * ``Flux_S = oint rho u ((u - u_S) . n) dA``: momentum carried through ``S``, which moves with
   the body at ``u_S`` (:func:`momentum_flux`);
 * ``P_inside = int rho u dV``: the Eulerian momentum of everything inside ``S``, body region
@@ -590,10 +593,6 @@ def time_rate(values, t):
         d = (v[1] - v[0]) / (t[1] - t[0])
         return np.stack([d, d]), ["forward2", "backward2"]
 
-    out = np.empty_like(v)
-    schemes = []
-    for i in range(nt):
-        i0, c = three_point(t, i)
-        out[i] = np.tensordot(c, v[i0 : i0 + 3], axes=1)
-        schemes.append("forward3" if i == 0 else "backward3" if i == nt - 1 else "central3")
-    return out, schemes
+    # numpy's second-order gradient on uneven steps is exactly these three-point formulas
+    schemes = ["forward3"] + ["central3"] * (nt - 2) + ["backward3"]
+    return np.gradient(v, t, axis=0, edge_order=2), schemes

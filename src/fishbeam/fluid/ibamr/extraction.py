@@ -8,7 +8,7 @@ converted to SI with the trial's CFD units, turned into traction (S1-S3,
 :mod:`fishbeam.fluid.ibamr.traction`) and grouped into body segments. With the control volume on
 (:mod:`fishbeam.fluid.ibamr.controlvolume`), the same dump also gives the momentum flux through the moving
 surface, the Eulerian momentum inside it and the body's own momentum; their time derivative is
-taken across dumps when the chunks are gathered (:func:`fishbeam.fluid.dataset.gather_ibamr`), so the
+taken across dumps when the chunks are gathered (:func:`fishbeam.fluid.ibamr.gather.gather_ibamr`), so the
 answer does not depend on how the dumps were split into chunks.
 
 Everything here is in the world frame; the head-frame rotation happens once, downstream.

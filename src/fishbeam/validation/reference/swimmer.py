@@ -3,7 +3,7 @@
 A free-free Hookean beam driven by the fluid forces S34-S35 and the muscle actuation S36,
 integrated with :mod:`fishbeam.mechanics.forward` until the motion is periodic; one cycle is then kept.
 
-Reading of S36 (see docs/validation.md): ``A_m sin(2 pi f t) [1 + sin(2 pi s/l - pi/2)]`` is the
+Reading of S36 (docs/method.md, "Reference swimmer and S36"): ``A_m sin(2 pi f t) [1 + sin(2 pi s/l - pi/2)]`` is the
 muscle's contribution to the internal bending moment [N m] (``muscle="bending_moment"``, the
 default), which vanishes at both ends so that the free-end conditions M*(0) = M*(l) = 0 hold.
 Read literally as a distributed moment per unit length [N] (``muscle="distributed"``), its net
