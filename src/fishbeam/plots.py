@@ -430,7 +430,7 @@ def ibamr_force_figure(summary):
 
 def uncertainty_figure(unc, period, length, nondimensional=False, positions=(0.25, 0.5, 0.75)):
     """The bending moment at a few body positions over time with its bands (combined, and each
-    source), and the map of the combined band width relative to the peak |M|."""
+    source), and the map of the combined band width relative to the peak ``|M|``."""
     fig, axs = plt.subplots(1, 2, figsize=(13, 4.8), gridspec_kw={"width_ratios": [1.4, 1]})
     t = unc.time.values
     tt = (t - t[0]) / period if period else t - t[0]

@@ -62,6 +62,8 @@ class Tracks:
 class ImportSettings:
     """How tracks become kinematics (see the module docstring).
 
+    Attributes
+    ----------
     fps : frames per second (required unless the file has a ``time`` column) [Hz]
     scale : metres per file unit (pixel) [m]
     y_down : the file's y axis points down (image coordinates): flip it
@@ -69,7 +71,7 @@ class ImportSettings:
     individual : the animal to take (None: the only one)
     n_nodes : centreline nodes of the output
     length : body length [m] (None: the median frame's midline length)
-    length_tolerance : largest accepted |frame length / l - 1|
+    length_tolerance : largest accepted ``|frame length / l - 1|``
     min_likelihood : points below it become gaps (0: keep all; 0.6 as in the workflow's config)
     max_gap : longest gap filled [frames]
     smoothing : Gaussian standard deviation in time [s] (0: none)

@@ -2,15 +2,15 @@
 
 Schemes (``scheme`` argument, configurable per workflow run):
 
-``central``   second-order finite differences (``numpy.gradient``, second-order one-sided at the
-              ends); the default for clean data.
-``spline``    a cubic smoothing spline per signal (``scipy.interpolate.make_smoothing_spline``
-              with penalty ``smoothing``; with 0, a quintic interpolating spline), differentiated
-              analytically; for noisy
-              measured kinematics.
-``backward``  backward differences, consistent with a backward-Euler simulation
-              (``a_i = (x_i - 2 x_{i-1} + x_{i-2}) / dt^2``); first order, meant for validating
-              against data made by :mod:`fishbeam.mechanics.forward`.
+- ``central``: second-order finite differences (``numpy.gradient``, second-order one-sided at the
+  ends); the default for clean data.
+- ``spline``: a cubic smoothing spline per signal (``scipy.interpolate.make_smoothing_spline``
+  with penalty ``smoothing``; with 0, a quintic interpolating spline), differentiated
+  analytically; for noisy
+  measured kinematics.
+- ``backward``: backward differences, consistent with a backward-Euler simulation
+  (``a_i = (x_i - 2 x_{i-1} + x_{i-2}) / dt^2``); first order, meant for validating
+  against data made by :mod:`fishbeam.mechanics.forward`.
 """
 
 from __future__ import annotations

@@ -29,6 +29,8 @@ __all__ = ["Plausibility", "check_morphology", "check_materials", "motion_descri
 class Plausibility:
     """What a fish in water can be (the config's ``checks:``; ranges are ``(low, high)``).
 
+    Attributes
+    ----------
     section_fraction_range : largest section width and height over the body length
     section_ellipse_factor : a given ``area`` or ``second_moment`` (integrated along the body)
         within this factor of the ellipse of the section's width and height

@@ -8,11 +8,11 @@ rotation happens once, in the inverse stage, with the frame of ``fictitious_forc
 
 Sources (manifest column ``fluid_source``):
 
-``ibamr``        IBAMR VisIt dumps, per chunk (:func:`fishbeam.fluid.ibamr.extraction.ibamr_chunk`),
-                 gathered by :func:`fishbeam.fluid.ibamr.gather.gather_ibamr` (which takes the control
-                 volume's time derivatives)
-``precomputed``  a NetCDF file of forces computed elsewhere (:func:`fishbeam.fluid.precomputed.precomputed`)
-``rft``, ``ebt`` reduced-order models from the kinematics (:mod:`fishbeam.fluid.reduced_order`)
+- ``ibamr``: IBAMR VisIt dumps, per chunk (:func:`fishbeam.fluid.ibamr.extraction.ibamr_chunk`),
+  gathered by :func:`fishbeam.fluid.ibamr.gather.gather_ibamr` (which takes the control
+  volume's time derivatives)
+- ``precomputed``: a NetCDF file of forces computed elsewhere (:func:`fishbeam.fluid.precomputed.precomputed`)
+- ``rft``, ``ebt``: reduced-order models from the kinematics (:mod:`fishbeam.fluid.reduced_order`)
 """
 
 from __future__ import annotations

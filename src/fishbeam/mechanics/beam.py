@@ -7,7 +7,7 @@ disagree on a sign. Conventions (spec section 2): the reference configuration is
 ``Q`` the shear force; ``M`` the bending moment, counter-clockwise positive; ``theta`` the
 section angle (S6).
 
-The equations of motion S10-S12 are written in conservation form
+The equations of motion S10-S12 are written in conservation form::
 
     rho A d2r/dt2 = dF/ds + f,            F = (-N cos(theta) + Q sin(theta),
                                                -N sin(theta) - Q cos(theta))      (S10, S11)
@@ -25,7 +25,7 @@ def section_angle(dx_ds, dy_ds):
     """Section angle theta [rad] from the centreline tangent (S6).
 
     ``dx_ds = 1 + dxi/ds`` and ``dy_ds = deta/ds``; ``arctan2`` keeps the right quadrant, which
-    the arctan of the quotient in S6 does only for |theta| < pi/2.
+    the arctan of the quotient in S6 does only for ``|theta| < pi/2``.
     """
     return np.arctan2(dy_ds, dx_ds)
 

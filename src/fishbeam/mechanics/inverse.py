@@ -10,10 +10,10 @@ The problem is made nondimensional so that no balance dominates by its units: co
 ``N`` and ``Q`` in units of a force scale ``F``, of ``M`` in ``F l``; force residuals in ``F / l``,
 moment residuals in ``F``. Two solvers give the same answer:
 
-``lm``      the method's: Levenberg-Marquardt per time step (``scipy.optimize.least_squares``),
-            treating the residuals as a general non-linear function;
-``linear``  the residuals are affine in the control values, so all time steps are one batched
-            linear least-squares problem, solved through its normal equations.
+- ``lm``: the method's: Levenberg-Marquardt per time step (``scipy.optimize.least_squares``),
+  treating the residuals as a general non-linear function;
+- ``linear``: the residuals are affine in the control values, so all time steps are one batched
+  linear least-squares problem, solved through its normal equations.
 """
 
 from __future__ import annotations

@@ -4,16 +4,16 @@ The statistics of three sources, each propagated through the same stages as the 
 (:func:`fishbeam.stages.uncertainty.trial_uncertainty` runs them) and reported separately, then
 combined:
 
-``tracking``  Monte Carlo over the measured centreline: noise of a stated size is added
-              (:class:`TrackingNoise`), and every sample goes again through the head frame, the
-              fictitious forces, (for reduced-order trials) the fluid forces, and the inverse,
-              with the trial's own derivative scheme and smoothing. The interval is the basic
-              (bias-corrected) bootstrap interval about the nominal result: the noisy record is
-              itself one draw of the noise, so the spread of the re-noised results about the
-              nominal one stands for the spread of the nominal one about the truth,
-              ``[2 x - q_hi, 2 x - q_lo]`` with ``q`` the samples' quantiles.
-``offset``    (IBAMR trials) the fluid forces at other surface offsets, through the inverse;
-``basis``     other numbers of spline control points.
+- ``tracking``: Monte Carlo over the measured centreline: noise of a stated size is added
+  (:class:`TrackingNoise`), and every sample goes again through the head frame, the
+  fictitious forces, (for reduced-order trials) the fluid forces, and the inverse,
+  with the trial's own derivative scheme and smoothing. The interval is the basic
+  (bias-corrected) bootstrap interval about the nominal result: the noisy record is
+  itself one draw of the noise, so the spread of the re-noised results about the
+  nominal one stands for the spread of the nominal one about the truth,
+  ``[2 x - q_hi, 2 x - q_lo]`` with ``q`` the samples' quantiles.
+- ``offset``: (IBAMR trials) the fluid forces at other surface offsets, through the inverse;
+- ``basis``: other numbers of spline control points.
 
 For the two choice sources the standard deviation is that of the set of results (nominal
 included, ``ddof = 1``) and the interval ``x +- z sd`` with ``z`` the normal quantile of the

@@ -1,5 +1,5 @@
 """The fluid-force stage (``fluid_forces.nc``) from a trial's source: IBAMR chunks gathered,
-a precomputed file, or a reduced-order model. Reading IBAMR dumps is :mod:`.ibamr`'s job."""
+a precomputed file, or a reduced-order model. Reading IBAMR dumps is :mod:`fishbeam.stages.ibamr`'s job."""
 
 from __future__ import annotations
 

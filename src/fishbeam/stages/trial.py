@@ -13,6 +13,8 @@ from fishbeam.body.plausibility import Plausibility, check_materials, check_morp
 class TrialChecks:
     """Consistency checks of a trial's files (the config's ``checks:``; relative tolerances).
 
+    Attributes
+    ----------
     arc_length_tolerance : the centreline's own length against its ``s`` coordinate
     morphology_extent_tolerance : the morphology's ``s`` range against the body's length
     time_step_tolerance : every time step of the kinematics against their median (within it: evenly

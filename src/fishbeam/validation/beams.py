@@ -112,7 +112,7 @@ def cycle_mask(ds: xr.Dataset):
 
 
 def max_error_percent(ref, rec, mask):
-    """The method's error measure: max |ref - rec| over the cycle and body, % of max |ref|."""
+    """The method's error measure: ``max |ref - rec|`` over the cycle and body, % of ``max |ref|``."""
     a, b = np.asarray(ref)[mask], np.asarray(rec)[mask]
     return float(100 * np.max(np.abs(a - b)) / np.max(np.abs(a)))
 

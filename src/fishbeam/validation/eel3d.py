@@ -79,7 +79,7 @@ def ibamr_eel3d_study(
     trial's own and the offset stage's: nothing is extracted twice). For every offset: the raw
     offset-surface traction (the method's S1-S3) and the control-volume force on the body, at
     every dump, against IBAMR's "inertia force" (x, y), the rate of the free body's momentum;
-    errors as |F - F_IBAMR| / max |F_IBAMR| over ``window``. Then the enclosed-momentum
+    errors as ``|F - F_IBAMR| / max |F_IBAMR|`` over ``window``. Then the enclosed-momentum
     quadrature's convergence on one dump at the largest offset (half, once and twice the
     configured points per cell; the rest of the extraction as ``case``).
     """
@@ -162,7 +162,7 @@ def ibamr_eel3d_internal_study(
 
     ``internal`` is the trial's ``internal_forces.nc`` (the inverse on the corrected fluid forces
     ``fluid``), ``internal_raw`` the inverse on the raw offset-surface traction. At every dump in
-    ``window``: the differences along s as fractions of that dump's peak |N|, |Q|, |M| from the
+    ``window``: the differences along s as fractions of that dump's peak ``|N|``, ``|Q|``, ``|M|`` from the
     flow (largest and rms), the flow route's closure at the tail (F and C there are the
     structure's net force and moment on the fluid, zero in IBAMR's own constraint-force output),
     and the fluid force per ``1 / bins`` of the length implied by the flow (the body's momentum

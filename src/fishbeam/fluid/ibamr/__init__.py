@@ -1,14 +1,14 @@
 """The IBAMR fluid source: VisIt dumps to fluid forces per unit length along the body.
 
-``reader``         IBAMR VisIt dumps (SAMRAI HDF5), read lazily, patch by patch
-``sampler``        sampling an AMR hierarchy in bricks: finest covering level, interpolation,
-                   gradients (``_kernels``: its compiled inner loop)
-``surface``        the offset body surface from centreline and sections
-``traction``       S1-S3 on faces, grouped into forces per unit length
-``controlvolume``  the force on the body: momentum flux, enclosed and body momentum, rates
-``extraction``     per dump and per chunk of dumps (the checks of grid against body)
-``gather``         chunks into fluid_forces.nc, with the control volume's time derivatives
-``flowroute``      N, Q, M straight from the flow (immersed-boundary force density), to validate
+- ``reader``: IBAMR VisIt dumps (SAMRAI HDF5), read lazily, patch by patch
+- ``sampler``: sampling an AMR hierarchy in bricks: finest covering level, interpolation,
+  gradients (``_kernels``: its compiled inner loop)
+- ``surface``: the offset body surface from centreline and sections
+- ``traction``: S1-S3 on faces, grouped into forces per unit length
+- ``controlvolume``: the force on the body: momentum flux, enclosed and body momentum, rates
+- ``extraction``: per dump and per chunk of dumps (the checks of grid against body)
+- ``gather``: chunks into fluid_forces.nc, with the control volume's time derivatives
+- ``flowroute``: N, Q, M straight from the flow (immersed-boundary force density), to validate
 
 Nothing is imported here.
 """

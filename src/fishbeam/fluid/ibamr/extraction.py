@@ -72,6 +72,8 @@ class GridChecks:
     config's ``checks:``); a body the grid cannot have seen (a unit mistake, a wrong dump folder)
     is refused with the numbers instead of giving forces many times too large.
 
+    Attributes
+    ----------
     min_body_cells : body length in finest cells, at least
     min_width_cells : largest section width in finest cells, at least
     finest_level_fraction : share of the offset surface's faces that must sample the finest level
@@ -217,6 +219,8 @@ class PressureReference:
 class ControlVolume:
     """The moving control volume (:mod:`fishbeam.fluid.ibamr.controlvolume`).
 
+    Attributes
+    ----------
     enabled : correct the offset-surface traction to the force on the body
     points_per_cell : quadrature points of the enclosed volume per finest grid cell, along each of
         the three directions, in the band next to the surface where the velocity varies on the grid

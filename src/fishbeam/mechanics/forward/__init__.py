@@ -22,12 +22,12 @@ output dataset).
 
 Three solvers of the same equations (``simulate(..., jacobian=...)``):
 
-``"reduced"`` (default) velocity, acceleration, angle, bending moment and shear force are
-    eliminated explicitly, Newton runs on positions and normal forces (3 unknowns per node), with a
-    banded finite-difference Jacobian over 13 column groups, reused while Newton contracts well;
-``"fast"`` the full 10-unknown system, banded Jacobian over 30 column groups (LAPACK gbtrf);
-``"method"`` the full system with every variable perturbed in turn and a dense solve, as the
-    method did.
+- ``"reduced"`` (default): velocity, acceleration, angle, bending moment and shear force are
+  eliminated explicitly, Newton runs on positions and normal forces (3 unknowns per node), with a
+  banded finite-difference Jacobian over 13 column groups, reused while Newton contracts well;
+- ``"fast"``: the full 10-unknown system, banded Jacobian over 30 column groups (LAPACK gbtrf);
+- ``"method"``: the full system with every variable perturbed in turn and a dense solve, as the
+  method did.
 
 A fourth-order discretisation of the same equations, :mod:`.hermite` (cubic Hermite elements,
 the kinematics of an ANCF cable, the whole time loop compiled by numba), is imported from its

@@ -210,8 +210,8 @@ class SeparableLoads:
         return np.stack([np.broadcast_to(np.asarray(term.factor(t), float), t.shape) for term in self.terms], -1)
 
     def profiles(self, s):
-        """Profiles at the points ``s`` (any shape): force (K, *s, 2), moment and muscle moment
-        (K, *s), tip force (K, 2)."""
+        """Profiles at the points ``s`` (any shape): force ``(K, *s, 2)``, moment and muscle moment
+        ``(K, *s)``, tip force ``(K, 2)``."""
         s = np.asarray(s, float)
         K = len(self.terms)
         f, m, mu, tip = np.zeros((K, *s.shape, 2)), np.zeros((K, *s.shape)), np.zeros((K, *s.shape)), np.zeros((K, 2))

@@ -83,10 +83,12 @@ class Stepper:
     fd_step : float
         Finite-difference perturbation of the scaled variables.
     tol : float
-        Convergence: max |scaled residual| <= tol, or the Newton update below
+        Convergence: ``max |scaled residual| <= tol``, or the Newton update below
         ``tol * (1 + max |scaled unknowns|)``.
     max_iter : int
 
+    Notes
+    -----
     Step policy (``"fast"``): full Newton steps with a factorisation kept across iterations and
     time steps; an update that diverges (non-finite, or a residual ten times larger) is refused,
     which refreshes a stale factorisation or, with a fresh one, backtracks; a slow contraction

@@ -43,7 +43,7 @@ def regularized_stokeslets(points, centres, strengths, eps, mu):
     Point forces ``strengths`` (K, 3) applied to the fluid at ``centres`` (K, 3). For a closed
     surface enclosing all blobs, the fluid force on the enclosed body is ``-sum(strengths)``
     up to the blob force outside the surface (tiny for eps << distance). With ``x_k = x - c_k``,
-    ``d^2 = |x_k|^2 + eps^2``:
+    ``d^2 = |x_k|^2 + eps^2``::
 
         u = sum_k [(|x_k|^2 + 2 eps^2) f_k + (x_k . f_k) x_k] / (8 pi mu d^3),
         p = sum_k (x_k . f_k) (2 |x_k|^2 + 5 eps^2) / (8 pi d^5),
