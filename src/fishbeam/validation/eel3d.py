@@ -7,7 +7,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from fishbeam.adapters.eel3d import read_table
+from fishbeam.adapters.eel3d_files import read_table
 from fishbeam.body.kinematics import KinematicsInterpolator
 from fishbeam.fluid.dataset import segment_edges, segment_lengths
 from fishbeam.fluid.ibamr.extraction import IBAMRCase, finest_cell, fluid_forces, ibamr_chunk
