@@ -1,8 +1,8 @@
-"""Figures from datasets (never computes physics). Every figure is saved as PNG and PDF."""
+"""Figures of the validation targets: the cantilever (Fig. S2A), the reference swimmer and its
+reconstruction (Figs. S2B-E, S3), the surface offset (Fig. S4A) and IBAMR's eel3d."""
 
 from __future__ import annotations
 
-from pathlib import Path
 
 import matplotlib
 
@@ -10,58 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from fishbeam.io import atomic_path, replace  # noqa: E402
-
-
-def save(fig, path_png, path_pdf=None):
-    """Save a figure as PNG (and PDF: same stem if not given), each written to a temporary file
-    and moved into place (a reader never sees a half-written figure), then close it.
-
-    The figure functions lay themselves out (``tight_layout``); no ``bbox_inches="tight"`` here,
-    which draws every figure once more to measure it (15-25 % of each save, measured)."""
-    path_png = Path(path_png)
-    path_pdf = Path(path_pdf) if path_pdf else path_png.with_suffix(".pdf")
-    try:
-        for path, kw in ((path_png, {"dpi": 150}), (path_pdf, {"metadata": {"CreationDate": None}})):
-            tmp = atomic_path(path)
-            try:
-                fig.savefig(tmp, format=path.suffix[1:], **kw)
-                replace(tmp, path)
-            except BaseException:
-                Path(tmp).unlink(missing_ok=True)
-                raise
-    finally:
-        plt.close(fig)
-
-
-def _uniform(a):
-    a = np.asarray(a, float)
-    if a.size < 2:
-        return False
-    d = np.diff(a)
-    return bool(np.all(d > 0) and np.allclose(d, d[0], rtol=1e-6, atol=0.0))
-
-
-def _map(ax, t, s, values, title, unit, *, period, length, cmap="RdBu_r", symmetric=True, vmax=None):
-    v = np.asarray(values)
-    vmax = vmax if vmax is not None else (np.nanmax(np.abs(v)) or 1.0)
-    kw = dict(vmin=-vmax, vmax=vmax) if symmetric else {}
-    tt = np.asarray(t) - t[0]
-    x, y = np.asarray(s) / length, tt / period if period else tt
-    if _uniform(x) and _uniform(y):
-        # a regular grid is an image: drawn at once, where 10^5 quads of pcolormesh take seconds
-        # per draw (and a figure is drawn four times: tight bounding box and image, PNG and PDF)
-        dx, dy = (x[-1] - x[0]) / (x.size - 1) / 2, (y[-1] - y[0]) / (y.size - 1) / 2
-        extent = (x[0] - dx, x[-1] + dx, y[0] - dy, y[-1] + dy)
-        im = ax.imshow(v, origin="lower", aspect="auto", extent=extent, interpolation="nearest", cmap=cmap, **kw)
-    else:
-        # rasterized: a map of 10^5 cells as vector quads makes a 10 MB PDF and takes minutes to write
-        im = ax.pcolormesh(x, y, v, shading="auto", cmap=cmap, rasterized=True, **kw)
-    ax.set_title(title)
-    ax.set_xlabel("s / l")
-    ax.set_ylabel("t / T" if period else "t - t0 (less than one beat recorded)")
-    plt.colorbar(im, ax=ax, label=unit)
-    return im
+from fishbeam.plots.common import _map  # noqa: E402
 
 
 def cantilever_figure(sim, summary):
@@ -201,62 +150,6 @@ def reconstruction_figure(out, summary):
     return fig
 
 
-def trial_maps(kin_frame, internal, power, period, length, nondimensional=False):
-    """Per-trial colour maps over s/l and t/T: curvature, bending moment, power, fluid force.
-
-    ``nondimensional``: the trial's numbers are in CFD units, shown unscaled and labelled so."""
-    fig, axs = plt.subplots(2, 2, figsize=(12, 8))
-    t = internal.time.values
-    scale = (lambda k, unit: (1.0, "nondimensional")) if nondimensional else (lambda k, unit: (k, unit))
-    _map(
-        axs[0, 0],
-        t,
-        internal.s.values,
-        kin_frame.curvature.sel(time=internal.time).values * length,
-        "curvature",
-        "kappa l [-]",
-        period=period,
-        length=length,
-    )
-    k, u = scale(1e9, "nN m")
-    _map(
-        axs[0, 1],
-        t,
-        internal.s.values,
-        internal.bending_moment.values * k,
-        "bending moment M",
-        u,
-        period=period,
-        length=length,
-    )
-    k, u = scale(1e6, "uW m-1")
-    _map(
-        axs[1, 0],
-        power.time.values,
-        power.s.values,
-        power.fluid_power.values * k,
-        "power to the fluid (S17)",
-        u,
-        period=period,
-        length=length,
-    )
-    k, u = scale(1e3, "mN m-1")
-    _map(
-        axs[1, 1],
-        t,
-        internal.s.values,
-        internal.fluid_force.sel(component="y").values * k,
-        "lateral fluid force (head frame)",
-        u,
-        period=period,
-        length=length,
-    )
-    if nondimensional:
-        fig.suptitle("nondimensional CFD units")
-    fig.tight_layout()
-    return fig
-
-
 def offset_figure(table, chosen, grid=None):
     """Method Fig. S4: (A) net-force error against surface offset, chosen offset marked;
     (B) with ``grid``, the error against the finest cell size."""
@@ -279,82 +172,6 @@ def offset_figure(table, chosen, grid=None):
         ax.set_xlabel("finest cell [um]")
         ax.set_ylabel("net force error [% of exact]")
         ax.set_title("B: grid refinement (smooth interior, fine surface)")
-    fig.tight_layout()
-    return fig
-
-
-def comparison_figure(a, b, label_a, label_b, period, length, *, title):
-    """Method Fig. S5: two bending-moment maps side by side, and slices at one time and place."""
-    fig, axs = plt.subplots(2, 2, figsize=(12, 8))
-    vmax = max(np.abs(a.values).max(), np.abs(b.values).max()) * 1e9
-    _map(axs[0, 0], a.time.values, a.s.values, a.values * 1e9, label_a, "nN m", period=period, length=length, vmax=vmax)
-    _map(axs[0, 1], b.time.values, b.s.values, b.values * 1e9, label_b, "nN m", period=period, length=length, vmax=vmax)
-    i = a.sizes["time"] // 2
-    j = a.sizes["s"] // 2
-    axs[1, 0].plot(a.s / length, a.values[i] * 1e9, "k", label=label_a)
-    axs[1, 0].plot(b.s / length, b.values[i] * 1e9, "r--", label=label_b)
-    axs[1, 0].set_xlabel("s / l")
-    axs[1, 0].set_ylabel("M [nN m]")
-    axs[1, 0].legend()
-    axs[1, 0].set_title("one time")
-    scale = period or 1.0
-    axs[1, 1].plot((a.time - a.time[0]) / scale, a.values[:, j] * 1e9, "k", label=label_a)
-    axs[1, 1].plot((b.time - b.time[0]) / scale, b.values[:, j] * 1e9, "r--", label=label_b)
-    axs[1, 1].set_xlabel("t / T" if period else "t - t0 [s]")
-    axs[1, 1].set_title("s = l/2")
-    fig.suptitle(title)
-    fig.tight_layout()
-    return fig
-
-
-def model_comparison_figure(datasets, period, length):
-    """Lateral fluid force and bending moment maps of several fluid-force models, side by side,
-    with each model's difference from the first."""
-    labels = list(datasets)
-    ref = datasets[labels[0]]
-    fig, axs = plt.subplots(len(labels), 3, figsize=(15, 4 * len(labels)), squeeze=False)
-    fmax = max(float(np.abs(d.fluid_force.sel(component="y")).max()) for d in datasets.values()) * 1e3
-    mmax = max(float(np.abs(d.bending_moment).max()) for d in datasets.values()) * 1e9
-    for i, lab in enumerate(labels):
-        d = datasets[lab].sel(time=np.intersect1d(ref.time.values, datasets[lab].time.values))
-        r = ref.sel(time=d.time)
-        _map(
-            axs[i, 0],
-            d.time.values,
-            d.s.values,
-            d.fluid_force.sel(component="y").values * 1e3,
-            f"{lab}: lateral fluid force",
-            "mN m-1",
-            period=period,
-            length=length,
-            vmax=fmax,
-        )
-        _map(
-            axs[i, 1],
-            d.time.values,
-            d.s.values,
-            d.bending_moment.values * 1e9,
-            f"{lab}: bending moment",
-            "nN m",
-            period=period,
-            length=length,
-            vmax=mmax,
-        )
-        if i == 0:
-            axs[i, 2].axis("off")
-            axs[i, 2].text(0.5, 0.5, f"{lab}: the reference", ha="center", va="center", transform=axs[i, 2].transAxes)
-            continue
-        _map(
-            axs[i, 2],
-            d.time.values,
-            d.s.values,
-            (d.bending_moment - r.bending_moment).values * 1e9,
-            f"{lab} - {labels[0]}: bending moment",
-            "nN m",
-            period=period,
-            length=length,
-            vmax=mmax,
-        )
     fig.tight_layout()
     return fig
 
@@ -424,51 +241,5 @@ def ibamr_force_figure(summary):
             if k == 1:
                 ax.set_xlabel("t (nondimensional)")
     axs[0, 0].legend(fontsize=8)
-    fig.tight_layout()
-    return fig
-
-
-def uncertainty_figure(unc, period, length, nondimensional=False, positions=(0.25, 0.5, 0.75)):
-    """The bending moment at a few body positions over time with its bands (combined, and each
-    source), and the map of the combined band width relative to the peak ``|M|``."""
-    fig, axs = plt.subplots(1, 2, figsize=(13, 4.8), gridspec_kw={"width_ratios": [1.4, 1]})
-    t = unc.time.values
-    tt = (t - t[0]) / period if period else t - t[0]
-    k, unit = (1.0, "nondimensional") if nondimensional else (1e9, "nN m")
-    sources = [s.strip() for s in unc.attrs.get("sources", "").split(",") if s.strip()]
-    ax = axs[0]
-    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for j, frac in enumerate(positions):
-        sel = dict(s=frac * length, method="nearest")
-        c = colours[j % len(colours)]
-        m = unc.bending_moment.sel(**sel).values * k
-        lo = unc.bending_moment_combined_lower.sel(**sel).values * k
-        hi = unc.bending_moment_combined_upper.sel(**sel).values * k
-        ax.fill_between(tt, lo, hi, color=c, alpha=0.25, lw=0)
-        if "tracking" in sources:
-            ax.plot(tt, unc.bending_moment_tracking_lower.sel(**sel).values * k, color=c, lw=0.6, ls=":")
-            ax.plot(tt, unc.bending_moment_tracking_upper.sel(**sel).values * k, color=c, lw=0.6, ls=":")
-        ax.plot(tt, m, color=c, lw=1.2, label=f"s / l = {float(unc.s.sel(**sel)) / length:.2f}")
-    level = 100 * float(unc.attrs.get("interval_level", 0.9))
-    ax.set_title(f"bending moment with its {level:g} % bands (shaded: combined; dotted: tracking)")
-    ax.set_xlabel("t / T" if period else "t - t0 (less than one beat recorded)")
-    ax.set_ylabel(f"M [{unit}]")
-    ax.legend(fontsize=8)
-    peak = float(np.abs(unc.bending_moment.values).max()) or 1.0
-    width = (unc.bending_moment_combined_upper - unc.bending_moment_combined_lower).values / peak
-    _map(
-        axs[1],
-        t,
-        unc.s.values,
-        width,
-        f"combined band width / peak |M| ({', '.join(sources)})",
-        "[-]",
-        period=period,
-        length=length,
-        cmap="magma",
-        symmetric=False,
-    )
-    if nondimensional:
-        fig.suptitle("nondimensional CFD units")
     fig.tight_layout()
     return fig

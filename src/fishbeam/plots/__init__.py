@@ -1,0 +1,34 @@
+"""Figures from datasets (never computes physics). Every figure is saved as PNG and PDF.
+
+- ``common``: saving, and the map of a quantity over body position and time
+- ``trials``: a trial's maps, comparisons of trials, uncertainty bands
+- ``validation``: the validation targets' figures
+
+The figure functions are imported here, so that ``plots.trial_maps`` and the others read as one
+namespace in the workflow's scripts.
+"""
+
+from fishbeam.plots.common import save
+from fishbeam.plots.trials import comparison_figure, model_comparison_figure, trial_maps, uncertainty_figure
+from fishbeam.plots.validation import (
+    cantilever_figure,
+    eel3d_internal_figure,
+    ibamr_force_figure,
+    offset_figure,
+    reconstruction_figure,
+    swimmer_figures,
+)
+
+__all__ = [
+    "save",
+    "trial_maps",
+    "comparison_figure",
+    "model_comparison_figure",
+    "uncertainty_figure",
+    "cantilever_figure",
+    "swimmer_figures",
+    "reconstruction_figure",
+    "offset_figure",
+    "eel3d_internal_figure",
+    "ibamr_force_figure",
+]
