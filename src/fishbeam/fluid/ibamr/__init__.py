@@ -6,7 +6,10 @@
 - ``surface``: the offset body surface from centreline and sections
 - ``traction``: S1-S3 on faces, grouped into forces per unit length
 - ``controlvolume``: the force on the body: momentum flux, enclosed and body momentum, rates
+- ``case``: an IBAMR trial's fluid, surface, control volume, pressure reference and grid checks
+- ``interior``: the fluid inside the body: does it follow the body, are kinematics and dumps in step
 - ``extraction``: per dump and per chunk of dumps (the checks of grid against body)
+- ``chunk``: a chunk's per-dump rows as one dataset
 - ``gather``: chunks into fluid_forces.nc, with the control volume's time derivatives
 - ``flowroute``: N, Q, M straight from the flow (immersed-boundary force density), to validate
 
