@@ -5,6 +5,7 @@
   gradients (``_kernels``: its compiled inner loop)
 - ``surface``: the offset body surface from centreline and sections
 - ``traction``: S1-S3 on faces, grouped into forces per unit length
+- ``quadrature``: the rules of the volume inside the offset surface and of the annular faces
 - ``controlvolume``: the force on the body: momentum flux, enclosed and body momentum, rates
 - ``case``: an IBAMR trial's fluid, surface, control volume, pressure reference and grid checks
 - ``interior``: the fluid inside the body: does it follow the body, are kinematics and dumps in step

@@ -49,6 +49,7 @@ from scipy.spatial import cKDTree
 from fishbeam.body.kinematics import FrameInterpolator, KinematicsInterpolator
 from fishbeam.body.morphology import on_grid
 from fishbeam.fluid.ibamr import controlvolume as cv
+from fishbeam.fluid.ibamr.quadrature import gauss_legendre
 from fishbeam.fluid.ibamr.reader import VisItDump
 from fishbeam.fluid.ibamr.sampler import Sampler
 from fishbeam.fluid.ibamr.surface import section_frames
@@ -134,7 +135,7 @@ def _region_nodes(dump: VisItDump, geometry: BodyGeometry, half_width, half_heig
 
 def _section_rule(n_radial=8, n_angular=48):
     """Polar Gauss rule on the unit disc: (r, phi) points and weights (r dr dphi)."""
-    gr, wr = cv._gauss(n_radial)
+    gr, wr = gauss_legendre(n_radial)
     phi = np.arange(n_angular) * 2 * np.pi / n_angular
     r, ph = np.meshgrid(gr, phi, indexing="ij")
     w = (wr[:, None] * r) * (2 * np.pi / n_angular)
