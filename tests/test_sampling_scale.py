@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fishbeam.fluid.ibamr import bricks
 from fishbeam.fluid.ibamr import sampler as amr
 from fishbeam.fluid.ibamr import controlvolume as cv
 from fishbeam.fluid.ibamr.sampler import Sampler, WholeFieldSampler
@@ -215,7 +216,7 @@ def test_each_brick_is_allocated_once_across_calls():
 @pytest.mark.parametrize("variable", ["U", "P"])
 def test_sparse_brick_index_equals_the_dense_one(monkeypatch, variable):
     """Levels too large for a dense table of bricks are searched by sorted ids: the same answers."""
-    monkeypatch.setattr(amr, "DENSE_TABLE", 0)
+    monkeypatch.setattr(bricks, "DENSE_TABLE", 0)
     d = VisItDump.open(REAL / "visit_dump.00200")
     info = d.describe()
     rng = np.random.default_rng(4)

@@ -1,6 +1,7 @@
 """The IBAMR fluid source: VisIt dumps to fluid forces per unit length along the body.
 
 - ``reader``: IBAMR VisIt dumps (SAMRAI HDF5), read lazily, patch by patch
+- ``bricks``: one level's data in bricks of grid points, where the stencils reach
 - ``sampler``: sampling an AMR hierarchy in bricks: finest covering level, interpolation,
   gradients (``_kernels``: its compiled inner loop)
 - ``surface``: the offset body surface from centreline and sections

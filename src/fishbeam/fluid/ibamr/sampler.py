@@ -11,7 +11,7 @@ A point that no level covers is an error naming the point.
 
 How it scales (production dumps hold thousands of patches, the enclosed-volume quadrature
 millions of points): on each level the stencils' grid points are looked up in *bricks*, cubes of
-``BRICK``^d grid points, allocated only where some stencil reaches and some patch holds data.
+``BRICK ** d`` grid points, allocated only where some stencil reaches and some patch holds data.
 The patches a brick needs are found from the patch boxes alone (a summed-area table of the
 needed bricks, one box query per patch), so neither memory nor time ever grows with points x
 patches; each needed patch is read once per dump (the sampler caches it) and copied into the
@@ -30,250 +30,11 @@ import itertools
 
 import numpy as np
 
+from fishbeam.fluid.ibamr.bricks import Bricks, Level, one_sided_gradient
 from fishbeam.fluid.ibamr.reader import VisItDump
 from fishbeam.io import InputError
 
-SHIFT = 4
-BRICK = 1 << SHIFT  # grid points along each axis of a brick (>= the 6-point window of a gradient stencil)
 BLOCK = 1 << 17  # points processed at once
-DENSE_TABLE = 1 << 24  # bricks a level may span for a dense lookup table (else sorted searches)
-
-
-class _Level:
-    """The patch boxes of one level as arrays (inclusive indices of that level)."""
-
-    def __init__(self, patches, extra):
-        self.patches = patches
-        self.lo = np.array([p.lower for p in patches], int)  # cell boxes
-        self.hi = np.array([p.upper for p in patches], int)
-        self.data_hi = self.hi + extra  # node-centred data reach one point further
-
-
-class _Bricks:
-    """One level's data at the grid points some stencil has reached, in bricks.
-
-    Bricks are added as sample calls need them (:meth:`ensure`) and kept for the sampler's life,
-    so sampling the same region again (the enclosed volume block after block) copies nothing
-    twice. ``interpolate`` gives multilinear values and whether the level can give them (the
-    point's cell in one of its patches, every corner holding data), ``gradient`` differences at
-    grid points.
-    """
-
-    def __init__(self, sampler, level: _Level):
-        self.sampler, self.level = sampler, level
-        self.dim, self.depth = level.lo.shape[1], sampler.var.depth
-        B = BRICK
-        self.origin = level.lo.min(axis=0) // B
-        self.extent = level.data_hi.max(axis=0) // B - self.origin + 1  # bricks the level's boxes span
-        # a brick's slot (0: the all-NaN brick) and whether it was looked at already (allocated or
-        # empty): a dense table where the level spans few enough bricks (64 MB at the most), else
-        # sorted linear ids searched
-        dense = int(np.prod(self.extent.astype(float))) <= DENSE_TABLE
-        self.table = np.zeros(int(np.prod(self.extent)), np.int32) if dense else None
-        self.seen = np.zeros(int(np.prod(self.extent)), bool) if dense else None
-        self.ids = np.empty(0, np.int64)  # sparse: sorted ids of the allocated bricks ...
-        self.slots = np.empty(0, np.int64)  # ... and their slots
-        self.checked = np.empty(0, np.int64)  # sparse: sorted ids looked at
-        self.data = np.full((1,) + (B,) * self.dim + (self.depth,), np.nan)
-        self.cells = np.zeros((1,) + (B,) * self.dim, bool)
-        self.n = 0
-
-    def _lin(self, b):
-        """Linear ids of brick coordinates ``b`` (..., d), relative to the level's first brick."""
-        lin = b[..., 0].astype(np.int64)
-        for a in range(1, self.dim):
-            lin *= int(self.extent[a])
-            lin += b[..., a]
-        return lin
-
-    def _inside(self, b):
-        """Whether brick coordinates ``b`` (..., d) lie in the level's span (None: all of them)."""
-        flat = b.reshape(-1, self.dim)
-        if all(flat[:, a].min(initial=0) >= 0 and flat[:, a].max(initial=0) < self.extent[a] for a in range(self.dim)):
-            return None
-        return _all_axes((b >= 0) & (b < self.extent))
-
-    def ensure(self, windows):
-        """Allocate and fill the bricks the stencil windows ``[(lo, hi), ...]`` reach (a window spans
-        at most two bricks per axis, so the bricks of its 2^d extreme corners are all of them)."""
-        B, dim, level = BRICK, self.dim, self.level
-        found = []
-        for lo, hi in windows:
-            b_lo = (lo >> SHIFT) - self.origin
-            b_hi = (hi >> SHIFT) - self.origin
-            if self._inside(b_lo) is not None or self._inside(b_hi) is not None:
-                keep = _all_axes((b_hi >= 0) & (b_lo < self.extent))  # windows that touch the level
-                b_lo = np.clip(b_lo[keep], 0, self.extent - 1)
-                b_hi = np.clip(b_hi[keep], 0, self.extent - 1)
-            lin = self._lin(b_lo)
-            cross = np.flatnonzero(_any_axes(b_hi != b_lo))
-            if self.seen is not None:  # only windows that reach a brick not looked at yet
-                fresh = ~self.seen[lin]
-                fresh[cross] |= ~self.seen[self._lin(b_hi[cross])]
-                lin, b_lo, b_hi = lin[fresh], b_lo[fresh], b_hi[fresh]
-                cross = np.flatnonzero(_any_axes(b_hi != b_lo)) if cross.size else cross
-            if lin.size:  # neighbouring points share bricks: runs first, then the sort
-                found.append(np.unique(lin[np.r_[True, lin[1:] != lin[:-1]]]))
-            for pick in itertools.product((0, 1), repeat=dim):
-                if any(pick) and cross.size:
-                    found.append(np.unique(self._lin(np.where(np.array(pick, bool), b_hi[cross], b_lo[cross]))))
-        if not found:
-            return
-        new = np.unique(np.concatenate(found))
-        if self.seen is not None:  # a fresh window's other bricks may have been looked at already
-            new = new[~self.seen[new]]
-            self.seen[new] = True
-        else:
-            new = np.setdiff1d(new, self.checked, assume_unique=True)
-            self.checked = np.union1d(self.checked, new)
-        if new.size == 0:
-            return
-        coords = np.stack(np.unravel_index(new, tuple(self.extent)), axis=1)
-        glo, ghi = coords.min(axis=0), coords.max(axis=0)
-        shape = ghi - glo + 1
-        need = np.zeros(tuple(shape), bool)
-        need[tuple((coords - glo).T)] = True
-        # patches that overlap a needed brick: one box count per patch on the summed-area table
-        plo = np.maximum(level.lo // B - self.origin - glo, 0)
-        phi = np.minimum(level.data_hi // B - self.origin - glo, shape - 1)
-        overlaps = np.all(plo <= phi, axis=1)
-        sat = np.pad(need.astype(np.int64), [(1, 0)] * dim)
-        for a in range(dim):
-            sat = np.cumsum(sat, axis=a)
-        count = np.zeros(len(level.patches), np.int64)
-        for pick in itertools.product((0, 1), repeat=dim):
-            idx = np.where(np.array(pick, bool), phi + 1, plo)  # corners of the box in sat coordinates
-            count += (-1) ** (dim - sum(pick)) * sat[tuple(np.clip(idx, 0, np.array(sat.shape) - 1).T)]
-        used = np.flatnonzero(overlaps & (count > 0))
-        cover = np.zeros_like(need)
-        for i in used:
-            cover[tuple(slice(a, b + 1) for a, b in zip(plo[i], phi[i]))] = True
-        alloc = need & cover
-        n_new = int(alloc.sum())
-        if n_new == 0:
-            return
-        slot = np.zeros(tuple(shape), np.int64)
-        slot[alloc] = self.n + 1 + np.arange(n_new)
-        data = np.full((n_new,) + (B,) * dim + (self.depth,), np.nan)
-        cells = np.zeros((n_new,) + (B,) * dim, bool)
-        for i in used:
-            arr = self.sampler._read(level.patches[i])
-            lo, dhi, chi = level.lo[i], level.data_hi[i], level.hi[i]
-            for rel in np.argwhere(alloc[tuple(slice(a, b + 1) for a, b in zip(plo[i], phi[i]))]):
-                bidx = rel + plo[i]
-                k = slot[tuple(bidx)] - self.n - 1
-                b0 = (bidx + glo + self.origin) * B
-                s0, s1 = np.maximum(b0, lo), np.minimum(b0 + B - 1, dhi)
-                if np.any(s1 < s0):
-                    continue
-                data[(k,) + tuple(slice(a - o, b - o + 1) for a, b, o in zip(s0, s1, b0))] = arr[
-                    tuple(slice(a - p, b - p + 1) for a, b, p in zip(s0, s1, lo))
-                ]
-                c1 = np.minimum(b0 + B - 1, chi)
-                if np.all(c1 >= s0):
-                    cells[(k,) + tuple(slice(a - o, b - o + 1) for a, b, o in zip(s0, c1, b0))] = True
-        ids = self._lin(np.argwhere(alloc) + glo)  # row-major, as slot numbers were given
-        self.data = np.concatenate([self.data, data])
-        self.cells = np.concatenate([self.cells, cells])
-        if self.table is not None:
-            self.table[ids] = self.n + 1 + np.arange(n_new)
-        else:
-            all_ids = np.concatenate([self.ids, ids])
-            order = np.argsort(all_ids)
-            self.ids = all_ids[order]
-            self.slots = np.concatenate([self.slots, self.n + 1 + np.arange(n_new)])[order]
-        self.n += n_new
-
-    def _flat(self, idx):
-        """Row of ``idx`` (..., d) in ``rows`` (the all-NaN brick's rows where no brick holds it)."""
-        B = BRICK
-        b = (idx >> SHIFT) - self.origin  # floor division by the brick size, negative indices included
-        inside = self._inside(b)
-        if inside is not None:
-            b = np.where(inside[..., None], b, 0)
-        lin = self._lin(b)
-        if self.table is not None:
-            flat = self.table[lin].astype(np.int64)
-        else:
-            pos = np.minimum(np.searchsorted(self.ids, lin), max(self.ids.size - 1, 0))
-            flat = np.where(self.ids[pos] == lin, self.slots[pos], 0) if self.ids.size else 0 * lin
-        if inside is not None:
-            flat[~inside] = 0
-        for a in range(self.dim):
-            flat *= B
-            flat += idx[..., a] & (B - 1)
-        return flat
-
-    @property
-    def rows(self):
-        return self.data.reshape(-1, self.depth)
-
-    def interpolate(self, lower, frac, cell, node_cells):
-        """Values (n, depth) at points whose interpolation cells start at grid points ``lower``
-        (n, d), at fractions ``frac``, and whether each is usable: its cell ``cell`` (n, d) lies
-        in one of the level's patches and all 2^d corners hold data
-        (:func:`fishbeam.fluid.ibamr._kernels.interpolate`)."""
-        from fishbeam.fluid.ibamr import _kernels  # numba: loaded with the first sample, not with the module
-
-        dense = self.table is not None
-        kernel = _kernels.interpolate if self.dim == 3 else _kernels.interpolate_nd
-        return kernel(
-            np.ascontiguousarray(lower, np.int64),
-            np.ascontiguousarray(frac, float),
-            np.ascontiguousarray(cell, np.int64),
-            (
-                self.origin.astype(np.int64),
-                self.extent.astype(np.int64),
-                self.table if dense else np.empty(0, np.int32),
-                self.ids,
-                self.slots,
-                SHIFT,
-            ),
-            (self.rows, self.cells.reshape(-1)),
-            node_cells,
-        )
-
-    def gradient(self, idx, dx):
-        """Differences (..., depth, dim) at grid points ``idx`` (..., d) that hold data, from their
-        neighbours (:func:`_one_sided_gradient`); a neighbour in the same brick is one stride away."""
-        B = BRICK
-        shape = idx.shape[:-1]
-        flat, first, back = np.unique(self._flat(idx).ravel(), return_index=True, return_inverse=True)
-        idx = idx.reshape(-1, self.dim)[first]  # each grid point once (neighbouring stencils share them)
-        rows = self.rows
-        v = rows[flat]
-        loc = idx & (B - 1)
-        out = np.empty(idx.shape[:-1] + (self.depth, self.dim))
-        for a in range(self.dim):
-            stride = B ** (self.dim - 1 - a)
-            near = {}
-            for step in (1, -1, 2, -2):
-                f = flat + step * stride
-                away = (loc[..., a] + step < 0) | (loc[..., a] + step >= B)
-                if away.any():
-                    shifted = idx[away].copy()
-                    shifted[:, a] += step
-                    f[away] = self._flat(shifted)
-                near[step] = rows[f]
-            out[..., a] = _one_sided_gradient(v, near[1], near[-1], near[2], near[-2], dx[a])
-        return out[back].reshape(shape + out.shape[1:])
-
-
-def _all_axes(mask):
-    """``mask.all(axis=-1)`` for a short last axis, column by column (numpy's reduction over a
-    short inner axis is several times slower than a few elementwise passes)."""
-    out = mask[..., 0].copy()
-    for k in range(1, mask.shape[-1]):
-        out &= mask[..., k]
-    return out
-
-
-def _any_axes(mask):
-    """``mask.any(axis=-1)`` for a short last axis, column by column."""
-    out = mask[..., 0].copy()
-    for k in range(1, mask.shape[-1]):
-        out |= mask[..., k]
-    return out
 
 
 def _weights(frac):
@@ -292,18 +53,6 @@ def _blend(frac, corner_values):
     from fishbeam.fluid.ibamr import _kernels
 
     return _kernels.blend(frac, corner_values)
-
-
-def _one_sided_gradient(v, vp, vm, vp2, vm2, h):
-    """Second-order differences from a point's values and its neighbours along one axis.
-
-    Central where both neighbours exist, second-order one-sided where the level's data end, first
-    order where only one neighbour exists; NaN where none does (the rule of
-    :meth:`WholeFieldSampler.grid_gradient`)."""
-    g = (vp - vm) / (2 * h)
-    for alt in ((-3 * v + 4 * vp - vp2) / (2 * h), (3 * v - 4 * vm + vm2) / (2 * h), (vp - v) / h, (v - vm) / h):
-        g = np.where(np.isfinite(g), g, alt)
-    return g
 
 
 class Sampler:
@@ -330,7 +79,7 @@ class Sampler:
     def _level(self, L):
         if L not in self._levels:
             patches = self.dump.patches_at(L)
-            self._levels[L] = _Level(patches, self.extra) if patches else None
+            self._levels[L] = Level(patches, self.extra) if patches else None
         return self._levels[L]
 
     def sample(self, points, gradient=False):
@@ -361,7 +110,7 @@ class Sampler:
             grid = [(pts[b] - self.dump.xlo) / dx - self.offset for b in blocks]  # in grid spacings
             lower = [np.floor(xi).astype(np.int64) for xi in grid]
             if L not in self._bricks:
-                self._bricks[L] = _Bricks(self, level)
+                self._bricks[L] = Bricks(self, level)
             bricks = self._bricks[L]
             bricks.ensure([(i0 - reach, i0 + 1 + reach) for i0 in lower])
             if bricks.n == 0:
@@ -474,5 +223,5 @@ class WholeFieldSampler(Sampler):
                 res[tuple(dst)] = arr[tuple(src)]
                 return res
 
-            out[..., a] = _one_sided_gradient(arr, sh(1), sh(-1), sh(2), sh(-2), dx[a])
+            out[..., a] = one_sided_gradient(arr, sh(1), sh(-1), sh(2), sh(-2), dx[a])
         return out
