@@ -54,15 +54,15 @@ def test_tangent_is_the_derivative_of_the_residual():
     q = model.reference_dofs() + 0.02 * rng.standard_normal(n)
     step, loads = _random_step(model, rng)
     R, J = np.empty(n), np.empty((n, 3 * H.KB + 1))
-    H._assemble(q, step, loads, elem, (R, J), True)
+    H.assemble(q, step, loads, elem, (R, J), True)
     dense = _band_to_dense(J)
     fd = np.empty((n, n))
     for j in range(n):
         rp, rm = np.empty(n), np.empty(n)
         e = np.zeros(n)
         e[j] = 1e-7
-        H._assemble(q + e, step, loads, elem, (rp, J), False)
-        H._assemble(q - e, step, loads, elem, (rm, J), False)
+        H.assemble(q + e, step, loads, elem, (rp, J), False)
+        H.assemble(q - e, step, loads, elem, (rm, J), False)
         fd[:, j] = (rp - rm) / 2e-7
     # against the largest entry, and column by column (the slope unknowns' entries are orders of
     # magnitude below the positions'; central differences of step 1e-7 are good to ~1e-7 there)
@@ -87,9 +87,9 @@ def test_band_solver_matches_a_dense_solve():
                 band[i, j - i + H.KB] = A[i, j]
         b = rng.standard_normal(n)
         perm = np.empty(n, np.int64)
-        H._band_factor(band, perm)
+        H.band_factor(band, perm)
         x = np.empty(n)
-        H._band_back(band, perm, b.copy(), x)
+        H.band_back(band, perm, b.copy(), x)
         assert np.allclose(x, np.linalg.solve(A, b), rtol=1e-9, atol=1e-12)
 
 

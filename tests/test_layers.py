@@ -60,3 +60,10 @@ def test_every_package_has_a_layer():
     packages |= {p.stem for p in ROOT.glob("*.py") if p.stem != "__init__"}
     for p in packages:
         _layer(p)
+
+
+def test_no_module_holds_more_than_400_lines():
+    """Modules with one role each: none grows past 400 lines (hermite was 1038, the extraction
+    779, the control volume 598, the trackers 617)."""
+    long = {str(p.relative_to(ROOT)): n for p in ROOT.rglob("*.py") if (n := len(p.read_text().splitlines())) > 400}
+    assert not long, long

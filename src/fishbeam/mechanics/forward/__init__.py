@@ -32,7 +32,10 @@ Three solvers of the same equations (``simulate(..., jacobian=...)``):
 A fourth-order discretisation of the same equations, :mod:`.hermite` (cubic Hermite elements,
 the kinematics of an ANCF cable, the whole time loop compiled by numba), is imported from its
 module (``from fishbeam.mechanics.forward.hermite import integrate_hermite``) so that the finite
-volumes do not load numba; :mod:`.quadrature` integrates its balances from the free end.
+volumes do not load numba; :mod:`.quadrature` integrates its balances from the free end. Its
+modules: :mod:`.hermite_model` (elements, quadrature, loads, state), :mod:`.hermite_assembly`
+(residual and tangent), :mod:`.hermite_band` (the banded solve), :mod:`.hermite_kernel` (the
+compiled time loop) and :mod:`.hermite` (the driver and the output dataset).
 
 ``benchmarks/forward.py`` measures them against each other and against Exudyn and PyElastica.
 """
