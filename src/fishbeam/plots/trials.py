@@ -20,49 +20,25 @@ def trial_maps(kin_frame, internal, power, period, length, nondimensional=False)
     fig, axs = plt.subplots(2, 2, figsize=(12, 8))
     t = internal.time.values
     scale = (lambda k, unit: (1.0, "nondimensional")) if nondimensional else (lambda k, unit: (k, unit))
-    _map(
-        axs[0, 0],
-        t,
-        internal.s.values,
-        kin_frame.curvature.sel(time=internal.time).values * length,
-        "curvature",
-        "kappa l [-]",
-        period=period,
-        length=length,
+    k_m, u_m = scale(1e9, "nN m")
+    k_p, u_p = scale(1e6, "uW m-1")
+    k_f, u_f = scale(1e3, "mN m-1")
+    s_int, curvature = internal.s.values, kin_frame.curvature.sel(time=internal.time).values
+    panels = (
+        (axs[0, 0], t, s_int, curvature * length, "curvature", "kappa l [-]"),
+        (axs[0, 1], t, s_int, internal.bending_moment.values * k_m, "bending moment M", u_m),
+        (axs[1, 0], power.time.values, power.s.values, power.fluid_power.values * k_p, "power to the fluid (S17)", u_p),
+        (
+            axs[1, 1],
+            t,
+            s_int,
+            internal.fluid_force.sel(component="y").values * k_f,
+            "lateral fluid force (head frame)",
+            u_f,
+        ),
     )
-    k, u = scale(1e9, "nN m")
-    _map(
-        axs[0, 1],
-        t,
-        internal.s.values,
-        internal.bending_moment.values * k,
-        "bending moment M",
-        u,
-        period=period,
-        length=length,
-    )
-    k, u = scale(1e6, "uW m-1")
-    _map(
-        axs[1, 0],
-        power.time.values,
-        power.s.values,
-        power.fluid_power.values * k,
-        "power to the fluid (S17)",
-        u,
-        period=period,
-        length=length,
-    )
-    k, u = scale(1e3, "mN m-1")
-    _map(
-        axs[1, 1],
-        t,
-        internal.s.values,
-        internal.fluid_force.sel(component="y").values * k,
-        "lateral fluid force (head frame)",
-        u,
-        period=period,
-        length=length,
-    )
+    for ax, times, s, values, title, unit in panels:
+        _map(ax, times, s, values, title, unit, period=period, length=length)
     if nondimensional:
         fig.suptitle("nondimensional CFD units")
     fig.tight_layout()

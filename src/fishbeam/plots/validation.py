@@ -96,26 +96,11 @@ def swimmer_figures(ref):
     ax.set_aspect("equal")
     ax.set_title("C: selected cycle, coloured by phase")
     ax.set_xlabel("x [mm]")
-    _map(
-        axs[1, 0],
-        t[mask],
-        ref.s.values,
-        ref.elastic_moment.values[mask] * 1e9,
-        "D: elastic moment",
-        "nN m",
-        period=T,
-        length=L,
-    )
-    _map(
-        axs[1, 1],
-        t[mask],
-        ref.s.values,
-        ref.muscle_moment.values[mask] * 1e9,
-        "E: muscle moment",
-        "nN m",
-        period=T,
-        length=L,
-    )
+    for ax, name, title in (
+        (axs[1, 0], "elastic_moment", "D: elastic moment"),
+        (axs[1, 1], "muscle_moment", "E: muscle moment"),
+    ):
+        _map(ax, t[mask], ref.s.values, ref[name].values[mask] * 1e9, title, "nN m", period=T, length=L)
     fig.tight_layout()
     return fig
 
