@@ -121,3 +121,30 @@ def ran(tmp_path_factory, worker_id):
 def default_run_console(project) -> str:
     """What the default run printed (see :func:`ran`)."""
     return (Path(project).parent / "default-run" / "console.txt").read_text()
+
+
+def imported_modules(project, scripts):
+    """{script: the fishbeam modules it really imports}: each script's import statements executed
+    in one fresh interpreter, the fishbeam modules forgotten between scripts (an independent
+    measurement of what the workflow derives from the source; the third-party libraries stay
+    loaded, so the scripts after the first cost little)."""
+    import ast
+    import json
+
+    statements = {}
+    for script in scripts:
+        tree = ast.parse((project / "workflow/scripts" / script).read_text())
+        statements[script] = "\n".join(ast.unparse(n) for n in tree.body if isinstance(n, (ast.Import, ast.ImportFrom)))
+    code = f"""
+import json, sys
+sys.path.insert(0, 'workflow/scripts'); sys.path.insert(0, 'src')
+found = {{}}
+for script, lines in {statements!r}.items():
+    for k in [k for k in sys.modules if k.startswith('fishbeam') or k.startswith('_common')]:
+        del sys.modules[k]
+    exec(lines, {{}})
+    found[script] = sorted(m.__file__ for k, m in sys.modules.items() if k.startswith('fishbeam') and m.__file__)
+print(json.dumps(found))
+"""
+    out = subprocess.run([sys.executable, "-c", code], cwd=project, capture_output=True, text=True, check=True).stdout
+    return {s: {os.path.relpath(f, project / "src/fishbeam") for f in files} for s, files in json.loads(out).items()}

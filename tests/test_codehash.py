@@ -9,6 +9,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "workflow" / "scripts"))
 import _codehash  # noqa: E402
+from conftest import imported_modules  # noqa: E402
 
 MODULES = sorted((ROOT / "src" / "fishbeam").rglob("*.py"))
 
@@ -80,7 +81,13 @@ def test_every_rule_script_hashes_and_the_hash_follows_the_code(tmp_path):
         shutil.copytree(ROOT / sub, tmp_path / sub, ignore=shutil.ignore_patterns("__pycache__"))
     scripts = sorted(p.name for p in (tmp_path / "workflow/scripts").glob("[!_]*.py"))
     before = {s: _codehash.lib_hash(tmp_path, s) for s in scripts}
-    users = {s for s in scripts if "fluid/ibamr/sampler.py" in _codehash.library_modules(tmp_path, s)}
+    # what each job really imports (its imports executed in a subprocess), not what the code hash
+    # derives: the hash must cover at least that (modules imported inside functions it covers too)
+    imported = imported_modules(tmp_path, scripts)
+    for s in scripts:
+        missed = imported[s] - set(_codehash.library_modules(tmp_path, s))
+        assert not missed, f"{s}: the code hash misses {sorted(missed)}"
+    users = {s for s in scripts if "fluid/ibamr/sampler.py" in imported[s]}
     assert users and users != set(scripts)
     amr = tmp_path / "src/fishbeam/fluid/ibamr/sampler.py"
     amr.write_text(amr.read_text() + "\n_EDIT = 1\n")

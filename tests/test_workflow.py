@@ -10,7 +10,7 @@ import pytest
 import xarray as xr
 import yaml
 
-from conftest import copy_project, default_run_console, planned_rules, smk
+from conftest import copy_project, default_run_console, imported_modules, planned_rules, smk
 
 pytestmark = pytest.mark.slow
 # The tests that edit or re-run the default run's project (the `ran` fixture) live in this one
@@ -201,33 +201,6 @@ def _executed_rules(result):
     return set(re.findall(r"^(?:local)?(?:rule|checkpoint) (\w+):", result.stdout + result.stderr, re.M))
 
 
-def _imported_modules(project, scripts):
-    """{script: the fishbeam modules it really imports}: each script's import statements executed
-    in one fresh interpreter, the fishbeam modules forgotten between scripts (an independent
-    measurement of what the workflow derives from the source; the third-party libraries stay
-    loaded, so the scripts after the first cost little)."""
-    import ast
-    import sys
-
-    statements = {}
-    for script in scripts:
-        tree = ast.parse((project / "workflow/scripts" / script).read_text())
-        statements[script] = "\n".join(ast.unparse(n) for n in tree.body if isinstance(n, (ast.Import, ast.ImportFrom)))
-    code = f"""
-import json, sys
-sys.path.insert(0, 'workflow/scripts'); sys.path.insert(0, 'src')
-found = {{}}
-for script, lines in {statements!r}.items():
-    for k in [k for k in sys.modules if k.startswith('fishbeam') or k.startswith('_common')]:
-        del sys.modules[k]
-    exec(lines, {{}})
-    found[script] = sorted(m.__file__ for k, m in sys.modules.items() if k.startswith('fishbeam') and m.__file__)
-print(json.dumps(found))
-"""
-    out = subprocess.run([sys.executable, "-c", code], cwd=project, capture_output=True, text=True, check=True).stdout
-    return {s: {os.path.relpath(f, project / "src/fishbeam") for f in files} for s, files in json.loads(out).items()}
-
-
 def _job_graph(project, *how):
     """(rule of each job, job -> jobs that take its outputs), from snakemake --dag (``how``:
     --forceall by default)."""
@@ -252,7 +225,7 @@ def test_library_edit_reruns_exactly_the_rules_that_import_it(ran):
         )
         if "script:" in block
     }
-    by_script = _imported_modules(project, sorted(set(scripts.values())))
+    by_script = imported_modules(project, sorted(set(scripts.values())))
     imports = {r: by_script[sc] for r, sc in scripts.items()}
     # two job graphs, as a dry run plans: when the checkpoint (the bundled larva) is to run, the
     # jobs whose inputs it decides (the larva's fluid-force chunks) cannot be planned yet, as in
