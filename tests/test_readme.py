@@ -14,7 +14,7 @@ README = (ROOT / "README.md").read_text()
 
 def test_the_readme_is_a_guide_not_a_log():
     assert len(README.splitlines()) <= 150
-    hashes = re.findall(r"\b(?=[0-9a-f]*[a-f])(?=[0-9a-f]*[0-9])[0-9a-f]{7,40}\b", README)
+    hashes = re.findall(r"\b[0-9a-f]{7,40}\b", README)  # what a short commit hash looks like
     assert not hashes, f"commit hashes in the README: {hashes} (measured figures go to docs/benchmarks.md)"
     assert "## Your own trial" in README
 
