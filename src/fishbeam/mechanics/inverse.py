@@ -147,11 +147,11 @@ class _System:
         return AtA, Aty.reshape(nt, 3 * nk)
 
 
-def condition_numbers(system: _System) -> np.ndarray:
+def condition_numbers(AtA) -> np.ndarray:
     """Condition number of the nondimensional least-squares matrix A at every time (nt,), from
-    the eigenvalues of A^T A (inf where A has fewer independent rows than unknowns: a spline
-    basis with more control values than the evaluation points fix)."""
-    AtA, _ = system.normal_equations()
+    the eigenvalues of its normal matrix ``AtA`` (nt, 3 nk, 3 nk) (inf where A has fewer
+    independent rows than unknowns: a spline basis with more control values than the evaluation
+    points fix)."""
     ev = np.linalg.eigvalsh(AtA)
     lo, hi = ev[:, 0], ev[:, -1]
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -159,10 +159,12 @@ def condition_numbers(system: _System) -> np.ndarray:
     return np.where(lo > 1e-14 * hi, cond, np.inf)
 
 
-def check_fit(system: _System, max_condition: float, source="inverse dynamics"):
+def check_fit(system: _System, max_condition: float, normal=None, source="inverse dynamics"):
     """Refuse a fit the data cannot support: more free control values per distribution than
     evaluation points along the body, or a least-squares matrix conditioned worse than
-    ``max_condition`` (the control values then follow the noise of the loads, not the loads)."""
+    ``max_condition`` (the control values then follow the noise of the loads, not the loads).
+    ``normal``: the system's normal equations where the caller has them already. Returns the
+    condition numbers (nt,)."""
     n_free, ns = system.nk, system.ns
     spline = system.spline
     if not spline.fixed_ends:
@@ -175,9 +177,10 @@ def check_fit(system: _System, max_condition: float, source="inverse dynamics"):
         raise InputError(
             f"{source}: {spline.n_control} control points ({n_free} free values per distribution) on "
             f"{ns} nodes along the body: the balances at {ns} nodes cannot fix them (inverse.n_control "
-            f"at most {ns + (2 if spline.fixed_ends else 0)} here, the method's 12)"
+            f"at most {ns + 2} here, the method's 12)"
         )
-    cond = condition_numbers(system)
+    AtA, _ = normal if normal is not None else system.normal_equations()
+    cond = condition_numbers(AtA)
     worst = int(np.argmax(cond))
     if not cond[worst] <= max_condition:
         raise InputError(
@@ -188,11 +191,12 @@ def check_fit(system: _System, max_condition: float, source="inverse dynamics"):
     return cond
 
 
-def solve_linear(system: _System):
+def solve_linear(system: _System, normal=None):
     """All time steps at once: batched normal equations of the nondimensional least-squares
     problem (well conditioned: cond(A) ~ 20 on the reference swimmer, so forming A^T A loses
-    nothing). Returns nondimensional c (nt, 3 nk)."""
-    AtA, Aty = system.normal_equations()
+    nothing; ``normal``: those equations where the caller has them already). Returns
+    nondimensional c (nt, 3 nk)."""
+    AtA, Aty = normal if normal is not None else system.normal_equations()
     return np.linalg.solve(AtA, Aty[..., None])[..., 0]
 
 
@@ -267,8 +271,9 @@ def reconstruct(
     spline = ControlSpline(float(s[-1]), n_control, degree, fixed_ends)
     body = body_state(frame, morph, force, moment)
     system = _System(body, s, spline)
-    cond = check_fit(system, max_condition)
-    c = SOLVERS[solver](system)
+    normal = system.normal_equations()  # the fit's check and the linear solver share them
+    cond = check_fit(system, max_condition, normal)
+    c = solve_linear(system, normal) if solver == "linear" else solve_lm(system)
     cN, cQ, cM = system.split(c)
     B, dB = system.B, system.dB
     N, Q, M = cN @ B.T, cQ @ B.T, cM @ B.T
