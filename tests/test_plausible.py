@@ -321,11 +321,11 @@ def test_an_offset_beyond_the_studies_says_what_it_costs_with_the_control_volume
 
 
 def test_two_dumps_with_the_same_time_are_named():
-    from fishbeam.fluid.ibamr.extraction import _chunk_dataset
+    from fishbeam.fluid.ibamr.chunk import chunk_dataset
 
     rows = [{"time": 0.1, "dump": "viz/visit_dump.00040"}, {"time": 0.1, "dump": "viz/visit_dump.00041"}]
     with pytest.raises(InputError, match="visit_dump.00040 and viz/visit_dump.00041 have the same time"):
-        _chunk_dataset(rows, None, 0.0, 1.0, None, units=None, counts=None)
+        chunk_dataset(rows, None, 0.0, 1.0, None, units=None, counts=None)
 
 
 # -- writing -------------------------------------------------------------------------------

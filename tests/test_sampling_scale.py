@@ -184,7 +184,7 @@ def test_quadrature_counts_follow_the_cells():
 def test_memory_error_names_the_dump_and_the_point_set(monkeypatch):
     """Out of memory while sampling: the message names the dump folder, the variable, what was being
     sampled and what to change."""
-    from fishbeam.fluid.ibamr.extraction import _sample
+    from fishbeam.fluid.ibamr.interior import sample_named
 
     d = VisItDump.open(REAL / "visit_dump.00040")
     s = Sampler(d, "U")
@@ -194,7 +194,7 @@ def test_memory_error_names_the_dump_and_the_point_set(monkeypatch):
 
     monkeypatch.setattr(s, "sample", exhausted)
     with pytest.raises(MemoryError) as err:
-        _sample(s, np.zeros((3, 3)), False, "the enclosed-volume quadrature (3 points of a block)")
+        sample_named(s, np.zeros((3, 3)), False, "the enclosed-volume quadrature (3 points of a block)")
     msg = str(err.value)
     assert "visit_dump.00040" in msg and "'U'" in msg and "enclosed-volume quadrature" in msg and "mem_mb" in msg
 

@@ -133,7 +133,7 @@ def dump_count(trial):
         checkpoints.bundled_larva.get()
     if not os.path.isdir(folder):
         raise ValueError(f"trial '{trial}': dump folder {folder} does not exist (manifest column 'dumps')")
-    return sum(1 for p in Path(folder).iterdir() if p.is_dir() and re.fullmatch(r"visit_dump\.\d+", p.name))
+    return len(_dump_folders(folder))
 
 
 def chunk_files(pattern, trial, **wildcards):

@@ -316,8 +316,6 @@ def settings_from_mapping(values: dict, source="import settings") -> ImportSetti
     for key in ("y_down", "check_order"):
         if key in kw and not isinstance(kw[key], bool):
             raise InputError(f"{source}: {key} must be true or false (a YAML boolean, unquoted), got {kw[key]!r}")
-    if "y_down" in kw and not isinstance(kw["y_down"], bool):
-        raise InputError(f"{source}: y_down must be true or false (a YAML boolean, unquoted), got {kw['y_down']!r}")
     try:
         for key in ("fps", "scale", "length", "length_tolerance", "min_likelihood", "smoothing"):
             if kw.get(key) is not None:

@@ -50,8 +50,8 @@ def _to_axes(R, v):
     return np.matmul(flat, R).reshape(v.shape)
 
 
-def _plane_normal(points):
-    """Least-spread direction of points (..., 3) -> (3,)."""
+def plane_normal(points):
+    """Least-spread direction of points (..., 3) -> ((3,), singular values)."""
     pts = points.reshape(-1, 3)
     pts = pts - pts.mean(axis=0)
     _, sv, vt = np.linalg.svd(pts, full_matrices=False)
@@ -79,7 +79,7 @@ def derive_orientation(centreline, s, origin, head_fraction=0.1, plane="global")
     plane : {"global", "per_frame"}
     """
     rel = centreline - origin[:, None, :]
-    n_global, sv = _plane_normal(rel)
+    n_global, sv = plane_normal(rel)
     if sv[1] <= 1e-9 * sv[0]:
         raise InputError(
             "kinematics: the body is straight and keeps one direction in every frame, so its "
@@ -92,7 +92,7 @@ def derive_orientation(centreline, s, origin, head_fraction=0.1, plane="global")
     elif plane == "per_frame":
         normals = np.empty((nt, 3))
         for i in range(nt):
-            n_i, sv = _plane_normal(rel[i])
+            n_i, sv = plane_normal(rel[i])
             if sv[-2] < 1e-6 * sv[0]:  # a straight body has no plane of its own
                 n_i = normals[i - 1] if i else n_global
             normals[i] = n_i if np.dot(n_i, n_global) >= 0 else -n_i

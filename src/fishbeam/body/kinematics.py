@@ -72,7 +72,8 @@ def check_time_steps(kin: xr.Dataset, tolerance: float, source: str, jump_tolera
     step is limited by its CFL number samples the body at such steps, and the time derivatives are
     exact for them (:mod:`fishbeam.body.derivatives`: second order on uneven steps); a frame
     missing with its time doubles one step against its neighbours and is refused, naming the
-    times. Returns how the steps were found (recorded by the stages)."""
+    times. Returns how the steps were found (``open_kinematics_checked`` keeps it as the
+    kinematics' attribute ``time_steps``)."""
     t = kin.time.values
     if t.size < 3:
         return "evenly spaced"

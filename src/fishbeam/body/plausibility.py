@@ -18,11 +18,19 @@ from dataclasses import dataclass, fields
 import numpy as np
 import xarray as xr
 
+from fishbeam.body.frames import plane_normal
 from fishbeam.body.morphology import ellipse_area, ellipse_second_moment
 from fishbeam.body.signals import dominant_period
 from fishbeam.io import InputError
 
-__all__ = ["Plausibility", "check_morphology", "check_materials", "motion_descriptors", "check_motion"]
+__all__ = [
+    "Plausibility",
+    "check_morphology",
+    "check_materials",
+    "motion_descriptors",
+    "check_motion",
+    "check_tracking_noise",
+]
 
 
 @dataclass(frozen=True)
@@ -141,18 +149,16 @@ def check_materials(body_density, fluid_density, viscosity, limits: Plausibility
 
 def _tail_signal(kin: xr.Dataset):
     """The tail's signed lateral offset from the head's axis over time [m] (in the body's mean
-    plane) and the body's length: the signal whose period is the tail beat."""
+    plane): the signal whose period is the tail beat."""
     P = kin.centreline.transpose("time", "s", "component").sel(component=["x", "y", "z"]).values
     s = kin.s.values
     rel = P - P[:, :1, :]
-    pts = rel.reshape(-1, 3)
-    _, _, vt = np.linalg.svd(pts - pts.mean(0), full_matrices=False)
-    normal = vt[-1]
+    normal, _ = plane_normal(rel)
     j = max(1, int(np.searchsorted(s, 0.1 * s[-1])))
     head = rel[:, j, :]
     head /= np.maximum(np.linalg.norm(head, axis=-1, keepdims=True), 1e-300)
     lateral = np.cross(normal, head)
-    return np.sum(rel[:, -1, :] * lateral, axis=-1), float(s[-1] - s[0])
+    return np.sum(rel[:, -1, :] * lateral, axis=-1)
 
 
 def motion_descriptors(kin: xr.Dataset) -> dict:
@@ -163,7 +169,7 @@ def motion_descriptors(kin: xr.Dataset) -> dict:
     follows the noise of tracked data), ``tail_amplitude`` (half its range) [m] and ``max_speed``
     of any centreline point [m s-1]."""
     t = kin.time.values
-    tail, _ = _tail_signal(kin)
+    tail = _tail_signal(kin)
     period = dominant_period(t, tail) if t.size >= 4 else None
     P = kin.centreline.transpose("time", "s", "component").values
     v = np.gradient(P, t, axis=0)

@@ -37,10 +37,11 @@ def internal_forces(
     kinematics' times are warned about (the outputs hold only the times they cover)."""
     mask = overlap(frame.time.values, fluid.time.values)
     if mask.mean() < min_time_coverage:
+        covered = frame.time.values[mask]
         warnings.warn(
             f"the fluid forces cover {int(mask.sum())} of the {mask.size} kinematics times ({100 * mask.mean():.3g} %; "
-            f"below {100 * min_time_coverage:g} %, checks.min_time_coverage): N, Q, M and the power are only "
-            f"{times_used(mask, frame.time.values, fluid.time.values).split(': ', 1)[0]}",
+            f"below {100 * min_time_coverage:g} %, checks.min_time_coverage): N, Q, M and the power are made only "
+            f"at those, {covered[0]:.6g} .. {covered[-1]:.6g} s",
             stacklevel=2,
         )
     fr = frame.isel(time=np.flatnonzero(mask))

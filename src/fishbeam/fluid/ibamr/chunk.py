@@ -40,7 +40,7 @@ _SEGMENT_SCALARS = {
 }
 
 
-def _chunk_dataset(rows, surface, offset, finest, control, *, units, counts) -> xr.Dataset:
+def chunk_dataset(rows, surface, offset, finest, control, *, units, counts) -> xr.Dataset:
     if not rows:
         return xr.Dataset()
     t = np.array([r["time"] for r in rows])

@@ -41,8 +41,8 @@ from fishbeam.fluid.ibamr.case import (
     bend_overlap,
     quadrature_points,
 )
-from fishbeam.fluid.ibamr.chunk import _chunk_dataset
-from fishbeam.fluid.ibamr.interior import PROBE_STEPS, _sample, interior_velocity_misfit, time_offset_reference
+from fishbeam.fluid.ibamr.chunk import chunk_dataset
+from fishbeam.fluid.ibamr.interior import PROBE_STEPS, sample_named, interior_velocity_misfit, time_offset_reference
 from fishbeam.io import InputError, attrs
 from fishbeam.units import CFDUnits
 
@@ -138,9 +138,9 @@ def dump_terms(
     sampler = WholeFieldSampler if read_all else Sampler
     p_sampler = sampler(dump, pressure)
     p0 = pressure_reference.constant(dump, pressure)
-    p, _, lp = _sample(p_sampler, centres, False, "the offset surface's face centres")
+    p, _, lp = sample_named(p_sampler, centres, False, "the offset surface's face centres")
     u_sampler = sampler(dump, velocity)
-    u_f, gu, lu = _sample(u_sampler, centres, True, "the offset surface's face centres")
+    u_f, gu, lu = sample_named(u_sampler, centres, True, "the offset surface's face centres")
     checks.levels(np.minimum(lp, lu), dump.n_levels - 1, source)
     p = (p[:, 0] - p0) * units.pressure
     misfit = interior_velocity_misfit(u_sampler, ki, t, units)
@@ -190,8 +190,8 @@ def dump_terms(
         ann = cv.annulus_quadrature(surf, *cv.annulus_counts(surf, annulus_points_per_cell, finest_here))
         what = "the annular faces at the segment edges"
         x_a = ann["points"] / units.length
-        p_a, _, _ = _sample(p_sampler, x_a, False, what)
-        u_a, gu_a, _ = _sample(u_sampler, x_a, True, what)
+        p_a, _, _ = sample_named(p_sampler, x_a, False, what)
+        u_a, gu_a, _ = sample_named(u_sampler, x_a, True, what)
         u_a = u_a * units.velocity
         area = np.linalg.norm(ann["area"], axis=1)
         unit_n = ann["area"] / np.where(area > 0, area, 1.0)[:, None]
@@ -215,7 +215,7 @@ def dump_terms(
         # the enclosed volume block by block: one block of points and velocities in memory at a time
         for quad in cv.quadrature_blocks(surf, counts):
             what = f"the enclosed-volume quadrature ({quad['points'].shape[0]} points of a block)"
-            u_q, _, _ = _sample(u_sampler, quad["points"] / units.length, False, what)
+            u_q, _, _ = sample_named(u_sampler, quad["points"] / units.length, False, what)
             at_rest = at_rest and not np.any(u_q)
             P, L, T = cv.enclosed_momentum(
                 quad, u_q * units.velocity, rho=fluid_density, stations=station, normal=normal, n_seg=n_seg
@@ -327,7 +327,7 @@ def ibamr_chunk(
                 f"{row['patches_read']}/{row['patches_total']} patches"
             )
     rows.sort(key=lambda r: r["time"])
-    ds = _chunk_dataset(rows, surface, offset, finest, control, units=units, counts=counts)
+    ds = chunk_dataset(rows, surface, offset, finest, control, units=units, counts=counts)
     if rows:
         ds = ds.assign_coords(probe_shift=("probe", shifts, attrs("s", "time shift of the kinematics probed")))
         ds["interior_velocity_misfit_shifted"] = (

@@ -38,14 +38,14 @@ def interior_velocity_misfit(sampler, ki: KinematicsInterpolator, t, units: CFDU
     gives about 1 or more. NaN for a body at rest."""
     x = ki.centreline(t)[3:-3]
     v = ki.velocity(t)[3:-3]
-    u, _, _ = _sample(sampler, x / units.length, False, "the centreline (interior-velocity check)")
+    u, _, _ = sample_named(sampler, x / units.length, False, "the centreline (interior-velocity check)")
     scale = np.sqrt(np.mean(np.sum(v**2, axis=1)))
     if not scale > 0:
         return float("nan")
     return float(np.sqrt(np.mean(np.sum((u * units.velocity - v) ** 2, axis=1))) / scale)
 
 
-def _sample(sampler, points, gradient, what):
+def sample_named(sampler, points, gradient, what):
     """``sampler.sample`` with a memory error that names the dump, the variable and the point set."""
     try:
         return sampler.sample(points, gradient=gradient)
