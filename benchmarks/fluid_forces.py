@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fishbeam.fluid.ibamr.extraction import CFDUnits, ControlVolume, IBAMRCase, SurfaceParameters, fluid_forces
+from fishbeam.fluid.ibamr.extraction import CFDUnits, ControlVolume, IBAMRCase, SurfaceParameters, extract_fluid_forces
 from fishbeam.fluid.ibamr.reader import VisItDump
 from fishbeam.validation.reference.stokeslet_body import StokesletBody
 
@@ -38,7 +38,7 @@ def main():
         best = np.inf
         for _ in range(3):
             t0 = time.process_time()
-            ff = fluid_forces(
+            ff = extract_fluid_forces(
                 [folder],
                 kin,
                 morph,

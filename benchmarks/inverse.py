@@ -18,7 +18,7 @@ def main():
     p = SwimmerParameters(steps_per_cycle=1000)
     ref = reference_dataset(p, simulate_swimmer(p)).isel(time=slice(0, 200))
     morph = ref[["width", "height", "density", "area", "second_moment"]]
-    frame = head_frame(ref[["centreline"]], morph, scheme="backward")
+    frame = head_frame(ref[["centreline"]], morph, derivative_scheme="backward")
     force = world_to_head(frame, ref.force_world.values)[..., :2] + frame.force.values
     timings, results = {}, {}
     for solver in ("lm", "linear"):

@@ -16,7 +16,7 @@ checks:  # acceptance checks: a changed value re-runs nothing (jobs read it when
   fluid_coverage_tolerance: 0.05 # precomputed fluid forces must reach within this many body lengths of each end
   max_offset_cells: 4.0          # ibamr trials: offsets beyond the studied 0-4 cells are warned about
   # what a fish in water can be (refused outside, with the numbers; widen a range for a deliberate exception)
-  section_fraction_range: [0.005, 0.5]   # largest section width and height over the body length
+  section_fraction_range: [5.0e-3, 0.5]   # largest section width and height over the body length
   section_ellipse_factor: 2.0    # a given area or second moment within this factor of the ellipse's
   body_density_range: [500.0, 2000.0]    # kg m-3 (SI trials)
   fluid_density_range: [900.0, 1100.0]   # kg m-3 (SI trials; water 998-1025)
@@ -105,14 +105,14 @@ validation:
     refinement: [11, 21, 41, 81]
     hermite_refinement: [2, 3, 4, 6, 8]  # elements of the fourth-order Hermite discretisation
     time_step: 0.05           # s
-    bar_fraction_of_length: 0.002  # the tip's distance from the elastica's, accepted (fraction of l)
+    bar_fraction_of_length: 2.0e-3  # the tip's distance from the elastica's, accepted (fraction of l)
   swimmer:
     length: 3.8e-3            # m
     n_nodes: 81
-    max_width: 4.5e-4         # m
-    max_height: 5.5e-4        # m
+    max_width: 4.5e-4          # m
+    max_height: 5.5e-4         # m
     density: 1000.0           # kg m-3
-    youngs_modulus: 2.0e+4    # Pa
+    youngs_modulus: 20000.0    # Pa
     frequency: 50.0           # Hz
     force_x: 2.0e-3           # A_x of S34, N m-1
     force_y: 1.0e-3           # A_y of S35, N m-1

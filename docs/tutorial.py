@@ -7,7 +7,7 @@
 #
 #     .venv/bin/python docs/tutorial.py OUT_FOLDER
 #
-# and the test suite does (`tests/test_tutorial.py`). It needs the `trackers` extra for the
+# and the test suite does (`tests/docs/test_tutorial.py`). It needs the `trackers` extra for the
 # DeepLabCut reader (`pip install -e .[trackers]`).
 
 # %%
@@ -22,7 +22,7 @@ from fishbeam.adapters.trackers import ImportSettings, import_kinematics
 from fishbeam.body.signals import dominant_period
 from fishbeam.fluid.ibamr.extraction import ControlVolume, IBAMRCase
 from fishbeam.io import save_dataset
-from fishbeam.stages.fluid import fluid_forces
+from fishbeam.fluid.ibamr.gather import gather_ibamr
 from fishbeam.stages.frames import fictitious
 from fishbeam.stages.ibamr import fluid_chunk
 from fishbeam.stages.inverse import internal_forces
@@ -94,7 +94,7 @@ case = IBAMRCase(
     control=ControlVolume(False),
 )
 chunk = fluid_chunk(out / "viz_larva", 0, None, kin, frame, morph, case=case)
-fluid = fluid_forces("ibamr", chunks=[chunk])
+fluid = gather_ibamr([chunk])
 print(f"fluid forces at {fluid.sizes['time']} dumps; net force at the first {fluid.total_force.values[0]} N")
 
 # %% [markdown]

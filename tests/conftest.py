@@ -87,7 +87,7 @@ def ran(tmp_path_factory, worker_id):
     With pytest-xdist's workers the first to ask makes it, in a folder all workers share, under
     a file lock the others wait on; they then read the same folder (its outputs cannot be copied
     elsewhere: Snakemake's code record holds the folder). The tests that edit or re-run that
-    project live in tests/test_workflow.py, on one worker (--dist loadfile); other files only read
+    project live in tests/workflow/test_workflow.py, on one worker (--dist loadfile); other files only read
     it. What the run printed is in ``console.txt`` beside the project (:func:`default_run_console`).
     """
     import fcntl

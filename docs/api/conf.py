@@ -1,7 +1,7 @@
 """Sphinx configuration of fishbeam's API reference, built from the docstrings (numpy style).
 
 Build: ``.venv/bin/sphinx-build -W -b html docs/api docs/api/_build`` (the test suite does, with
-warnings as errors: tests/test_api_docs.py). The page of modules is generated here from the
+warnings as errors: tests/docs/test_api_docs.py). The page of modules is generated here from the
 package itself, so it cannot miss a module."""
 
 from pathlib import Path

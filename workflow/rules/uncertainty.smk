@@ -1,62 +1,20 @@
-# Uncertainty of N, Q and M per trial: tracking noise (Monte Carlo), surface offset (ibamr trials)
-# and spline basis, each through the trial's own stages.
+# Uncertainty of N, Q and M per trial: tracking noise (Monte Carlo), surface offset (ibamr trials:
+# the fluid forces at uncertainty.offsets, from fluid.smk) and spline basis, each through the
+# trial's own stages.
 
 
-rule fluid_forces_offset_chunk:
-    input:
-        dumps=chunk_dumps,
-        kinematics=trial_file("kinematics"),
-        morphology=trial_file("morphology"),
-        frame=rules.fictitious_forces.output[0],
-    output:
-        "results/{trial}/uncertainty/offset{offset}/chunk{chunk}.nc",
-    log:
-        "logs/{trial}/fluid_offset{offset}_chunk{chunk}.log",
-    benchmark:
-        "logs/{trial}/benchmarks/fluid_offset{offset}_chunk{chunk}.tsv"
-    conda:
-        "../envs/fishbeam.yaml"
-    resources:
-        mem_mb=config["fluid"]["job"]["mem_mb"],
-        runtime=chunk_runtime,
-    params:
-        dumps=trial_file("dumps"),
-        chunk=lambda w: int(w.chunk),
-        dumps_per_chunk=DUMPS_PER_CHUNK,
-        surface=lambda w: {**surface_params(), "offset": float(w.offset)},
-        control=control_volume_params,
-        variables={"pressure": config["fluid"]["pressure_variable"], "velocity": config["fluid"]["velocity_variable"]},
-        pressure_reference=config["fluid"]["pressure_reference"],
-        fluid=fluid_params,
-        units=trial_units,
-        lib=lib_hash("fluid_forces_chunk.py"),
-    script:
-        "../scripts/fluid_forces_chunk.py"
+def uncertainty_offsets(w):
+    return _offset_gathers(w.trial)
 
 
-checkpoint fluid_forces_offset:
-    input:
-        chunks=lambda w: chunk_files(rules.fluid_forces_offset_chunk.output[0], w.trial, offset=w.offset),
-    output:
-        "results/{trial}/uncertainty/fluid_forces_offset{offset}.nc",
-    log:
-        "logs/{trial}/fluid_forces_offset{offset}.log",
-    benchmark:
-        "logs/{trial}/benchmarks/fluid_forces_offset{offset}.tsv"
-    conda:
-        "../envs/fishbeam.yaml"
-    resources:
-        mem_mb=1000,
-        runtime=10,
-    params:
-        surface=lambda w: {**surface_params(), "offset": float(w.offset)},
-        control=control_volume_params,
-        variables={"pressure": config["fluid"]["pressure_variable"], "velocity": config["fluid"]["velocity_variable"]},
-        fluid=fluid_params,
-        units=trial_units,
-        lib=lib_hash("fluid_forces_offset.py"),
-    script:
-        "../scripts/fluid_forces_offset.py"
+def tracking_noise_params(w):
+    """The tracking noise of a trial: config uncertainty.tracking, with the manifest's overrides."""
+    row = TRIALS[w.trial]
+    tr = dict(config["uncertainty"]["tracking"])
+    for col, key in (("tracking_sd", "sd"), ("tracking_correlation_time", "correlation_time")):
+        if row.get(col) is not None:
+            tr[key] = row[col]
+    return tr
 
 
 rule uncertainty:

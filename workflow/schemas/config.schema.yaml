@@ -16,6 +16,7 @@ required:
 properties:
   trials:
     type: string
+    default: config/trials.tsv
     description: path of the trial manifest
   checks:
     type: object
@@ -28,10 +29,12 @@ properties:
       arc_length_tolerance:
         type: number
         exclusiveMinimum: 0
+        default: 0.05
         description: relative tolerance of the centreline's length against its s coordinate
       morphology_extent_tolerance:
         type: number
         exclusiveMinimum: 0
+        default: 0.02
         description: relative tolerance of the morphology's s range against the body's length
       time_step_tolerance:
         type: number
@@ -77,7 +80,9 @@ properties:
           minimum: 0
         minItems: 2
         maxItems: 2
-        default: [0.005, 0.5]
+        default:
+        - 0.005
+        - 0.5
         description: 'largest section width and height over the body length (outside: refused, with the numbers)'
       section_ellipse_factor:
         type: number
@@ -91,7 +96,9 @@ properties:
           minimum: 0
         minItems: 2
         maxItems: 2
-        default: [500.0, 2000.0]
+        default:
+        - 500.0
+        - 2000.0
         description: tissue density of SI trials, kg m-3
       fluid_density_range:
         type: array
@@ -100,7 +107,9 @@ properties:
           minimum: 0
         minItems: 2
         maxItems: 2
-        default: [900.0, 1100.0]
+        default:
+        - 900.0
+        - 1100.0
         description: fluid density of SI trials, kg m-3 (water 998-1025)
       viscosity_range:
         type: array
@@ -109,7 +118,9 @@ properties:
           minimum: 0
         minItems: 2
         maxItems: 2
-        default: [0.00025, 0.002]
+        default:
+        - 0.00025
+        - 0.002
         description: dynamic viscosity of SI trials, Pa s (water from 0 to 80 C)
       density_ratio_range:
         type: array
@@ -118,7 +129,9 @@ properties:
           minimum: 0
         minItems: 2
         maxItems: 2
-        default: [0.5, 2.0]
+        default:
+        - 0.5
+        - 2.0
         description: body density over fluid density, every trial
       beat_frequency_range:
         type: array
@@ -127,7 +140,9 @@ properties:
           minimum: 0
         minItems: 2
         maxItems: 2
-        default: [0.2, 150.0]
+        default:
+        - 0.2
+        - 150.0
         description: tail-beat frequency of the kinematics of SI trials, Hz
       max_speed_lengths:
         type: number
@@ -189,23 +204,28 @@ properties:
       n_nodes:
         type: integer
         minimum: 5
+        default: 41
         description: centreline nodes written to kinematics.nc
       min_likelihood:
         type: number
         minimum: 0
         maximum: 1
+        default: 0.6
         description: tracked points with a lower likelihood are treated as gaps
       max_gap:
         type: integer
         minimum: 0
+        default: 5
         description: longest gap filled in time, in frames; longer gaps are refused with the frames named
       length_tolerance:
         type: number
         exclusiveMinimum: 0
+        default: 0.1
         description: largest accepted relative difference of a frame's midline length from the body length
       smoothing:
         type: number
         minimum: 0
+        default: 0.0
         description: standard deviation of a Gaussian smoothing of the keypoints in time [s] (0 means none)
       min_keypoints:
         type: integer
@@ -223,7 +243,9 @@ properties:
           exclusiveMinimum: 0
         minItems: 2
         maxItems: 2
-        default: [1.0e-4, 10.0]
+        default:
+        - 0.0001
+        - 10.0
         description: body lengths accepted [m] (a scale left out makes pixels metres)
   frames:
     type: object
@@ -238,21 +260,25 @@ properties:
         type: number
         exclusiveMinimum: 0
         maximum: 1
+        default: 0.1
         description: the head axis runs from the snout to s = head_fraction * l
       plane:
         enum:
         - global
         - per_frame
+        default: global
         description: 'deformation-plane normal: one for the trial (global) or per frame'
       derivative_scheme:
         enum:
         - central
         - spline
         - backward
+        default: central
         description: time derivatives of the kinematics
       smoothing:
         type: number
         minimum: 0
+        default: 0.0
         description: penalty of the smoothing spline (derivative_scheme spline; 0 interpolates)
     description: head frame and time derivatives of the kinematics (S13-S15)
   inverse:
@@ -267,6 +293,7 @@ properties:
       n_control:
         type: integer
         minimum: 4
+        default: 12
         description: 'control points of the N, Q, M splines (method: 12)'
       spline_degree:
         type: integer
@@ -274,17 +301,18 @@ properties:
         - 1
         - 3
         - 5
+        default: 5
         description: 'spline degree (method: 5, quintic)'
       fixed_ends:
         type: boolean
         const: true
-        description: >-
-          end control values fixed at 0 (a fish's free ends carry no N, Q, M); false is refused:
-          the balances then fix N, Q and M only up to a constant force and moment
+        default: true
+        description: 'end control values fixed at 0 (a fish''s free ends carry no N, Q, M); false is refused: the balances then fix N, Q and M only up to a constant force and moment'
       solver:
         enum:
         - linear
         - lm
+        default: linear
         description: batched linear least squares, or the method's Levenberg-Marquardt per time step
     description: inverse dynamics (section 3)
   fluid:
@@ -306,11 +334,13 @@ properties:
       offset:
         type: number
         minimum: 0
+        default: 3.0
         description: outward offset of the force surface from the skin, in offset_unit
       offset_unit:
         enum:
         - cells
         - m
+        default: cells
         description: 'cells: finest cells of the trial''s own grid (largest spacing); m: metres'
       control_volume:
         type: object
@@ -323,52 +353,60 @@ properties:
         properties:
           enabled:
             type: boolean
+            default: true
             description: on for ibamr trials (the manifest column control_volume overrides it)
           points_per_cell:
             type: number
             exclusiveMinimum: 0
-            description: quadrature points of the enclosed volume per finest cell and direction, in the
-              band next to the surface
+            default: 1.5
+            description: quadrature points of the enclosed volume per finest cell and direction, in the band next to the surface
           core_points_per_cell:
             type: number
             exclusiveMinimum: 0
+            default: 0.25
             description: quadrature points per finest cell and direction in the body's interior inside the band
           band_cells:
             type: number
             minimum: 0
+            default: 2.0
             description: how far the band reaches inside the skin [finest cells]
         description: 'the moving control volume: force on the body, not on the offset surface'
       n_segments:
         type: integer
         minimum: 2
+        default: 40
         description: body segments the forces are grouped into
       rings_per_segment:
         type: integer
         minimum: 1
+        default: 6
         description: surface mesh stations per segment
       points_per_ring:
         type: integer
         minimum: 6
+        default: 48
         description: surface mesh points around each section
       pressure_variable:
         type: string
+        default: P
         description: name of the pressure in the dumps
       velocity_variable:
         type: string
+        default: U
         description: name of the velocity in the dumps
       pressure_reference:
         oneOf:
         - type: string
-          enum: [far_field, none]
+          enum:
+          - far_field
+          - none
         - type: number
-        description: >-
-          constant subtracted from the dumps' pressure before the traction (CFD solvers fix it
-          arbitrarily, and through the change of section area it moves force along the body):
-          far_field, the median of P at a lattice on the faces of the coarsest level's box; none;
-          or a value in the dumps' pressure unit
+        default: far_field
+        description: 'constant subtracted from the dumps'' pressure before the traction (CFD solvers fix it arbitrarily, and through the change of section area it moves force along the body): far_field, the median of P at a lattice on the faces of the coarsest level''s box; none; or a value in the dumps'' pressure unit'
       dumps_per_chunk:
         type: integer
         minimum: 1
+        default: 15
         description: dumps per fluid-force job (a trial's dumps split into blocks of this many)
       job:
         type: object
@@ -381,10 +419,12 @@ properties:
           mem_mb:
             type: integer
             minimum: 100
+            default: 1000
             description: memory of one fluid-force job [MB]
           seconds_per_dump:
             type: number
             exclusiveMinimum: 0
+            default: 20
             description: run time allowed per dump [s]; a job's runtime is its dumps times this (at least 10 min)
     description: fluid forces from IBAMR dumps (section 1)
   uncertainty:
@@ -401,6 +441,7 @@ properties:
         type: number
         exclusiveMinimum: 0
         exclusiveMaximum: 1
+        default: 0.9
         description: level of the central intervals reported (0.9 is a 90 % interval)
       tracking:
         type: object
@@ -417,41 +458,58 @@ properties:
           samples:
             type: integer
             minimum: 0
+            default: 100
             description: noisy copies of the kinematics per trial (0 turns the source off; otherwise at least 2)
           seed:
             type: integer
             minimum: 0
+            default: 20201
             description: seed of the random generator (same output on every run)
           sd:
             type: number
             minimum: 0
+            default: 5.0e-06
             description: standard deviation of the noise on every perturbed coordinate [m]; the manifest's tracking_sd overrides it
           keypoints:
             type: integer
             minimum: 0
+            default: 10
             description: independent tracked points along the body, the midline a cubic spline through them (0 means every node)
           correlation_time:
             type: number
             minimum: 0
+            default: 0.002
             description: Gaussian autocorrelation time of the noise [s] (0 means independent frames); the manifest's tracking_correlation_time overrides it
           components:
             type: array
             minItems: 1
             uniqueItems: true
             items:
-              enum: [x, y, z]
+              enum:
+              - x
+              - y
+              - z
+            default:
+            - x
+            - y
             description: world components the tracker measures
       offsets:
         type: array
         items:
           type: number
           exclusiveMinimum: 0
+        default:
+        - 2.0
+        - 4.0
         description: other surface offsets for ibamr trials, in fluid.offset_unit (the configured offset is the nominal)
       n_control:
         type: array
         items:
           type: integer
           minimum: 4
+        default:
+        - 10
+        - 14
         description: other numbers of spline control points (the configured one is the nominal)
   reduced_order:
     type: object
@@ -467,18 +525,22 @@ properties:
         - gray_hancock
         - drag
         - none
+        default: drag
         description: gray_hancock (viscous), drag (inertial) or none
       wavelength:
         type: number
         exclusiveMinimum: 0
+        default: 1.0
         description: body wavelength in body lengths (Gray-Hancock)
       normal_drag:
         type: number
         minimum: 0
+        default: 1.0
         description: C_dn of the drag model (on the section height)
       tangential_drag:
         type: number
         minimum: 0
+        default: 0.05
         description: C_dt of the drag model (on the section perimeter)
     description: reduced-order fluid forces (fluid_source rft or ebt)
   validation:
@@ -501,7 +563,6 @@ properties:
         properties:
           larva_comparison:
             type: object
-            description: internal forces from the extracted forces (cfd) against the known ones (truth)
             additionalProperties: false
             required:
             - cfd
@@ -511,9 +572,12 @@ properties:
                 type: string
               truth:
                 type: string
+            default:
+              cfd: larva
+              truth: larva-truth
+            description: internal forces from the extracted forces (cfd) against the known ones (truth)
           reduced_comparison:
             type: object
-            description: the CFD trial against its resistive-force and elongated-body twins
             additionalProperties: false
             required:
             - cfd
@@ -526,6 +590,11 @@ properties:
                 type: string
               ebt:
                 type: string
+            default:
+              cfd: larva
+              rft: larva-rft
+              ebt: larva-ebt
+            description: the CFD trial against its resistive-force and elongated-body twins
       offset_study:
         type: object
         additionalProperties: false
@@ -537,6 +606,7 @@ properties:
           cells_across:
             type: number
             minimum: 2
+            default: 10.0
             description: finest cells across the body's width
           offsets_in_cells:
             type: array
@@ -544,6 +614,14 @@ properties:
               type: number
               minimum: 0
             minItems: 2
+            default:
+            - 0
+            - 0.25
+            - 0.5
+            - 1.0
+            - 1.5
+            - 2.0
+            - 3.0
             description: offsets of the study in finest cells
           bar_percent:
             type: number
@@ -556,6 +634,10 @@ properties:
               type: number
               minimum: 2
             minItems: 2
+            default:
+            - 4
+            - 8
+            - 16
             description: grids of the refinement study
         description: the offset study of Fig. S4A on the Stokeslet body
       ibamr_eel3d:
@@ -572,9 +654,11 @@ properties:
         properties:
           trial:
             type: string
+            default: eel3d
             description: the manifest's trial of IBAMR's eel3d run
           run:
             type: string
+            default: data/ibamr-eel3d
             description: the run's folder (input file, Eel3d/ tables, viz_eel3d/)
           offsets:
             type: array
@@ -582,6 +666,10 @@ properties:
               type: number
               exclusiveMinimum: 0
             minItems: 1
+            default:
+            - 2.0
+            - 3.0
+            - 4.0
             description: offsets compared, finest cells
           window:
             type: array
@@ -589,23 +677,31 @@ properties:
               type: number
             minItems: 2
             maxItems: 2
+            default:
+            - 0.04
+            - 0.2
             description: times compared
           bars:
             type: object
             additionalProperties:
               type: number
               exclusiveMinimum: 0
+            default:
+              2.0: 0.4
+              3.0: 0.35
             description: largest |F - F_IBAMR| / max |F_IBAMR| accepted per offset
           flow_route_band_cells:
             type: number
             exclusiveMinimum: 0
-            description: >-
-              how far outside the skin the flow route integrates the immersed boundary's force
-              density, finest cells (the kernel's reach)
+            default: 2.5
+            description: how far outside the skin the flow route integrates the immersed boundary's force density, finest cells (the kernel's reach)
           internal_bars:
             type: object
             additionalProperties: false
-            required: [m_max, m_rms, q_max]
+            required:
+            - m_max
+            - m_rms
+            - q_max
             properties:
               m_max:
                 type: number
@@ -616,6 +712,10 @@ properties:
               q_max:
                 type: number
                 description: largest |Q_inverse - Q_flow| over s, as a fraction of the dump's peak |Q_flow|
+            default:
+              m_max: 0.05
+              m_rms: 0.03
+              q_max: 0.05
             description: bars of the inverse against the flow route, at every dump of the window
         description: IBAMR's own eel3d run against its own force
       cantilever:
@@ -629,6 +729,7 @@ properties:
           n:
             type: integer
             minimum: 3
+            default: 41
             description: nodes of the reported run
           refinement:
             type: array
@@ -636,6 +737,11 @@ properties:
               type: integer
               minimum: 3
             minItems: 3
+            default:
+            - 11
+            - 21
+            - 41
+            - 81
             description: node counts of the refinement study
           hermite_refinement:
             type: array
@@ -643,11 +749,17 @@ properties:
               type: integer
               minimum: 1
             minItems: 2
-            default: [2, 3, 4, 6, 8]
+            default:
+            - 2
+            - 3
+            - 4
+            - 6
+            - 8
             description: element counts of the fourth-order Hermite elements' refinement study
           time_step:
             type: number
             exclusiveMinimum: 0
+            default: 0.05
             description: backward-Euler step [s]
           bar_fraction_of_length:
             type: number
@@ -662,35 +774,48 @@ properties:
           length:
             type: number
             exclusiveMinimum: 0
+            default: 0.0038
           n_nodes:
             type: integer
             minimum: 12
+            default: 81
           max_width:
             type: number
             exclusiveMinimum: 0
+            default: 0.00045
           max_height:
             type: number
             exclusiveMinimum: 0
+            default: 0.00055
           density:
             type: number
             exclusiveMinimum: 0
+            default: 1000.0
           youngs_modulus:
             type: number
             exclusiveMinimum: 0
+            default: 20000.0
           frequency:
             type: number
             exclusiveMinimum: 0
+            default: 50.0
           force_x:
             type: number
+            default: 0.002
           force_y:
             type: number
+            default: 0.001
           muscle_amplitude:
             type: number
+            default: 6.0e-10
           spinup_cycles:
             type: integer
             minimum: 0
+            default: 11
           discretisation:
-            enum: [hermite, finite_volumes]
+            enum:
+            - hermite
+            - finite_volumes
             default: hermite
             description: fourth-order Hermite elements or the method's finite volumes (n_nodes nodes)
           n_elements:
@@ -701,22 +826,38 @@ properties:
           spinup_steps_per_cycle:
             type: integer
             minimum: 4
+            default: 50
           steps_per_cycle:
             type: integer
             minimum: 20
+            default: 1000
           derivative_scheme:
             enum:
             - central
             - spline
             - backward
+            default: backward
           bars_percent:
             type: object
             additionalProperties: false
-            required: [normal_force, shear_force, bending_moment]
+            required:
+            - normal_force
+            - shear_force
+            - bending_moment
             properties:
-              normal_force: {type: number, exclusiveMinimum: 0}
-              shear_force: {type: number, exclusiveMinimum: 0}
-              bending_moment: {type: number, exclusiveMinimum: 0}
+              normal_force:
+                type: number
+                exclusiveMinimum: 0
+              shear_force:
+                type: number
+                exclusiveMinimum: 0
+              bending_moment:
+                type: number
+                exclusiveMinimum: 0
+            default:
+              normal_force: 2.0
+              shear_force: 2.0
+              bending_moment: 0.3
             description: largest reconstruction error accepted per quantity, % of the reference's peak
         description: the reference swimmer of section 5.2 (larva-like parameters)
     description: validation targets (method sections 5 and 6)
@@ -733,14 +874,18 @@ properties:
           samples_per_cycle:
             type: integer
             minimum: 20
+            default: 200
           cycles:
             type: number
             exclusiveMinimum: 0.5
+            default: 1.2
           dumps_per_cycle:
             type: integer
             minimum: 4
+            default: 24
           cells_across:
             type: number
             minimum: 2
+            default: 10.0
         description: the bundled synthetic larva
     description: the bundled trials made by the workflow

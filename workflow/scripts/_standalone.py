@@ -3,7 +3,7 @@ debugging (pypsa-eur's ``mock_snakemake`` pattern, by output file instead of rul
 
     python workflow/scripts/_standalone.py results/larva/power.nc
     python -m pdb workflow/scripts/_standalone.py results/larva/power.nc
-    python -m cProfile -s cumtime workflow/scripts/_standalone.py results/eel3d/fluid_chunks/chunk0.nc
+    python -m cProfile -s cumtime workflow/scripts/_standalone.py results/eel3d/fluid_chunks/offset3/chunk0.nc
     python workflow/scripts/_standalone.py results/larva/power.nc --configfile my_override.yaml
 
 The workflow is parsed as Snakemake parses it (the same config, manifest and input functions),

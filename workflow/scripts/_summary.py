@@ -1,7 +1,7 @@
 """The end-of-run summary and the validation targets' verdicts, read from the files a run wrote.
 
 Imported by ``workflow/rules/common.smk`` (its ``onsuccess`` prints :func:`run_summary`) and
-tested on its own (``tests/test_summary.py``), without Snakemake.
+tested on its own (``tests/workflow/test_summary.py``), without Snakemake.
 """
 
 from __future__ import annotations

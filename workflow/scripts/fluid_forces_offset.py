@@ -3,16 +3,15 @@
 from _common import setup_logging, unit_attributes
 
 from fishbeam.io import read_netcdf, save_dataset
-from fishbeam.stages.fluid import fluid_forces
+from fishbeam.fluid.ibamr.gather import gather_ibamr
 
 log = setup_logging(snakemake)
 p = snakemake.params
 
 
 c = snakemake.config["checks"]  # acceptance checks: not a param, so changing one re-runs nothing
-ds = fluid_forces(
-    "ibamr",
-    chunks=[read_netcdf(f) for f in snakemake.input.chunks],
+ds = gather_ibamr(
+    [read_netcdf(f) for f in snakemake.input.chunks],
     max_interior_misfit=c["max_interior_misfit"],
     max_time_offset_fraction=c["max_time_offset_fraction"],
 )

@@ -15,7 +15,7 @@ head_fraction, spline = snakemake.params.head_fraction, snakemake.params.spline
 p = SwimmerParameters(**cfg)
 ref, rec, summary = swimmer_study(
     p,
-    scheme=scheme,
+    derivative_scheme=scheme,
     head_fraction=head_fraction,
     n_control=spline["n_control"],
     degree=spline["spline_degree"],

@@ -33,7 +33,7 @@ from scipy.interpolate import CubicSpline, make_interp_spline
 from scipy.ndimage import gaussian_filter1d
 
 from fishbeam.adapters.tracker_files import FORMATS, ImportSettings, Tracks, read_tracks
-from fishbeam.body.signals import warn_smoothing
+from fishbeam.body.signals import MAX_SMOOTHING_FRACTION, warn_smoothing
 from fishbeam.io import InputError, attrs
 
 __all__ = [
@@ -57,7 +57,9 @@ def _runs(mask):
     return list(zip(np.flatnonzero(d == 1), np.flatnonzero(d == -1)))
 
 
-def clean(tr: Tracks, settings: ImportSettings, path="tracks", *, max_smoothing_fraction=0.1) -> Tracks:
+def clean(
+    tr: Tracks, settings: ImportSettings, path="tracks", *, max_smoothing_fraction=MAX_SMOOTHING_FRACTION
+) -> Tracks:
     """Frames kept, times checked, scale and orientation applied, low-likelihood points dropped
     and gaps filled (see the module docstring). Returns new tracks in metres. A smoothing that
     damps the tail's swing as one longer than ``max_smoothing_fraction`` of a beat does is warned
@@ -276,7 +278,9 @@ def to_kinematics(tr: Tracks, settings: ImportSettings, path="tracks") -> xr.Dat
     return ds
 
 
-def import_kinematics(path, fmt: str, settings: ImportSettings, *, max_smoothing_fraction=0.1) -> xr.Dataset:
+def import_kinematics(
+    path, fmt: str, settings: ImportSettings, *, max_smoothing_fraction=MAX_SMOOTHING_FRACTION
+) -> xr.Dataset:
     """A tracker file to ``kinematics.nc``: read, clean, resample (see the module docstring)."""
     tr = read_tracks(path, fmt, settings)
     return to_kinematics(clean(tr, settings, path, max_smoothing_fraction=max_smoothing_fraction), settings, path)

@@ -1,6 +1,6 @@
 """Time derivatives of sampled kinematics.
 
-Schemes (``scheme`` argument, configurable per workflow run):
+Schemes (``derivative_scheme`` argument, configurable per workflow run):
 
 - ``central``: second-order finite differences (``numpy.gradient``, second-order one-sided at the
   ends); the default for clean data.
@@ -19,16 +19,18 @@ import numpy as np
 from scipy.interpolate import make_interp_spline, make_smoothing_spline
 
 SCHEMES = ("central", "spline", "backward")
+DERIVATIVE_SCHEME = "central"  # the default scheme (the config's frames.derivative_scheme)
+SMOOTHING = 0.0  # the default smoothing-spline penalty (frames.smoothing)
 
 
-def time_derivatives(values, t, scheme="central", smoothing=0.0, axis=0):
+def time_derivatives(values, t, derivative_scheme=DERIVATIVE_SCHEME, smoothing=SMOOTHING, axis=0):
     """First and second time derivatives of ``values`` sampled at times ``t``.
 
     Parameters
     ----------
     values : array, time along ``axis``
     t : (nt,) array [s], strictly increasing
-    scheme : {"central", "spline", "backward"}
+    derivative_scheme : {"central", "spline", "backward"}
     smoothing : float
         Spline penalty (``spline`` only), in units of the signal's squared second derivative.
 
@@ -40,7 +42,7 @@ def time_derivatives(values, t, scheme="central", smoothing=0.0, axis=0):
     t = np.asarray(t, float)
     if t.size < 3:
         raise ValueError("time derivatives need at least 3 samples")
-    if scheme == "central":
+    if derivative_scheme == "central":
         d1 = np.gradient(values, t, axis=0, edge_order=2)
         d2 = np.gradient(d1, t, axis=0, edge_order=2)
         # second differences on the interior are more accurate than the gradient of the gradient
@@ -56,7 +58,7 @@ def time_derivatives(values, t, scheme="central", smoothing=0.0, axis=0):
             )
             / (h0 * h1 * (h0 + h1)).reshape(shape)
         )
-    elif scheme == "backward":
+    elif derivative_scheme == "backward":
         dt = np.diff(t)
         shape = (-1,) + (1,) * (values.ndim - 1)
         d1 = np.empty_like(values)
@@ -65,7 +67,7 @@ def time_derivatives(values, t, scheme="central", smoothing=0.0, axis=0):
         d2 = np.empty_like(values)
         d2[1:] = np.diff(d1, axis=0) / dt.reshape(shape)
         d2[0] = d2[1] = d2[2] if values.shape[0] > 2 else d2[1]
-    elif scheme == "spline":
+    elif derivative_scheme == "spline":
         flat = values.reshape(values.shape[0], -1)
         d1 = np.empty_like(flat)
         d2 = np.empty_like(flat)
@@ -78,5 +80,5 @@ def time_derivatives(values, t, scheme="central", smoothing=0.0, axis=0):
             d2[:, j] = spl.derivative(2)(t)
         d1, d2 = d1.reshape(values.shape), d2.reshape(values.shape)
     else:
-        raise ValueError(f"unknown derivative scheme {scheme!r}; choose one of {SCHEMES}")
+        raise ValueError(f"unknown derivative scheme {derivative_scheme!r}; choose one of {SCHEMES}")
     return np.moveaxis(d1, 0, axis), np.moveaxis(d2, 0, axis)

@@ -24,9 +24,12 @@ import numpy as np
 import xarray as xr
 from scipy.interpolate import make_interp_spline, make_smoothing_spline
 
-from fishbeam.body.derivatives import time_derivatives
-from fishbeam.body.signals import warn_smoothing
+from fishbeam.body.derivatives import DERIVATIVE_SCHEME, SMOOTHING, time_derivatives
+from fishbeam.body.signals import MAX_SMOOTHING_FRACTION, warn_smoothing
 from fishbeam.io import InputError, attrs
+
+HEAD_FRACTION = 0.1  # the default head axis: snout to s = 0.1 l (the config's frames.head_fraction)
+PLANE = "global"  # the default deformation plane: one for the whole trial (frames.plane)
 
 
 def _unit(v, axis=-1):
@@ -66,7 +69,7 @@ def _orient_up(n):
     return n
 
 
-def derive_orientation(centreline, s, origin, head_fraction=0.1, plane="global"):
+def derive_orientation(centreline, s, origin, head_fraction=HEAD_FRACTION, plane=PLANE):
     """Head-frame rotation matrices R (time, component, axis) from the world centreline.
 
     Parameters
@@ -110,7 +113,7 @@ def derive_orientation(centreline, s, origin, head_fraction=0.1, plane="global")
     return np.stack([x, y, normals], axis=-1)  # columns are axes
 
 
-def orientation(kin: xr.Dataset, head_fraction=0.1, plane="global") -> np.ndarray:
+def orientation(kin: xr.Dataset, head_fraction=HEAD_FRACTION, plane=PLANE) -> np.ndarray:
     """Head-frame rotation matrices (time, component, axis) of a kinematics dataset: its
     ``head_orientation`` when given (checked to be rotations), else :func:`derive_orientation`."""
     P = kin.centreline.transpose("time", "s", "component").sel(component=["x", "y", "z"]).values
@@ -128,7 +131,7 @@ def orientation(kin: xr.Dataset, head_fraction=0.1, plane="global") -> np.ndarra
     return derive_orientation(P, kin.s.values, origin, head_fraction, plane)
 
 
-def orientation_dataset(kin: xr.Dataset, head_fraction=0.1, plane="global") -> xr.Dataset:
+def orientation_dataset(kin: xr.Dataset, head_fraction=HEAD_FRACTION, plane=PLANE) -> xr.Dataset:
     """The head frame alone (``head_orientation`` (time, world, axis)), for callers that need the
     frame at the kinematics times without the fictitious forces (``fictitious_forces.nc`` holds
     the same variable)."""
@@ -175,12 +178,12 @@ def tangent_projection(X, s):
 def head_frame(
     kin: xr.Dataset,
     morph: xr.Dataset,
-    head_fraction=0.1,
-    plane="global",
-    scheme="central",
-    smoothing=0.0,
+    head_fraction=HEAD_FRACTION,
+    plane=PLANE,
+    derivative_scheme=DERIVATIVE_SCHEME,
+    smoothing=SMOOTHING,
     *,
-    max_smoothing_fraction=0.1,
+    max_smoothing_fraction=MAX_SMOOTHING_FRACTION,
 ) -> xr.Dataset:
     """The body in the head frame and the fictitious forces (S13-S15).
 
@@ -190,7 +193,7 @@ def head_frame(
         optionally ``head_orientation`` (time, component, axis) and ``head_position`` (time, component).
     morph : Dataset with ``area``, ``second_moment``, ``density`` on the same ``s``.
     head_fraction, plane : see :func:`derive_orientation`.
-    scheme, smoothing : time-derivative scheme (:func:`fishbeam.body.derivatives.time_derivatives`).
+    derivative_scheme, smoothing : time-derivative scheme (:func:`fishbeam.body.derivatives.time_derivatives`).
     max_smoothing_fraction : a smoothing spline that damps the tail angle's swing as a smoothing of
         more than this fraction of a beat does is warned about
         (:func:`fishbeam.body.signals.warn_smoothing`).
@@ -215,12 +218,12 @@ def head_frame(
     # S13: positions in the head frame
     X = _to_axes(R, P - origin[:, None, :])
     # frame motion: omega from R^T dR/dt, alpha = d omega / dt (both in head axes)
-    dR, _ = time_derivatives(R, t, scheme, smoothing)
+    dR, _ = time_derivatives(R, t, derivative_scheme, smoothing)
     omega = _vee(np.matmul(np.swapaxes(R, 1, 2), dR))
-    alpha, _ = time_derivatives(omega, t, scheme, smoothing)
-    _, o_tt = time_derivatives(origin, t, scheme, smoothing)
+    alpha, _ = time_derivatives(omega, t, derivative_scheme, smoothing)
+    _, o_tt = time_derivatives(origin, t, derivative_scheme, smoothing)
     a_head = _to_axes(R, o_tt)
-    V, A = time_derivatives(X, t, scheme, smoothing)
+    V, A = time_derivatives(X, t, derivative_scheme, smoothing)
 
     # S14: fictitious acceleration of every centreline point
     w = omega[:, None, :]
@@ -231,8 +234,8 @@ def head_frame(
     m_fict = -rho_I[None, :] * alpha[:, 2:3]
 
     theta, dtheta = spatial_derivatives(X[..., :2], s)
-    theta_t, theta_tt = time_derivatives(theta, t, scheme, smoothing)
-    if scheme == "spline" and smoothing > 0:  # what the penalty does to the motion it differentiates
+    theta_t, theta_tt = time_derivatives(theta, t, derivative_scheme, smoothing)
+    if derivative_scheme == "spline" and smoothing > 0:  # what the penalty does to the motion it differentiates
         tail = theta[:, -1] - theta[:, 0]
         warn_smoothing(
             t,
@@ -296,7 +299,7 @@ def head_frame(
     )
     ds.attrs.update(
         {
-            "derivative_scheme": scheme,
+            "derivative_scheme": derivative_scheme,
             "head_fraction": head_fraction,
             "plane": plane,
             "orientation_source": "head_orientation" if "head_orientation" in kin else "derived",

@@ -4,6 +4,8 @@ import warnings
 
 import numpy as np
 
+MAX_SMOOTHING_FRACTION = 0.1  # smoothing time scale over the beat warned beyond (checks.max_smoothing_fraction)
+
 
 def dominant_period(times, signal):
     """Period [s] of the strongest frequency of a uniformly sampled signal (time first; extra axes

@@ -11,7 +11,10 @@ from fishbeam.io import InputError, check_variable, read_netcdf
 from fishbeam.units import convert
 
 
-def precomputed(path, kin: xr.Dataset, coverage_tolerance: float = 0.05) -> xr.Dataset:
+COVERAGE_TOLERANCE = 0.05  # body lengths from each end the forces must reach (checks.fluid_coverage_tolerance)
+
+
+def precomputed(path, kin: xr.Dataset, coverage_tolerance: float = COVERAGE_TOLERANCE) -> xr.Dataset:
     """A ``precomputed`` fluid-force file in the ``fluid_forces.nc`` layout.
 
     The file holds ``force_world`` (time, s, component x,y,z) [N m-1] and ``moment`` (time, s)

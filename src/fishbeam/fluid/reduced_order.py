@@ -39,7 +39,7 @@ import numpy as np
 import xarray as xr
 from scipy.special import ellipe
 
-from fishbeam.body.derivatives import time_derivatives
+from fishbeam.body.derivatives import DERIVATIVE_SCHEME, time_derivatives
 from fishbeam.body.morphology import on_grid
 from fishbeam.fluid.dataset import fluid_forces_dataset
 from fishbeam.io import InputError
@@ -112,13 +112,13 @@ def added_mass(height, rho):
     return rho * np.pi * np.asarray(height) ** 2 / 4
 
 
-def reactive(v, t, n, s, times, m_a, *, scheme="central"):
+def reactive(v, t, n, s, times, m_a, *, derivative_scheme=DERIVATIVE_SCHEME):
     """Lighthill's reactive force per unit length (time, s, 3) [N m-1] (distributed form)."""
     w = np.sum(v * n, -1, keepdims=True)
     u = np.sum(v * t, -1, keepdims=True)
     ma = m_a[None, :, None]
     momentum = ma * w * n
-    dmom, _ = time_derivatives(momentum, times, scheme)
+    dmom, _ = time_derivatives(momentum, times, derivative_scheme)
     flux = ma * w * u * n - 0.5 * ma * w**2 * t
     return -dmom + np.gradient(flux, s, axis=1, edge_order=2)
 
@@ -132,7 +132,7 @@ def reduced_fluid_forces(
     fluid_density: float,
     viscosity: float,
     coefficients: ResistiveCoefficients = ResistiveCoefficients(),
-    scheme="central",
+    derivative_scheme=DERIVATIVE_SCHEME,
 ) -> xr.Dataset:
     """``fluid_forces.nc`` from kinematics with ``model`` = ``rft`` or ``ebt``.
 
@@ -156,11 +156,11 @@ def reduced_fluid_forces(
     width, height = morph.width.values, morph.height.values
     x = kin.centreline.transpose("time", "s", "component").sel(component=["x", "y", "z"]).values
     z = frame.head_orientation.transpose("time", "world", "axis").values[:, :, 2]
-    v, _ = time_derivatives(x, times, scheme)
+    v, _ = time_derivatives(x, times, derivative_scheme)
     t, n = body_axes(x, s, z)
     f = resistive(v, t, n, z, width, height, rho=fluid_density, mu=viscosity, length=float(s[-1]), c=coefficients)
     if model == "ebt":
-        f = f + reactive(v, t, n, s, times, added_mass(height, fluid_density), scheme=scheme)
+        f = f + reactive(v, t, n, s, times, added_mass(height, fluid_density), derivative_scheme=derivative_scheme)
     return fluid_forces_dataset(
         times,
         s,

@@ -28,6 +28,12 @@ from fishbeam.io import InputError, attrs
 from fishbeam.mechanics import beam
 from fishbeam.mechanics.splines import ControlSpline
 
+# the method's fit (the config's inverse.*): 12 quintic control points per field, solved linearly
+N_CONTROL = 12
+DEGREE = 5
+SOLVER = "linear"
+MAX_CONDITION = 1e6  # largest condition number of the nondimensional fit (checks.max_fit_condition)
+
 
 @dataclass
 class BodyState:
@@ -236,12 +242,12 @@ def reconstruct(
     morph: xr.Dataset,
     force,
     moment,
-    n_control=12,
-    degree=5,
+    n_control=N_CONTROL,
+    degree=DEGREE,
     *,
     fixed_ends=True,
-    solver="linear",
-    max_condition=1e6,
+    solver=SOLVER,
+    max_condition=MAX_CONDITION,
 ) -> xr.Dataset:
     """Internal forces and moments along the body at every time (``internal_forces.nc``).
 

@@ -9,11 +9,13 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from fishbeam.body.derivatives import time_derivatives
+from fishbeam.body.derivatives import DERIVATIVE_SCHEME, SMOOTHING, time_derivatives
 from fishbeam.io import attrs
 
 
-def power(kin: xr.Dataset, morph: xr.Dataset, fluid_force_world, scheme="central", smoothing=0.0) -> xr.Dataset:
+def power_terms(
+    kin: xr.Dataset, morph: xr.Dataset, fluid_force_world, derivative_scheme=DERIVATIVE_SCHEME, smoothing=SMOOTHING
+) -> xr.Dataset:
     """Fluid power, kinetic energy and kinetic power (``power.nc``).
 
     Parameters
@@ -21,7 +23,7 @@ def power(kin: xr.Dataset, morph: xr.Dataset, fluid_force_world, scheme="central
     kin : Dataset with ``centreline`` (time, s, component[x,y,z]) [m], world frame
     morph : morphology on the same s grid
     fluid_force_world : (time, s, 3) fluid force per unit length on the body [N m-1], world frame
-    scheme, smoothing : time-derivative scheme for the centreline velocity and dE/dt
+    derivative_scheme, smoothing : time-derivative scheme for the centreline velocity and dE/dt
 
     Returns
     -------
@@ -31,11 +33,11 @@ def power(kin: xr.Dataset, morph: xr.Dataset, fluid_force_world, scheme="central
     """
     t, s = kin.time.values, kin.s.values
     x = kin.centreline.transpose("time", "s", "component").sel(component=["x", "y", "z"]).values
-    v, _ = time_derivatives(x, t, scheme, smoothing)
+    v, _ = time_derivatives(x, t, derivative_scheme, smoothing)
     rho_A = (morph.density * morph.area).values
     p_fluid = -np.sum(np.asarray(fluid_force_world) * v, axis=-1)  # S17
     e_kin = 0.5 * rho_A[None, :] * np.sum(v**2, axis=-1)  # S18
-    p_kin, _ = time_derivatives(e_kin, t, scheme, smoothing)  # S19
+    p_kin, _ = time_derivatives(e_kin, t, derivative_scheme, smoothing)  # S19
 
     def integ(a):
         return np.trapezoid(a, s, axis=-1)
@@ -59,5 +61,5 @@ def power(kin: xr.Dataset, morph: xr.Dataset, fluid_force_world, scheme="central
             "velocity": (("time", "s", "component_world"), v, attrs("m s-1", "centreline velocity", frame="world")),
         },
         coords={"time": kin.time, "s": kin.s, "component_world": ["x", "y", "z"]},
-        attrs={"derivative_scheme": scheme},
+        attrs={"derivative_scheme": derivative_scheme},
     )

@@ -7,18 +7,20 @@ import warnings
 import numpy as np
 
 from fishbeam.body import frames as _frames
+from fishbeam.body.derivatives import DERIVATIVE_SCHEME, SMOOTHING
+from fishbeam.body.signals import MAX_SMOOTHING_FRACTION
 from fishbeam.body.morphology import on_grid
 
 
 def fictitious(
     kin,
     morph,
-    head_fraction=0.1,
-    plane="global",
-    derivative_scheme="central",
-    smoothing=0.0,
+    head_fraction=_frames.HEAD_FRACTION,
+    plane=_frames.PLANE,
+    derivative_scheme=DERIVATIVE_SCHEME,
+    smoothing=SMOOTHING,
     *,
-    max_smoothing_fraction=0.1,
+    max_smoothing_fraction=MAX_SMOOTHING_FRACTION,
     max_out_of_plane_fraction=0.01,
 ):
     """Head-frame kinematics and fictitious forces (S13-S15, ``fictitious_forces.nc``).

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import xarray as xr
 
-from fishbeam.fluid.ibamr.extraction import IBAMRCase, finest_cell, ibamr_chunk, trial_dumps
+from fishbeam.fluid.ibamr.extraction import IBAMRCase, finest_cell, ibamr_chunk, dumps_of_chunk
 
 
 def fluid_chunk(dumps_dir, chunk, dumps_per_chunk, kin, frame, morph, *, case: IBAMRCase, progress=None):
@@ -14,7 +14,7 @@ def fluid_chunk(dumps_dir, chunk, dumps_per_chunk, kin, frame, morph, *, case: I
 
     The offset in cells refers to the finest cell of all the trial's dumps, so every chunk
     builds the same surface."""
-    mine, every = trial_dumps(dumps_dir, chunk, dumps_per_chunk)
+    mine, every = dumps_of_chunk(dumps_dir, chunk, dumps_per_chunk)
     if not mine:
         return xr.Dataset()
     return ibamr_chunk(mine, kin, frame, morph, case, finest=finest_cell(every, case.units), progress=progress)

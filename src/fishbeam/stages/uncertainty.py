@@ -9,7 +9,7 @@ import warnings
 import numpy as np
 import xarray as xr
 
-from fishbeam.fluid.reduced_order import ResistiveCoefficients
+from fishbeam.fluid.reduced_order import ResistiveCoefficients, reduced_fluid_forces
 from fishbeam.io import InputError
 from fishbeam.mechanics.uncertainty import (
     QUANTITIES,
@@ -19,7 +19,6 @@ from fishbeam.mechanics.uncertainty import (
     tracking_ensemble,
     uncertainty_dataset,
 )
-from fishbeam.stages.fluid import fluid_forces
 from fishbeam.stages.frames import fictitious
 from fishbeam.stages.inverse import internal_forces
 
@@ -66,12 +65,12 @@ def trial_uncertainty(
         )
         if fl is None:
             fl = (
-                fluid_forces(
+                reduced_fluid_forces(
+                    k,
+                    fr,
+                    morph,
                     source,
-                    kin=k,
-                    frame=fr,
-                    morph=morph,
-                    reduced=reduced,
+                    coefficients=reduced or ResistiveCoefficients(),
                     derivative_scheme=frames["derivative_scheme"],
                     **fluid_params,
                 )

@@ -7,11 +7,11 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from fishbeam.body.frames import head_frame, world_to_head
+from fishbeam.body.frames import HEAD_FRACTION, head_frame, world_to_head
 from fishbeam.io import attrs
 from fishbeam.mechanics.forward import simulate
 from fishbeam.mechanics.forward.hermite import integrate_hermite
-from fishbeam.mechanics.inverse import reconstruct
+from fishbeam.mechanics.inverse import DEGREE, N_CONTROL, SOLVER, reconstruct
 from fishbeam.validation.reference.beams import Cantilever
 from fishbeam.validation.reference.swimmer import SwimmerParameters, reference_dataset, simulate_swimmer
 
@@ -118,13 +118,18 @@ def max_error_percent(ref, rec, mask):
 
 
 def reconstruct_reference(
-    ref: xr.Dataset, scheme="backward", head_fraction=0.1, n_control=12, degree=5, solver="linear"
+    ref: xr.Dataset,
+    derivative_scheme="backward",
+    head_fraction=HEAD_FRACTION,
+    n_control=N_CONTROL,
+    degree=DEGREE,
+    solver=SOLVER,
 ):
     """Reconstruct N, Q, M of a reference swimmer from its kinematics and external loads only,
     through the head frame and its fictitious forces."""
     kin = ref[["centreline"]]
     morph = ref[["width", "height", "density", "area", "second_moment"]]
-    frame = head_frame(kin, morph, head_fraction=head_fraction, scheme=scheme)
+    frame = head_frame(kin, morph, head_fraction=head_fraction, derivative_scheme=derivative_scheme)
     fluid = world_to_head(frame, ref.force_world.values)[..., :2]
     moment = ref.moment.values  # the muscle is internal: the reconstruction never sees it
     rec = reconstruct(
@@ -168,7 +173,14 @@ def hermite_convergence(p: SwimmerParameters, ref: xr.Dataset, fractions=(0.5, 0
 
 
 def swimmer_study(
-    p: SwimmerParameters, scheme="backward", head_fraction=0.1, n_control=12, degree=5, *, bars: dict, progress=None
+    p: SwimmerParameters,
+    derivative_scheme="backward",
+    head_fraction=HEAD_FRACTION,
+    n_control=N_CONTROL,
+    degree=DEGREE,
+    *,
+    bars: dict,
+    progress=None,
 ):
     """Method section 5.2: simulate the swimmer, reconstruct it, measure the errors.
 
@@ -178,7 +190,7 @@ def swimmer_study(
     """
     sim = simulate_swimmer(p, progress=progress)
     ref = reference_dataset(p, sim)
-    _, rec = reconstruct_reference(ref, scheme, head_fraction, n_control, degree)
+    _, rec = reconstruct_reference(ref, derivative_scheme, head_fraction, n_control, degree)
     mask = cycle_mask(ref)
     names = ("normal_force", "shear_force", "bending_moment")
     method = {"normal_force": 7.0, "shear_force": 9.7, "bending_moment": 0.9}
@@ -191,7 +203,7 @@ def swimmer_study(
         }
         for q in names
     }
-    summary["derivative_scheme"] = scheme
+    summary["derivative_scheme"] = derivative_scheme
 
     # central differences converge to the same answer at first order in dt
     central = {}
@@ -206,7 +218,7 @@ def swimmer_study(
     # literal S36: a distributed muscle moment with a net torque
     pl = SwimmerParameters(**{**p.__dict__, "muscle": "distributed", "muscle_amplitude": p.muscle_amplitude / p.length})
     ref_l = reference_dataset(pl, simulate_swimmer(pl))
-    _, rec_l = reconstruct_reference(ref_l, scheme, head_fraction, n_control, degree)
+    _, rec_l = reconstruct_reference(ref_l, derivative_scheme, head_fraction, n_control, degree)
     ml = cycle_mask(ref_l)
     summary["literal_S36"] = {
         "muscle_amplitude": pl.muscle_amplitude,

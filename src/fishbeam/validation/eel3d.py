@@ -10,7 +10,7 @@ import numpy as np
 from fishbeam.adapters.eel3d_files import read_table
 from fishbeam.body.kinematics import KinematicsInterpolator
 from fishbeam.fluid.dataset import segment_edges, segment_lengths
-from fishbeam.fluid.ibamr.extraction import IBAMRCase, finest_cell, fluid_forces, ibamr_chunk
+from fishbeam.fluid.ibamr.extraction import IBAMRCase, finest_cell, extract_fluid_forces, ibamr_chunk
 from fishbeam.fluid.ibamr.reader import VisItDump
 from fishbeam.fluid.ibamr.sampler import Sampler
 
@@ -57,7 +57,9 @@ def eel3d_forces(dump_paths, kin, frame, morph, *, case: IBAMRCase, offsets, pro
     """``fluid_forces.nc`` of IBAMR's eel at each of ``offsets`` (finest cells; the rest of the
     extraction as ``case``): for the offsets the trial's own stages did not extract."""
     return {
-        float(cells): fluid_forces(dump_paths, kin, morph, _at_offset(case, cells), frame=frame, progress=progress)
+        float(cells): extract_fluid_forces(
+            dump_paths, kin, morph, _at_offset(case, cells), frame=frame, progress=progress
+        )
         for cells in offsets
     }
 

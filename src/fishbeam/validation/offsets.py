@@ -6,7 +6,7 @@ import warnings
 
 import numpy as np
 
-from fishbeam.fluid.ibamr.extraction import ControlVolume, IBAMRCase, SurfaceParameters, fluid_forces
+from fishbeam.fluid.ibamr.extraction import ControlVolume, IBAMRCase, SurfaceParameters, extract_fluid_forces
 from fishbeam.units import CFDUnits
 from fishbeam.validation.reference.stokeslet_body import StokesletBody
 
@@ -33,7 +33,7 @@ def offset_study(body, offsets, chosen, folder, surface_kw=None, *, bar_percent:
         sp = SurfaceParameters(offset=off, offset_unit="m", **(surface_kw or {}))
         with warnings.catch_warnings():  # the study sweeps offsets below 1.5 cells on purpose
             warnings.simplefilter("ignore", UserWarning)
-            ff = fluid_forces([dump], kin, morph, steady_case(body.viscosity, sp))
+            ff = extract_fluid_forces([dump], kin, morph, steady_case(body.viscosity, sp))
         F = ff.total_force.values[0]
         table.append(
             {
@@ -67,7 +67,7 @@ def grid_study(cells_across, offset, folder, surface_kw=None):
         with warnings.catch_warnings():  # coarse grids of the study put the offset under 1.5 cells
             warnings.simplefilter("ignore", UserWarning)
             sp = SurfaceParameters(offset=offset, offset_unit="m", **(surface_kw or {}))
-            ff = fluid_forces(
+            ff = extract_fluid_forces(
                 [dump], body.kinematics([-1e-3, 1e-3]), body.morphology(), steady_case(body.viscosity, sp)
             )
         exact = body.net_force()

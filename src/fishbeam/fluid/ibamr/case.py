@@ -13,7 +13,7 @@ import xarray as xr
 
 from fishbeam.fluid.ibamr import controlvolume as cv
 from fishbeam.fluid.ibamr.reader import VisItDump
-from fishbeam.fluid.ibamr.surface import body_surface
+from fishbeam.fluid.ibamr.surface import N_SEGMENTS, POINTS_PER_RING, RINGS_PER_SEGMENT, body_surface
 from fishbeam.io import InputError
 from fishbeam.units import CFDUnits
 
@@ -32,9 +32,9 @@ class SurfaceParameters:
 
     offset: float = 3.0
     offset_unit: str = "cells"
-    n_segments: int = 40
-    rings_per_segment: int = 6
-    points_per_ring: int = 48
+    n_segments: int = N_SEGMENTS
+    rings_per_segment: int = RINGS_PER_SEGMENT
+    points_per_ring: int = POINTS_PER_RING
 
     def __post_init__(self):
         if self.offset_unit not in OFFSET_UNITS:

@@ -1,4 +1,4 @@
-"""The per-dump rows of a chunk of dumps as one dataset (``results/<trial>/fluid_chunks/``):
+"""The per-dump rows of a chunk of dumps as one dataset (``results/<trial>/fluid_chunks/offset<offset>/``):
 the per-segment terms, the per-dump totals and diagnostics, with their units and meanings."""
 
 from __future__ import annotations

@@ -61,8 +61,8 @@ __all__ = [
     "time_offset_reference",
     "interior_velocity_misfit",
     "ibamr_chunk",
-    "trial_dumps",
-    "fluid_forces",
+    "dumps_of_chunk",
+    "extract_fluid_forces",
 ]
 
 
@@ -160,7 +160,7 @@ def dump_terms(
     area = mesh.area_faces[:, None]
     f_p, f_f = t_p * area, t_f * area
     force, moment = segment_loads(surf, f_p + f_f)
-    ds = np.diff(surf.segment_edges)
+    seg_len = np.diff(surf.segment_edges)
     out = {
         "time": t,
         "iteration": dump.iteration,
@@ -177,7 +177,7 @@ def dump_terms(
         "interior_velocity_misfit_shifted": shifted,
     }
     if control.enabled:
-        n_seg = ds.size
+        n_seg = seg_len.size
         normal = surf.normal
         dt = 1e-3 * float(np.min(np.diff(ki.t)))
         u_S, ring_velocity, centre_velocity = cv.surface_motion(
@@ -205,7 +205,7 @@ def dump_terms(
             rho=fluid_density,
             centres=edge_centres,
             normal=surf.normal,
-            n_seg=ds.size,
+            n_seg=seg_len.size,
         )
         vel = ki.velocity(t)
         x_c = ki.centreline(t)
@@ -234,16 +234,16 @@ def dump_terms(
         # step 0); the momentum jumps just after it, so no time derivative may span it
         moving = float(np.linalg.norm(vel, axis=1).max()) > 1e-6 * ki.speed_scale
         out.update(
-            momentum_flux=flux / ds[:, None],
-            flux_moment=flux_m / ds,
-            annulus_force=a_force / ds[:, None],
-            annulus_moment=a_moment / ds,
-            enclosed_momentum=P_in / ds[:, None],
-            enclosed_angular_momentum=L_in / ds,
-            enclosed_transport=T_in / ds,
-            body_momentum=P_b / ds[:, None],
-            body_angular_momentum=L_b / ds,
-            body_transport=T_b / ds,
+            momentum_flux=flux / seg_len[:, None],
+            flux_moment=flux_m / seg_len,
+            annulus_force=a_force / seg_len[:, None],
+            annulus_moment=a_moment / seg_len,
+            enclosed_momentum=P_in / seg_len[:, None],
+            enclosed_angular_momentum=L_in / seg_len,
+            enclosed_transport=T_in / seg_len,
+            body_momentum=P_b / seg_len[:, None],
+            body_angular_momentum=L_b / seg_len,
+            body_transport=T_b / seg_len,
             enclosed_volume=volume,
             min_jacobian_ratio=cv.jacobian_ratio(ranges),
             body_volume_morphology=volume_morph,
@@ -327,25 +327,25 @@ def ibamr_chunk(
                 f"{row['patches_read']}/{row['patches_total']} patches"
             )
     rows.sort(key=lambda r: r["time"])
-    ds = chunk_dataset(rows, surface, offset, finest, control, units=units, counts=counts)
+    chunk = chunk_dataset(rows, surface, offset, finest, control, units=units, counts=counts)
     if rows:
-        ds = ds.assign_coords(probe_shift=("probe", shifts, attrs("s", "time shift of the kinematics probed")))
-        ds["interior_velocity_misfit_shifted"] = (
+        chunk = chunk.assign_coords(probe_shift=("probe", shifts, attrs("s", "time shift of the kinematics probed")))
+        chunk["interior_velocity_misfit_shifted"] = (
             ("time", "probe"),
             np.stack([r["interior_velocity_misfit_shifted"] for r in rows]),
             attrs("1", "interior_velocity_misfit with the kinematics shifted by probe_shift (NaN: outside them)"),
         )
-        ds.attrs["time_offset_reference"] = period
-        ds.attrs["time_offset_reference_source"] = period_source
-        ds.attrs["pressure_reference"] = (
+        chunk.attrs["time_offset_reference"] = period
+        chunk.attrs["time_offset_reference_source"] = period_source
+        chunk.attrs["pressure_reference"] = (
             f"{pressure_reference.value:.9g} (dump units)"
             if pressure_reference.kind == "value"
             else pressure_reference.kind
         )
-    return ds
+    return chunk
 
 
-def trial_dumps(dumps_dir, chunk=0, dumps_per_chunk=None):
+def dumps_of_chunk(dumps_dir, chunk=0, dumps_per_chunk=None):
     """The dump folders of chunk ``chunk`` (0-based) of contiguous blocks of ``dumps_per_chunk``
     (``None``: one block of all), and all of them."""
     dumps = list_dumps(dumps_dir)
@@ -354,7 +354,7 @@ def trial_dumps(dumps_dir, chunk=0, dumps_per_chunk=None):
     return dumps[chunk * dumps_per_chunk : (chunk + 1) * dumps_per_chunk], dumps
 
 
-def fluid_forces(
+def extract_fluid_forces(
     dump_paths,
     kin: xr.Dataset,
     morph: xr.Dataset,

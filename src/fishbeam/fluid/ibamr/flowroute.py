@@ -88,9 +88,9 @@ class BodyGeometry:
         coordinates in it [m]."""
         _, k = self._tree.query(x)
         rel = x - self.c[k]
-        ds = self.spline.derivative()(self.s[k])
+        tangent = self.spline.derivative()(self.s[k])
         # one Newton step onto the section plane through x, from the nearest station
-        s = self.s[k] + np.sum(rel * self.plane[k], axis=1) / np.sum(ds * self.plane[k], axis=1)
+        s = self.s[k] + np.sum(rel * self.plane[k], axis=1) / np.sum(tangent * self.plane[k], axis=1)
         c, _, lat, dorsal, plane = self.frames(s)
         inside = (s >= 0) & (s <= self.length)
         c = np.where(inside[:, None], c, self.c[k])  # past the ends: about the end point

@@ -23,10 +23,11 @@ def concat_chunks(chunks) -> xr.Dataset:
     return ds
 
 
-INTERIOR_MISFIT = 0.5  # interior-velocity misfit beyond which the control volume is said not to apply
+MAX_INTERIOR_MISFIT = 0.5  # interior-velocity misfit beyond which the control volume is said not to apply
+MAX_TIME_OFFSET_FRACTION = 0.02  # kinematics and dumps out of step by more (of a beat): refused
 
 
-def time_offset(ds: xr.Dataset, interior_misfit=INTERIOR_MISFIT):
+def time_offset(ds: xr.Dataset, max_interior_misfit=MAX_INTERIOR_MISFIT):
     """(offset [s] or None, how it was found): the shift of the kinematics in time at which the
     fluid inside the body moves with the body best, from the misfit probed at shifts around each
     dump's time (a parabola through the mean squared misfit of the dumps whose interior follows the
@@ -37,7 +38,7 @@ def time_offset(ds: xr.Dataset, interior_misfit=INTERIOR_MISFIT):
     m = ds.interior_velocity_misfit_shifted.transpose("time", "probe").values
     tau = ds.probe_shift.values
     with np.errstate(invalid="ignore"):
-        follows = np.nanmin(np.where(np.isfinite(m), m, np.inf), axis=1) < interior_misfit
+        follows = np.nanmin(np.where(np.isfinite(m), m, np.inf), axis=1) < max_interior_misfit
     m = m[follows]
     if m.shape[0] == 0:
         return None, "not measurable: the fluid inside the body does not follow it"
@@ -57,7 +58,9 @@ def time_offset(ds: xr.Dataset, interior_misfit=INTERIOR_MISFIT):
     return float(np.clip(vertex, t[0], t[-1])), f"from {m.shape[0]} dump(s) whose interior follows the body"
 
 
-def gather_ibamr(chunks, interior_misfit=INTERIOR_MISFIT, max_time_offset_fraction=0.02) -> xr.Dataset:
+def gather_ibamr(
+    chunks, max_interior_misfit=MAX_INTERIOR_MISFIT, max_time_offset_fraction=MAX_TIME_OFFSET_FRACTION
+) -> xr.Dataset:
     """``fluid_forces.nc`` of an ``ibamr`` trial from its chunks.
 
     With the control volume (the chunks say whether it was on): the force on the body per unit
@@ -96,10 +99,10 @@ def gather_ibamr(chunks, interior_misfit=INTERIOR_MISFIT, max_time_offset_fracti
             )
     if "interior_velocity_misfit" in ds:
         worst = float(np.nanmax(ds.interior_velocity_misfit.values, initial=0.0))
-        if control and worst > interior_misfit:
+        if control and worst > max_interior_misfit:
             raise InputError(
                 f"the fluid inside the body does not move with it (interior-velocity misfit up to {worst:.2f} "
-                f"of the body's speed, beyond {interior_misfit:g}, checks.max_interior_misfit): the moving control "
+                f"of the body's speed, beyond {max_interior_misfit:g}, checks.max_interior_misfit): the moving control "
                 "volume assumes an immersed-boundary interior that does, and its correction does not apply to "
                 "this flow. Set the trial's control_volume column to false (the method's raw traction), or raise "
                 "checks.max_interior_misfit if this is deliberate"

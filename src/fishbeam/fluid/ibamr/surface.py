@@ -30,6 +30,11 @@ import numpy as np
 import trimesh
 from scipy.interpolate import make_interp_spline
 
+# the default mesh of the offset surface (the config's fluid.n_segments, rings_per_segment, points_per_ring)
+N_SEGMENTS = 40
+RINGS_PER_SEGMENT = 6
+POINTS_PER_RING = 48
+
 
 @dataclass
 class BodySurface:
@@ -212,10 +217,10 @@ def body_surface(
     width,
     height,
     normal,
-    n_segments=40,
+    n_segments=N_SEGMENTS,
     *,
-    rings_per_segment=6,
-    points_per_ring=48,
+    rings_per_segment=RINGS_PER_SEGMENT,
+    points_per_ring=POINTS_PER_RING,
     offset=0.0,
     cap_rings=6,
     section_axis=None,

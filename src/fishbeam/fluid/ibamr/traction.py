@@ -38,11 +38,11 @@ def segment_loads(surface, face_force):
     length, the ``ds`` of the beam equations.
     """
     nseg = surface.segment_edges.size - 1
-    ds = np.diff(surface.segment_edges)
+    seg_len = np.diff(surface.segment_edges)
     F = np.zeros((nseg, 3))
     np.add.at(F, surface.face_segment, face_force)
     arm = surface.mesh.triangles_center - surface.centreline(surface.face_s)
     mz = np.cross(arm, face_force) @ surface.normal
     M = np.zeros(nseg)
     np.add.at(M, surface.face_segment, mz)
-    return F / ds[:, None], M / ds
+    return F / seg_len[:, None], M / seg_len

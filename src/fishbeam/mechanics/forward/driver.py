@@ -153,7 +153,7 @@ def _to_dataset(model, records, e0, stepper, dt, cpu, *, jacobian) -> xr.Dataset
     kinetic = np.array([r[3]["kinetic"] for r in records])
     elastic = np.array([r[3]["elastic"] for r in records])
     work = np.array([r[4] for r in records])
-    ds_ = xr.Dataset(
+    run = xr.Dataset(
         {
             "centreline": (("time", "s", "component"), centre, attrs("m", "centreline position", frame="world")),
             "velocity": (("time", "s", "component"), vel, attrs("m s-1", "centreline velocity", frame="world")),
@@ -202,12 +202,12 @@ def _to_dataset(model, records, e0, stepper, dt, cpu, *, jacobian) -> xr.Dataset
             "component": ("component", comp),
         },
     )
-    ds_["dissipated_energy"] = (
+    run["dissipated_energy"] = (
         ("time",),
         work - (kinetic - e0["kinetic"]) - (elastic - e0["elastic"]),
         attrs("J", "numerical dissipation of backward Euler: work - change of kinetic and elastic energy"),
     )
-    ds_.attrs.update(
+    run.attrs.update(
         {
             "time_step": dt,
             "jacobian": jacobian,
@@ -217,13 +217,13 @@ def _to_dataset(model, records, e0, stepper, dt, cpu, *, jacobian) -> xr.Dataset
             "jacobian_evaluations": int(stepper.stats["jacobians"]),
         }
     )
-    ds_.attrs["cpu_seconds"] = float(cpu)  # informative; not deterministic, kept out of saved files by callers
-    return ds_
+    run.attrs["cpu_seconds"] = float(cpu)  # informative; not deterministic, kept out of saved files by callers
+    return run
 
 
-def final_state(ds: xr.Dataset, model: BeamModel) -> State:
+def final_state(run: xr.Dataset, model: BeamModel) -> State:
     """The State at the last time of a :func:`simulate` result, to continue a run from it."""
-    last = ds.isel(time=-1)
+    last = run.isel(time=-1)
     c = last.centreline.values
     return State(
         xi=c[:, 0] - model.s,

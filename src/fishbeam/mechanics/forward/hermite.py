@@ -343,7 +343,7 @@ def hermite_dataset(run: HermiteRun, stations=None) -> xr.Dataset:
     N, Q, M, M_s21 = balance_internal_forces(run, s)
     q = run.q
     comp = ["x", "y"]
-    ds = xr.Dataset(
+    out = xr.Dataset(
         {
             "centreline": (("time", "s", "component"), r, attrs("m", "centreline position", frame="world")),
             "velocity": (("time", "s", "component"), vel, attrs("m s-1", "centreline velocity", frame="world")),
@@ -369,12 +369,12 @@ def hermite_dataset(run: HermiteRun, stations=None) -> xr.Dataset:
             "component": ("component", comp),
         },
     )
-    ds["dissipated_energy"] = (
+    out["dissipated_energy"] = (
         ("time",),
         work - (kin - kin[0]) - (ela - ela[0]),
         attrs("J", "numerical dissipation of backward Euler: work - change of kinetic and elastic energy"),
     )
-    ds.attrs.update(
+    out.attrs.update(
         {
             "time_step": run.dt,
             "discretisation": f"hermite cubic, {model.n_elements} elements",
@@ -384,5 +384,5 @@ def hermite_dataset(run: HermiteRun, stations=None) -> xr.Dataset:
             "bending_points": model.bending_points,
         }
     )
-    ds.attrs["cpu_seconds"] = run.cpu_seconds  # informative; not deterministic, kept out of saved files by callers
-    return ds
+    out.attrs["cpu_seconds"] = run.cpu_seconds  # informative; not deterministic, kept out of saved files by callers
+    return out

@@ -15,7 +15,7 @@ from conftest import copy_project, default_run_console, imported_modules, planne
 pytestmark = pytest.mark.slow
 # The tests that edit or re-run the default run's project (the `ran` fixture) live in this one
 # file: pytest-xdist's --dist loadfile runs a file on one worker, so no two of them touch that
-# project at once. The SLURM tests (tests/test_slurm.py) only read it, from the other worker:
+# project at once. The SLURM tests (tests/workflow/test_slurm.py) only read it, from the other worker:
 # the larva's and larva-truth's results and the bundled larva, which no test here may rewrite.
 
 
@@ -370,7 +370,7 @@ def test_manifest_elsewhere_with_relative_paths(project, tmp_path):
 
 def test_bad_manifest_stops_before_any_job(project, tmp_path):
     """A bad manifest row stops the workflow at parsing, its message on the console (every kind of
-    bad row is in tests/test_manifest.py, without Snakemake)."""
+    bad row is in tests/workflow/test_manifest.py, without Snakemake)."""
     rows = (project / "config/trials.tsv").read_text().splitlines()
     # the manifest's paths are relative to its own folder: put it beside the original
     target = project / "config" / "bad_trials.tsv"
@@ -477,7 +477,7 @@ def test_every_output_variable_is_documented(ran):
     """docs/data-formats.md names every variable of every per-trial output of the default run."""
 
     project, _ = ran
-    text = (Path(__file__).parents[1] / "docs" / "data-formats.md").read_text()
+    text = (Path(__file__).parents[2] / "docs" / "data-formats.md").read_text()
     missing = set()
     # uncertainty.nc names its variables <quantity>_<source>_<statistic>; the docs give that pattern
     pattern = re.compile(r"^(normal_force|shear_force|bending_moment)_(tracking|offset|basis|combined)_(\w+)$")
@@ -533,7 +533,7 @@ def test_a_job_runs_alone_in_one_python_process(ran):
     """workflow/scripts/_standalone.py: the job that makes a file, run outside the scheduler (for
     pdb or a profiler) with the snakemake object a job gets, writes the bytes the workflow wrote,
     also for a gather whose inputs a checkpoint decides; a file no rule makes is named. (Not the
-    larva's own files: tests/test_slurm.py reads those from the other worker meanwhile.)"""
+    larva's own files: tests/workflow/test_slurm.py reads those from the other worker meanwhile.)"""
     import sys
 
     project, _ = ran

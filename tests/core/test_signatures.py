@@ -4,7 +4,7 @@ argument lists go by keyword or into one parameter object per concern (issue 23)
 import ast
 from pathlib import Path
 
-SRC = Path(__file__).resolve().parents[1] / "src"
+SRC = Path(__file__).resolve().parents[2] / "src"
 
 
 def test_no_function_takes_more_than_six_positional_parameters():

@@ -298,7 +298,7 @@ def test_balance_of_a_known_field_around_the_real_eel_motion(tmp_path):
     from fishbeam.body.frames import head_frame
     from fishbeam.validation.reference.dumps import uniform_hierarchy, write_dumps
 
-    run = Path(__file__).parents[1] / "data" / "ibamr-eel3d"
+    run = Path(__file__).parents[2] / "data" / "ibamr-eel3d"
     n = table_names(run)
     kin, morph, _ = eel_inputs(
         run / "input3d_small",

@@ -267,7 +267,7 @@ def test_library_and_workflow_share_the_import_defaults():
     """ImportSettings' defaults are the config's import_kinematics values (one default each)."""
     import yaml
 
-    cfg = yaml.safe_load((Path(__file__).parents[1] / "config/config.yaml").read_text())["import_kinematics"]
+    cfg = yaml.safe_load((Path(__file__).parents[2] / "config/config.yaml").read_text())["import_kinematics"]
     defaults = ImportSettings()
     for key, value in cfg.items():
         got = getattr(defaults, key)

@@ -88,7 +88,7 @@ def test_production_size_chunk_within_its_memory_request(cluster, tmp_path):
         project,
         "--profile",
         "profiles/slurm",
-        "results/production/fluid_chunks/chunk0.nc",
+        "results/production/fluid_chunks/offset3/chunk0.nc",
         "--slurm-init-seconds-before-status-checks",
         "1",
         "--config",
@@ -106,7 +106,7 @@ def test_production_size_chunk_within_its_memory_request(cluster, tmp_path):
     cols = dict(zip(bench[0].split("\t"), bench[1].split("\t")))
     peak = float(cols["max_rss"])
     assert 0 < peak <= mem_mb, cols
-    with xr.open_dataset(project / "results/production/fluid_chunks/chunk0.nc") as ds:
+    with xr.open_dataset(project / "results/production/fluid_chunks/offset3/chunk0.nc") as ds:
         assert ds.sizes["time"] == 2 and ds.attrs["control_volume"] == 1
         assert ds.attrs["quadrature_points_per_dump"] > 100_000 and ds.patches_read.values.min() > 20
     print(f"production chunk: peak {peak:.0f} MB of {mem_mb} MB requested, {cols['s']} s")

@@ -14,7 +14,7 @@ from fishbeam.io import InputError
 from fishbeam.body.kinematics import KinematicsInterpolator, time_precision
 from fishbeam.validation.eel3d import interior_velocity_check
 
-RUN = Path(__file__).parents[1] / "data" / "ibamr-eel3d"
+RUN = Path(__file__).parents[2] / "data" / "ibamr-eel3d"
 
 
 @pytest.fixture(scope="module")
@@ -255,16 +255,16 @@ def test_kinematics_out_of_step_with_the_dumps_are_refused(eel):
     (within 0.3 % of the tail motion's time scale, measured here); the same kinematics labelled
     0.03 later (3.8 % of it) are refused, naming the offset (issue 34: 1 ms out of step put M off
     by 9.5 % of its peak, silently)."""
-    from fishbeam.fluid.ibamr.extraction import fluid_forces
+    from fishbeam.fluid.ibamr.extraction import extract_fluid_forces
 
     kin, morph, _ = eel
     dumps = list_dumps(RUN / "viz_eel3d")[1:-1]  # t = 0.04 .. 0.16: inside the shifted kinematics too
-    ff = fluid_forces(dumps, kin, morph, _eel_case())
+    ff = extract_fluid_forces(dumps, kin, morph, _eel_case())
     offset = float(ff.attrs["kinematics_time_offset"].split(" s")[0])
     assert abs(offset) < 0.005 * ff.attrs["time_offset_reference"]
     late = kin.assign_coords(time=("time", kin.time.values + 0.03, kin.time.attrs))
     with pytest.raises(InputError, match=r"out of step: .* shifted by 0.02\d* s .*checks.max_time_offset_fraction"):
-        fluid_forces(dumps, late, morph, _eel_case())
+        extract_fluid_forces(dumps, late, morph, _eel_case())
     # a flow whose interior does not follow the body cannot tell: said, not guessed
     from fishbeam.fluid.ibamr.gather import time_offset
 
@@ -279,7 +279,7 @@ def test_a_run_whose_time_step_varies_goes_through_every_stage(tmp_path, eel):
     second order on the uneven steps (issue 34: the project's own time-step check refused them)."""
     import shutil
 
-    from fishbeam.stages.fluid import fluid_forces as fluid_stage
+    from fishbeam.fluid.reduced_order import reduced_fluid_forces
     from fishbeam.stages.frames import fictitious
     from fishbeam.stages.inverse import internal_forces
     from fishbeam.stages.power import power
@@ -309,7 +309,7 @@ def test_a_run_whose_time_step_varies_goes_through_every_stage(tmp_path, eel):
     kin, morph = open_trial(tmp_path / "kinematics.nc", tmp_path / "morphology.nc", TrialChecks(), nondimensional=True)
     assert kin.attrs["time_steps"].startswith("uneven, varying smoothly")
     frame = fictitious(kin, morph)
-    fluid = fluid_stage("rft", kin=kin, frame=frame, morph=morph, fluid_density=1.0, viscosity=1.4e-4)
+    fluid = reduced_fluid_forces(kin, frame, morph, "rft", fluid_density=1.0, viscosity=1.4e-4)
     out = internal_forces(frame, fluid, morph)
     pw = power(kin, morph, fluid)
     assert np.isfinite(out.bending_moment.values).all() and np.isfinite(pw.fluid_power.values).all()
@@ -322,7 +322,7 @@ def test_nan_in_a_dump_is_named_as_such(tmp_path, eel):
 
     import h5py
 
-    from fishbeam.fluid.ibamr.extraction import fluid_forces
+    from fishbeam.fluid.ibamr.extraction import extract_fluid_forces
 
     kin, morph, _ = eel
     dump = tmp_path / "visit_dump.00080"
@@ -338,4 +338,4 @@ def test_nan_in_a_dump_is_named_as_such(tmp_path, eel):
 
             h.visititems(poison)
     with pytest.raises(InputError, match=r"dataset '.*U.00' \(variable 'U'\) holds 1 NaN/inf value"):
-        fluid_forces([dump], kin, morph, _eel_case(False))
+        extract_fluid_forces([dump], kin, morph, _eel_case(False))

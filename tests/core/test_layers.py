@@ -11,7 +11,7 @@ changed). The workflow's scripts sit above all of them."""
 import ast
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1] / "src" / "fishbeam"
+ROOT = Path(__file__).resolve().parents[2] / "src" / "fishbeam"
 LAYERS = [{"io", "units", ""}, {"body"}, {"fluid"}, {"adapters"}, {"mechanics"}, {"stages"}, {"validation"}]
 TOP = {"plots", "cli"}
 
@@ -20,7 +20,7 @@ def _layer(package):
     for i, names in enumerate(LAYERS):
         if package in names:
             return i
-    assert package in TOP, f"package '{package}' is in no layer: add it to tests/test_layers.py"
+    assert package in TOP, f"package '{package}' is in no layer: add it to tests/core/test_layers.py"
     return len(LAYERS)
 
 

@@ -9,7 +9,7 @@ import pytest
 import xarray as xr
 
 from fishbeam.fluid.ibamr.sampler import Sampler
-from fishbeam.fluid.ibamr.extraction import ControlVolume, IBAMRCase, SurfaceParameters, fluid_forces
+from fishbeam.fluid.ibamr.extraction import ControlVolume, IBAMRCase, SurfaceParameters, extract_fluid_forces
 from fishbeam.units import CFDUnits
 from fishbeam.fluid.ibamr.reader import VisItDump, list_dumps
 from fishbeam.io import InputError
@@ -19,7 +19,7 @@ from fishbeam.validation.reference.dumps import uniform_hierarchy, write_visit_d
 from fishbeam.validation.offsets import steady_case
 from fishbeam.validation.reference.stokeslet_body import StokesletBody
 
-REAL = Path(__file__).parents[1] / "data" / "ibamr-eel3d" / "viz_eel3d"
+REAL = Path(__file__).parents[2] / "data" / "ibamr-eel3d" / "viz_eel3d"
 
 
 FINE = SurfaceParameters(offset=2e-5, offset_unit="m", n_segments=80, rings_per_segment=6, points_per_ring=96)
@@ -147,7 +147,7 @@ def _sphere_case(tmp_path, flow, ncell_coarse=(10, 6, 6)):
 
 def test_uniform_pressure_gives_zero_force(tmp_path):
     a, kin, morph, folder = _sphere_case(tmp_path, lambda x: flows.uniform(x, 1e3))
-    ff = fluid_forces(
+    ff = extract_fluid_forces(
         [folder],
         kin,
         morph,
@@ -161,7 +161,7 @@ def test_hydrostatic_pressure_gives_buoyancy_of_mesh_volume(tmp_path):
 
     a, kin, morph, folder = _sphere_case(tmp_path, lambda x: flows.hydrostatic(x, 1000.0, 9.81))
     sp = SurfaceParameters(offset=1e-4, offset_unit="m")
-    ff = fluid_forces([folder], kin, morph, steady_case(units=CFDUnits(), viscosity=1e-3, surface=sp))
+    ff = extract_fluid_forces([folder], kin, morph, steady_case(units=CFDUnits(), viscosity=1e-3, surface=sp))
     surf = body_surface(
         kin.centreline.values[0],
         kin.s.values,
@@ -188,7 +188,7 @@ def test_stokes_sphere_drag_and_its_split(tmp_path):
 
     a, kin, morph, folder = _sphere_case(tmp_path, flow)
     drag = -6 * np.pi * mu * a * U[0]
-    skin = fluid_forces(
+    skin = extract_fluid_forces(
         [folder],
         kin,
         morph,
@@ -203,7 +203,7 @@ def test_stokes_sphere_drag_and_its_split(tmp_path):
     assert skin.total_force.values[0, 0] == pytest.approx(drag, rel=0.01)
     assert skin.pressure_force.values[0, 0] / drag == pytest.approx(1 / 3, abs=0.01)
     assert skin.friction_force.values[0, 0] / drag == pytest.approx(2 / 3, abs=0.01)
-    off = fluid_forces(
+    off = extract_fluid_forces(
         [folder],
         kin,
         morph,
@@ -229,7 +229,7 @@ def stokeslet_dumps(tmp_path_factory):
 
 
 def _err(b, folder, surface=FINE, units=None):
-    ff = fluid_forces(
+    ff = extract_fluid_forces(
         [folder],
         b.kinematics([-1e-3, 1e-3]),
         b.morphology(),
@@ -283,7 +283,7 @@ def test_cfd_units_are_converted(tmp_path):
 def test_dump_time_outside_kinematics_is_refused(stokeslet_dumps):
     b, folder = stokeslet_dumps[4]
     with pytest.raises(InputError, match="outside the kinematics"):
-        fluid_forces(
+        extract_fluid_forces(
             [folder], b.kinematics([1.0, 2.0]), b.morphology(), steady_case(units=CFDUnits(), viscosity=b.viscosity)
         )
 
@@ -293,7 +293,7 @@ def test_surface_leaving_the_hierarchy_is_refused(stokeslet_dumps):
     kin = b.kinematics([-1e-3, 1e-3])
     kin["centreline"] = kin.centreline + xr.DataArray([0.1, 0, 0], dims="component")
     with pytest.raises(InputError, match="outside every patch"):
-        fluid_forces([folder], kin, b.morphology(), steady_case(units=CFDUnits(), viscosity=b.viscosity))
+        extract_fluid_forces([folder], kin, b.morphology(), steady_case(units=CFDUnits(), viscosity=b.viscosity))
 
 
 @pytest.mark.parametrize("dim, cell", [(2, False), (2, True), (3, True)])
@@ -335,7 +335,7 @@ def test_inspect_dump_command(capsys):
 def test_offset_below_one_and_a_half_cells_warns(stokeslet_dumps):
     b, folder = stokeslet_dumps[16]  # finest cell 28 um
     with pytest.warns(UserWarning, match="finest cells"):
-        ff = fluid_forces(
+        ff = extract_fluid_forces(
             [folder],
             b.kinematics([-1e-3, 1e-3]),
             b.morphology(),
@@ -351,7 +351,7 @@ def test_interior_velocity_is_reported_and_a_stokeslet_interior_is_refused_with_
     every dump reports a misfit far above the immersed-boundary eel's (0.04-0.08 measured), and
     with the control volume switched on the gather refuses it, naming the override (issue 34:
     it warned, and M came out 32 times too large)."""
-    from fishbeam.fluid.ibamr.gather import INTERIOR_MISFIT, gather_ibamr
+    from fishbeam.fluid.ibamr.gather import MAX_INTERIOR_MISFIT, gather_ibamr
     from fishbeam.fluid.ibamr.extraction import ibamr_chunk
     from fishbeam.body.frames import orientation_dataset
     from fishbeam.fluid.ibamr.reader import list_dumps
@@ -366,7 +366,7 @@ def test_interior_velocity_is_reported_and_a_stokeslet_interior_is_refused_with_
     fluid = {"units": units, "fluid_density": 1000.0, "viscosity": larva.viscosity}
     surface = SurfaceParameters(2.0, "cells", 20, 4, 24)
     off = ibamr_chunk(*args, IBAMRCase(**fluid, surface=surface, control=ControlVolume(False)))
-    assert off.sizes["time"] >= 3 and np.all(off.interior_velocity_misfit.values > 2 * INTERIOR_MISFIT)
+    assert off.sizes["time"] >= 3 and np.all(off.interior_velocity_misfit.values > 2 * MAX_INTERIOR_MISFIT)
     with warnings.catch_warnings():  # the correction off: nothing to warn about
         warnings.simplefilter("error", UserWarning)
         gather_ibamr([off])

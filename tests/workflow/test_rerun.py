@@ -3,7 +3,7 @@
 
 from conftest import copy_project, planned_rules, smk
 
-CHUNKS = ["results/eel3d/fluid_chunks/chunk0.nc", "results/eel3d/fluid_chunks/chunk1.nc"]
+CHUNKS = ["results/eel3d/fluid_chunks/offset3/chunk0.nc", "results/eel3d/fluid_chunks/offset3/chunk1.nc"]
 
 
 def _planned_chunks(project, *args):

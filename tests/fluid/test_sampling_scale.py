@@ -16,7 +16,7 @@ from fishbeam.body.morphology import larva_morphology
 from fishbeam.validation.reference.dumps import tiled_hierarchy, write_visit_dump
 from fishbeam.fluid.ibamr.surface import body_surface
 
-REAL = Path(__file__).parents[1] / "data" / "ibamr-eel3d" / "viz_eel3d"
+REAL = Path(__file__).parents[2] / "data" / "ibamr-eel3d" / "viz_eel3d"
 
 
 @pytest.mark.parametrize("dump", ["visit_dump.00120", "visit_dump.00200"])
