@@ -20,6 +20,7 @@ import numpy as np
 from fishbeam.fluid.ibamr.extraction import CFDUnits, ControlVolume, IBAMRCase, SurfaceParameters, extract_fluid_forces
 from fishbeam.fluid.ibamr.reader import VisItDump
 from fishbeam.validation.reference.stokeslet_body import StokesletBody
+from _record import recorded  # noqa: E402  (benchmarks/_record.py: the docs' benchmark page)
 
 
 def main():
@@ -66,4 +67,5 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    with recorded(__file__):
+        main()

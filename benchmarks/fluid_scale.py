@@ -35,6 +35,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
+from _record import recorded  # noqa: E402  (benchmarks/_record.py: the docs' benchmark page)
 
 HIERARCHIES = {"h1": (32, 8), "h2": (22, 16)}  # largest patch (cells per axis), processor files
 
@@ -233,4 +234,5 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    with recorded(__file__):
+        main()

@@ -45,6 +45,7 @@ from fishbeam.validation.reference.swimmer import SwimmerParameters, reference_d
 
 sys.path.insert(0, str(Path(__file__).parent))
 import peers  # noqa: E402
+from _record import recorded  # noqa: E402  (benchmarks/_record.py: the docs' benchmark page)
 
 REPEATS = 5
 TARGETS = (1e-4, 1e-5)  # tip error as a fraction of the length: 0.01 % and 0.001 %
@@ -223,4 +224,5 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    with recorded(__file__):
+        main()

@@ -12,6 +12,7 @@ import numpy as np
 from fishbeam.body.frames import head_frame, world_to_head
 from fishbeam.mechanics.inverse import reconstruct
 from fishbeam.validation.reference.swimmer import SwimmerParameters, reference_dataset, simulate_swimmer
+from _record import recorded  # noqa: E402  (benchmarks/_record.py: the docs' benchmark page)
 
 
 def main():
@@ -33,4 +34,5 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    with recorded(__file__):
+        main()

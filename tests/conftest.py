@@ -28,7 +28,7 @@ ROOT = Path(__file__).resolve().parents[1]
 # test first; the rest in collection order, to whichever worker is free.
 FIRST = (
     "test_workflow.py",
-    "test_uncertainty.py",
+    "test_uncertainty_stage.py",
     "test_controlvolume.py",
     "test_sampling_scale.py",
     "test_tracker_trial.py",

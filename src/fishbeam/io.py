@@ -20,15 +20,10 @@ import numpy as np
 import xarray as xr
 
 from fishbeam import __version__
+from fishbeam.errors import InputError, OutputError
+from fishbeam.units import same_unit
 
-
-class InputError(ValueError):
-    """Bad user input: the message names the file, the variable and the problem."""
-
-
-class OutputError(OSError):
-    """An output that cannot be written: the message names the file and the cause (a folder
-    that is not writable, a full disk, an output that would overwrite an input)."""
+__all__ = ["InputError", "OutputError"]  # raised by every stage; defined in fishbeam.errors
 
 
 def _write_failure(path, exc) -> OutputError:
@@ -51,29 +46,6 @@ def _write_failure(path, exc) -> OutputError:
     return OutputError(f"{path}: cannot be written: {why}; nothing was left behind")
 
 
-# Accepted spellings of the units fishbeam uses; anything else is an error, not a guess.
-_UNIT_ALIASES = {
-    "m": {"m", "meter", "metre", "meters", "metres"},
-    "s": {"s", "second", "seconds", "sec"},
-    "1": {"1", "", "-", "dimensionless", "rad", "radian"},
-    "kg m-3": {"kg m-3", "kg/m3", "kg/m^3", "kg m^-3"},
-    "m2": {"m2", "m^2"},
-    "m4": {"m4", "m^4"},
-    "N m-1": {"N m-1", "N/m"},
-    "N": {"N"},
-    "N m": {"N m", "N*m", "Nm"},
-    "Pa s": {"Pa s", "Pa*s", "Pa.s"},
-}
-
-
-def _normalise_unit(unit: str) -> str:
-    u = unit.strip()
-    for canonical, aliases in _UNIT_ALIASES.items():
-        if u in aliases:
-            return canonical
-    return u
-
-
 def check_variable(
     ds: xr.Dataset,
     name: str,
@@ -94,7 +66,9 @@ def check_variable(
     dims : tuple of str or None
         Required dimension names (any order); ``None`` skips the check.
     units : str or None
-        Required ``units`` attribute (canonical spelling, aliases accepted).
+        Required ``units`` attribute: any spelling of this SI unit (:func:`fishbeam.units.same_unit`);
+        a unit of the same kind with another size is refused, not converted (fishbeam's own
+        files are SI; only a ``precomputed`` fluid-force file is converted, by its reader).
     source : str
         File name, used in error messages.
     optional : bool
@@ -113,11 +87,9 @@ def check_variable(
         got = da.attrs.get("units")
         if got is None:
             raise InputError(f"{source}: variable '{name}' has no 'units' attribute (expected '{units}')")
-        if _normalise_unit(str(got)) != _normalise_unit(units):
-            raise InputError(
-                f"{source}: variable '{name}' has units '{got}', expected '{units}' "
-                "(fishbeam files are SI; convert before use)"
-            )
+        problem = same_unit(str(got), units)
+        if problem:
+            raise InputError(f"{source}: variable '{name}' has units '{got}', expected '{units}' ({problem})")
     if not allow_nan and np.issubdtype(da.dtype, np.number):
         bad = ~np.isfinite(da.values)
         if bad.any():

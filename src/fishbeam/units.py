@@ -1,8 +1,17 @@
 """Unit strings: parsing, checking and converting to SI.
 
-fishbeam files are SI. A user's file whose ``units`` attribute says how to convert (``mm``,
-``ms``, ``mN m-1``, ``g cm-3``, ``N/m``) is converted when it is read; a unit of another
-dimension, or one that cannot be parsed, is an error naming the file and the variable.
+The one unit vocabulary of fishbeam. The policy at each boundary where data enter:
+
+- fishbeam's own files (kinematics, morphology, every intermediate): SI. Any spelling of the SI
+  unit is accepted (``m``, ``metres``; ``N/m``, ``N m-1``); a unit of the same kind but another size
+  (``mm``) is refused naming the factor (:func:`same_unit`, used by :func:`fishbeam.io.check_variable`),
+  so that a file is never silently rescaled on its way through the stages;
+- a ``precomputed`` fluid-force file, written by another program: converted to SI when read
+  (:func:`convert`: ``mm``, ``ms``, ``mN m-1``, ``g cm-3``);
+- IBAMR dumps: in the run's own units, converted by the trial's ``cfd_*_unit`` (:class:`CFDUnits`);
+- tracker files: pixels and frames, converted by the recording's ``scale`` and ``fps``.
+
+A unit of another dimension, or one that cannot be parsed, is an error naming the file and the variable.
 
 Grammar: factors separated by spaces, ``*`` or ``.``, each a unit symbol with an optional SI
 prefix and an optional integer exponent (``m-1``, ``m^-1``, ``m2``, ``s**2``); one ``/`` puts
@@ -17,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from fishbeam.io import InputError
+from fishbeam.errors import InputError
 
 UNITS_ATTRIBUTE = "unit_system"
 
@@ -26,14 +35,20 @@ _BASE = {
     "m": (1.0, (1, 0, 0)),
     "metre": (1.0, (1, 0, 0)),
     "meter": (1.0, (1, 0, 0)),
+    "metres": (1.0, (1, 0, 0)),
+    "meters": (1.0, (1, 0, 0)),
     "g": (1e-3, (0, 1, 0)),
     "s": (1.0, (0, 0, 1)),
     "sec": (1.0, (0, 0, 1)),
+    "second": (1.0, (0, 0, 1)),
+    "seconds": (1.0, (0, 0, 1)),
     "N": (1.0, (1, 1, -2)),
     "Pa": (1.0, (-1, 1, -2)),
     "J": (1.0, (2, 1, -2)),
     "W": (1.0, (2, 1, -3)),
     "rad": (1.0, (0, 0, 0)),
+    "radian": (1.0, (0, 0, 0)),
+    "Nm": (1.0, (2, 1, -2)),  # newton metre (a nanometre is "nm")
     "1": (1.0, (0, 0, 0)),
     "Hz": (1.0, (0, 0, -1)),
 }
@@ -75,6 +90,22 @@ def si_factor(unit: str, target: str) -> float:
     if d != e:
         raise ValueError(f"'{unit}' is not a unit of the same kind as '{target}'")
     return f / g
+
+
+def same_unit(unit: str, target: str) -> str:
+    """Empty if ``unit`` is a spelling of ``target``; otherwise what is wrong, in words (a unit of
+    the same kind with another size names the factor; another kind, or a unit that cannot be
+    parsed, says so)."""
+    try:
+        f, d = parse(unit)
+    except ValueError as exc:
+        return str(exc)
+    g, e = parse(target)
+    if d != e:
+        return f"not a unit of the same kind as '{target}'"
+    if abs(f / g - 1.0) > 1e-12:
+        return f"1 {unit} is {f / g:g} {target}: fishbeam's own files are SI; write the file in '{target}'"
+    return ""
 
 
 def convert(da: xr.DataArray, target: str, source: str, name: str) -> xr.DataArray:

@@ -1,6 +1,6 @@
 """The library's layers hold: no module imports a package above its own.
 
-    io, units  <  body  <  fluid  <  adapters  <  mechanics  <  stages  <  validation  <  plots, cli
+    errors  <  units  <  io  <  body  <  fluid  <  adapters  <  mechanics  <  stages  <  validation  <  plots, cli
 
 A package may import its own layer and those below (the head frame is the body's, the fluid uses
 the kinematics, the inverse the fluid's regridding; adapters of outside formats read a dump's
@@ -12,7 +12,17 @@ import ast
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2] / "src" / "fishbeam"
-LAYERS = [{"io", "units", ""}, {"body"}, {"fluid"}, {"adapters"}, {"mechanics"}, {"stages"}, {"validation"}]
+LAYERS = [
+    {"errors", ""},
+    {"units"},
+    {"io"},
+    {"body"},
+    {"fluid"},
+    {"adapters"},
+    {"mechanics"},
+    {"stages"},
+    {"validation"},
+]
 TOP = {"plots", "cli"}
 
 

@@ -54,6 +54,7 @@ from fishbeam.mechanics.forward.hermite_band import band_back, band_factor
 from fishbeam.mechanics.forward.hermite_kernel import time_loop
 from fishbeam.mechanics.forward.hermite_model import (
     KB,
+    Elements,
     HermiteBeam,
     HermiteState,
     LoadTerm,
@@ -113,8 +114,8 @@ def _warm_kernel():
 
 @functools.lru_cache(maxsize=16)
 def _element_data(model: HermiteBeam):
-    """The kernel's element tuple: shape functions on both rules, weights [m], section
-    properties at the points, mass blocks."""
+    """What the kernel knows of the elements (:data:`~fishbeam.mechanics.forward.hermite_model.Elements`):
+    shape functions on both rules, weights [m], section properties at the points, mass blocks."""
     h = model.h
     xa, wa = gauss_rule(model.axial_points)
     xb, wb = gauss_rule(model.bending_points)
@@ -122,18 +123,18 @@ def _element_data(model: HermiteBeam):
     Sb, dSb, d2Sb = shape_functions(xb, h)
     sa, _ = model.points("axial")
     sb, _ = model.points("bending")
-    return (
-        float(h),
-        np.ascontiguousarray(dSa),
-        wa * h,
-        np.ascontiguousarray(Sb),
-        np.ascontiguousarray(dSb),
-        np.ascontiguousarray(d2Sb),
-        wb * h,
-        profile_values(model.YA, sa),
-        profile_values(model.YI, sb),
-        profile_values(model.rho_I, sb),
-        model.mass_blocks(),
+    return Elements(
+        h=float(h),
+        dS_axial=np.ascontiguousarray(dSa),
+        w_axial=wa * h,
+        S_bending=np.ascontiguousarray(Sb),
+        dS_bending=np.ascontiguousarray(dSb),
+        d2S_bending=np.ascontiguousarray(d2Sb),
+        w_bending=wb * h,
+        YA=profile_values(model.YA, sa),
+        YI=profile_values(model.YI, sb),
+        rho_I=profile_values(model.rho_I, sb),
+        mass=model.mass_blocks(),
     )
 
 

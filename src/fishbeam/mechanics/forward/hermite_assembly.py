@@ -58,7 +58,16 @@ def assemble(q, step, loads_now, elem, out, jac):
     theta_old, dt)``, the angles at the bending points."""
     q0, v0, th0, om0, c0, s0, dt = step
     f_b, m_b, mu_b, tip = loads_now
-    h, Sa, wa, Sb, dSb, d2Sb, wb, YA, YI, rI, Me = elem
+    dSa = elem.dS_axial
+    wa = elem.w_axial
+    Sb = elem.S_bending
+    dSb = elem.dS_bending
+    d2Sb = elem.d2S_bending
+    wb = elem.w_bending
+    YA = elem.YA
+    YI = elem.YI
+    rI = elem.rho_I
+    Me = elem.mass
     R, J = out
     ne = YA.shape[0]
     R[:] = 0.0
@@ -91,14 +100,14 @@ def assemble(q, step, loads_now, elem, out, jac):
                         Ke[2 * a + c, 2 * b + c] += m * idt2
         # axial term: -N d(eps) with N = -Y A eps (S20, S22), on z = (x', y')
         for g in range(wa.size):
-            xp, yp = slope_at(q, o, Sa[g])
+            xp, yp = slope_at(q, o, dSa[g])
             nr = np.hypot(xp, yp)
             N = _normal_force(YA[e, g], _axial_strain(xp, yp))
             w = wa[g]
             tx, ty = xp / nr, yp / nr
             for a in range(4):
-                Re[2 * a] -= N * w * tx * Sa[g, a]
-                Re[2 * a + 1] -= N * w * ty * Sa[g, a]
+                Re[2 * a] -= N * w * tx * dSa[g, a]
+                Re[2 * a + 1] -= N * w * ty * dSa[g, a]
             if jac:
                 k0 = YA[e, g] * w
                 k1 = -N * w / nr
@@ -107,7 +116,7 @@ def assemble(q, step, loads_now, elem, out, jac):
                 h11 = k0 * ty * ty + k1 * (1.0 - ty * ty)
                 for a in range(4):
                     for b in range(4):
-                        sab = Sa[g, a] * Sa[g, b]
+                        sab = dSa[g, a] * dSa[g, b]
                         Ke[2 * a, 2 * b] += h00 * sab
                         Ke[2 * a, 2 * b + 1] += h01 * sab
                         Ke[2 * a + 1, 2 * b] += h01 * sab
@@ -204,7 +213,9 @@ def assemble(q, step, loads_now, elem, out, jac):
 @njit(cache=True)
 def point_fields(q, elem, XP, YP, K):
     """x', y' and the curvature at the bending points (each (ne, nb)), written into XP, YP, K."""
-    h, Sa, wa, Sb, dSb, d2Sb, wb, YA, YI, rI, Me = elem
+    dSb = elem.dS_bending
+    d2Sb = elem.d2S_bending
+    YI = elem.YI
     ne, nb = YI.shape
     for e in range(ne):
         o = 4 * e
@@ -217,7 +228,13 @@ def point_fields(q, elem, XP, YP, K):
 @njit(cache=True)
 def energies(q, v, omega, elem):
     """(kinetic, elastic) energy [J] (S20-S21; rotary inertia included)."""
-    h, Sa, wa, Sb, dSb, d2Sb, wb, YA, YI, rI, Me = elem
+    dSa = elem.dS_axial
+    wa = elem.w_axial
+    wb = elem.w_bending
+    YA = elem.YA
+    YI = elem.YI
+    rI = elem.rho_I
+    Me = elem.mass
     ne, nb = YI.shape
     kin = 0.0
     ela = 0.0
@@ -230,7 +247,7 @@ def energies(q, v, omega, elem):
                 for c in range(2):
                     kin += 0.5 * Me[e, a, b] * v[o + 2 * a + c] * v[o + 2 * b + c]
         for g in range(wa.size):
-            xp, yp = slope_at(q, o, Sa[g])
+            xp, yp = slope_at(q, o, dSa[g])
             eps = _axial_strain(xp, yp)
             ela += 0.5 * YA[e, g] * eps * eps * wa[g]
         for g in range(nb):

@@ -1,6 +1,8 @@
 """The banded linear solve of the Hermite kernel: LU with partial pivoting of the nodal system's
 band (half bandwidth ``KB``), compiled by numba so that the time loop never leaves compiled
-code. (LAPACK's ``gbtrf`` through scipy would leave it once per Newton iteration.)"""
+code. LAPACK's ``dgbsv`` through scipy would leave it once per Newton iteration, and is not as
+fast here: ``benchmarks/banded_solve.py`` measures it at 1.3-1.5 times this solve's cost at 20-40
+elements, called from the kernel or from Python alike (``docs/benchmarks.md``)."""
 
 from __future__ import annotations
 

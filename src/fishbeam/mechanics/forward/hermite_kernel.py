@@ -125,7 +125,9 @@ def advance(q, state, step, ld, elem):
     v, a, th, om, ka = state
     q0, v0, _, _, c0, s0, dt = step
     f_b, m_b, mu_b, tip = ld
-    h, Sa, wa, Sb, dSb, d2Sb, wb, YA, YI, rI, Me = elem
+    Sb = elem.S_bending
+    wb = elem.w_bending
+    YI = elem.YI
     ne, nb = YI.shape
     n = q.size
     for d in range(n):
@@ -173,7 +175,7 @@ def time_loop(state, elem, loads, control, bc):
     q, v, a, th, om, ka, work = state
     factors, fq, mq, muq, tipq = loads
     dt, save_every, tol, max_iter, offset, n_total = control
-    YI = elem[8]
+    YI = elem.YI
     n_steps = factors.shape[0]
     ne, nb = YI.shape
     n = q.size

@@ -4,6 +4,7 @@ functions and quadrature, its loads as sums of a time factor times a profile, an
 from __future__ import annotations
 
 import functools
+from collections import namedtuple
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -16,6 +17,25 @@ from fishbeam.mechanics.forward.model import FREE, EndCondition
 # iteration is still seen
 FAST = {"nsz", "arcp", "contract", "reassoc"}
 KB = 7  # half bandwidth of the nodal system: 4 unknowns per node, neighbours coupled
+
+# What the compiled kernel knows of the elements (a namedtuple: numba reads its fields by name).
+# Points of the axial rule ("_axial") and of the bending rule ("_bending"), per element:
+Elements = namedtuple(
+    "Elements",
+    [
+        "h",  # element length [m]
+        "dS_axial",  # dS/ds of the shape functions at the axial points (n_axial, 4) [1, m-1 for slopes]
+        "w_axial",  # axial quadrature weights [m]
+        "S_bending",  # the shape functions at the bending points (n_bending, 4)
+        "dS_bending",  # dS/ds there
+        "d2S_bending",  # d2S/ds2 there
+        "w_bending",  # bending quadrature weights [m]
+        "YA",  # axial stiffness E A at the axial points (n_elements, n_axial) [N]
+        "YI",  # bending stiffness E I at the bending points (n_elements, n_bending) [N m2]
+        "rho_I",  # rotary inertia rho I at the bending points [kg m]
+        "mass",  # consistent mass blocks int rho A S_a S_b ds (n_elements, 4, 4) [kg]
+    ],
+)
 
 
 def shape_functions(xi, h):
