@@ -162,7 +162,6 @@ def test_parameter_edit_reruns_only_its_dependents(ran):
             "fictitious_forces",
             "fluid_forces_chunk",
             "fluid_forces",
-            "fluid_forces_offset_chunk",
             "fluid_forces_offset",
             "internal_forces",
             "power",

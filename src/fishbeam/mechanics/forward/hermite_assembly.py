@@ -58,16 +58,8 @@ def assemble(q, step, loads_now, elem, out, jac):
     theta_old, dt)``, the angles at the bending points."""
     q0, v0, th0, om0, c0, s0, dt = step
     f_b, m_b, mu_b, tip = loads_now
-    dSa = elem.dS_axial
-    wa = elem.w_axial
-    Sb = elem.S_bending
-    dSb = elem.dS_bending
-    d2Sb = elem.d2S_bending
-    wb = elem.w_bending
-    YA = elem.YA
-    YI = elem.YI
-    rI = elem.rho_I
-    Me = elem.mass
+    dSa, wa, Sb, dSb, d2Sb = elem.dS_axial, elem.w_axial, elem.S_bending, elem.dS_bending, elem.d2S_bending
+    wb, YA, YI, rI, Me = elem.w_bending, elem.YA, elem.YI, elem.rho_I, elem.mass
     R, J = out
     ne = YA.shape[0]
     R[:] = 0.0
@@ -213,9 +205,7 @@ def assemble(q, step, loads_now, elem, out, jac):
 @njit(cache=True)
 def point_fields(q, elem, XP, YP, K):
     """x', y' and the curvature at the bending points (each (ne, nb)), written into XP, YP, K."""
-    dSb = elem.dS_bending
-    d2Sb = elem.d2S_bending
-    YI = elem.YI
+    dSb, d2Sb, YI = elem.dS_bending, elem.d2S_bending, elem.YI
     ne, nb = YI.shape
     for e in range(ne):
         o = 4 * e
@@ -228,13 +218,7 @@ def point_fields(q, elem, XP, YP, K):
 @njit(cache=True)
 def energies(q, v, omega, elem):
     """(kinetic, elastic) energy [J] (S20-S21; rotary inertia included)."""
-    dSa = elem.dS_axial
-    wa = elem.w_axial
-    wb = elem.w_bending
-    YA = elem.YA
-    YI = elem.YI
-    rI = elem.rho_I
-    Me = elem.mass
+    dSa, wa, wb, YA, YI, rI, Me = elem.dS_axial, elem.w_axial, elem.w_bending, elem.YA, elem.YI, elem.rho_I, elem.mass
     ne, nb = YI.shape
     kin = 0.0
     ela = 0.0

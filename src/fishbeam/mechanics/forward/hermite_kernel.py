@@ -125,9 +125,7 @@ def advance(q, state, step, ld, elem):
     v, a, th, om, ka = state
     q0, v0, _, _, c0, s0, dt = step
     f_b, m_b, mu_b, tip = ld
-    Sb = elem.S_bending
-    wb = elem.w_bending
-    YI = elem.YI
+    Sb, wb, YI = elem.S_bending, elem.w_bending, elem.YI
     ne, nb = YI.shape
     n = q.size
     for d in range(n):
