@@ -7,11 +7,14 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from fishbeam.body.frames import HEAD_FRACTION, head_frame, world_to_head
+from fishbeam.body.frames import HEAD_FRACTION
+from fishbeam.fluid.dataset import fluid_forces_dataset
 from fishbeam.io import attrs
 from fishbeam.mechanics.forward import simulate
 from fishbeam.mechanics.forward.hermite import integrate_hermite
-from fishbeam.mechanics.inverse import DEGREE, N_CONTROL, SOLVER, reconstruct
+from fishbeam.mechanics.inverse import DEGREE, N_CONTROL, SOLVER
+from fishbeam.stages.frames import fictitious
+from fishbeam.stages.inverse import internal_forces
 from fishbeam.validation.reference.beams import Cantilever
 from fishbeam.validation.reference.swimmer import SwimmerParameters, reference_dataset, simulate_swimmer
 
@@ -126,21 +129,16 @@ def reconstruct_reference(
     solver=SOLVER,
 ):
     """Reconstruct N, Q, M of a reference swimmer from its kinematics and external loads only,
-    through the head frame and its fictitious forces."""
+    through the workflow's own stages: the head frame and its fictitious forces
+    (:func:`fishbeam.stages.frames.fictitious`), the external loads as a ``precomputed`` trial's
+    fluid forces, and the inverse stage (:func:`fishbeam.stages.inverse.internal_forces`).
+    Returns ``(frame, internal forces)``."""
     kin = ref[["centreline"]]
     morph = ref[["width", "height", "density", "area", "second_moment"]]
-    frame = head_frame(kin, morph, head_fraction=head_fraction, derivative_scheme=derivative_scheme)
-    fluid = world_to_head(frame, ref.force_world.values)[..., :2]
-    moment = ref.moment.values  # the muscle is internal: the reconstruction never sees it
-    rec = reconstruct(
-        frame,
-        morph,
-        fluid + frame.force.values,
-        moment + frame.moment.values,
-        n_control=n_control,
-        degree=degree,
-        solver=solver,
-    )
+    frame = fictitious(kin, morph, head_fraction, derivative_scheme=derivative_scheme)
+    # the muscle is internal: the reconstruction never sees it, only the external force and moment
+    fluid = fluid_forces_dataset(ref.time.values, ref.s.values, ref.force_world.values, ref.moment.values)
+    rec = internal_forces(frame, fluid, morph, n_control, degree, solver=solver)
     return frame, rec
 
 

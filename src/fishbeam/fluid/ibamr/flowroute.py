@@ -26,7 +26,7 @@ transmitted is ``-M``)
     N = -F . t,   Q = -F . (z x t),   M = -C.
 
 What it assumes: the interior moves with the body (checked per dump by
-:func:`fishbeam.fluid.ibamr.extraction.dump_terms`' interior-velocity misfit) and the finest level holds the
+:func:`fishbeam.fluid.ibamr.dumpterms.dump_terms`' interior-velocity misfit) and the finest level holds the
 whole region. ``f`` is evaluated at the finest level's grid points in the region: ``grad p`` and
 ``grad u`` from the sampler's differences at the points themselves, ``lap u`` as the divergence of
 ``grad u`` differenced one grid spacing either side, ``Du/Dt`` as the rate of ``u`` at the point
