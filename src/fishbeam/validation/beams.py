@@ -246,7 +246,10 @@ def swimmer_study(
     summary["tail_amplitude_over_length"] = float(np.ptp(c[mask, -1, 1]) / 2 / p.length)
     summary["parameters"] = {k: v for k, v in p.__dict__.items()}
 
-    out = rec.rename({q: f"reconstructed_{q}" for q in names})
+    # the reconstruction's N, Q, M and its fit (what the inverse stage also writes about its inputs is left out)
+    out = rec.drop_vars(["curvature", "fluid_force", "fluid_force_normal"]).rename(
+        {q: f"reconstructed_{q}" for q in names}
+    )
     for q in names:
         out[f"reference_{q}"] = ref[q]
     for v in ("elastic_moment", "muscle_moment"):
