@@ -16,12 +16,13 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/inputs.smk"
 
 
 wildcard_constraints:
     trial="|".join(map(__import__("re").escape, TRIALS)),
     chunk=r"\d+",
-    offset=r"\d+(\.\d+)?",
+    offset=r"\d+(\.\d+)?(e[-+]\d+)?",  # offset_label: a float as %g writes it (2e-05 m)
 
 
 include: "workflow/rules/bundled.smk"

@@ -4,27 +4,6 @@
 # force and power and against N, Q, M taken straight from its flow.
 
 
-COMPARE = config["validation"]["comparisons"]
-EEL = config["validation"]["ibamr_eel3d"]
-
-
-def eel3d_offset_sources(w=None):
-    """The eel trial's fluid forces the ibamr_eel3d target can reuse, offset (cells) -> the offset
-    of the offset stage that holds it (None: the trial's own, at fluid.offset; else the offset
-    stage's at uncertainty.offsets). Offsets in cells only; the target extracts the others itself."""
-    if config["fluid"]["offset_unit"] != "cells":
-        return {}
-    nominal = float(config["fluid"]["offset"])
-    stages = {nominal: None}
-    for o in config["uncertainty"]["offsets"]:
-        stages.setdefault(float(o), float(o))
-    return {o: stages[float(o)] for o in map(float, EEL["offsets"]) if float(o) in stages}
-
-
-def eel3d_offset_files(w):
-    return [gathered_fluid_forces(EEL["trial"], o) for o in eel3d_offset_sources().values()]
-
-
 rule cantilever:
     output:
         nc="results/validation/cantilever.nc",

@@ -3,20 +3,6 @@
 # trial's own stages.
 
 
-def uncertainty_offsets(w):
-    return _offset_gathers(w.trial)
-
-
-def tracking_noise_params(w):
-    """The tracking noise of a trial: config uncertainty.tracking, with the manifest's overrides."""
-    row = TRIALS[w.trial]
-    tr = dict(config["uncertainty"]["tracking"])
-    for col, key in (("tracking_sd", "sd"), ("tracking_correlation_time", "correlation_time")):
-        if row.get(col) is not None:
-            tr[key] = row[col]
-    return tr
-
-
 rule uncertainty:
     input:
         kinematics=trial_file("kinematics"),

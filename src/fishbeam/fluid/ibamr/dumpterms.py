@@ -54,7 +54,11 @@ def dump_terms(
     out = {"time": t, **rows, **interior_misfits(samplers[1], ki, t, case.units, probe_shifts)}
     if case.control.enabled:
         quadrature = {"counts": counts, "annulus_points_per_cell": annulus_points_per_cell}
-        out.update(control_volume_terms(dump, t, ki, morph, case, (surf, build), samplers, fluid, **quadrature))
+        out.update(
+            control_volume_terms(
+                dump, t, ki, morph, case, surface=(surf, build), samplers=samplers, fluid=fluid, **quadrature
+            )
+        )
     return out
 
 
@@ -156,7 +160,7 @@ def interior_misfits(u_sampler, ki: KinematicsInterpolator, t, units, probe_shif
 
 
 def control_volume_terms(
-    dump, t, ki, morph, case: IBAMRCase, surface, samplers, fluid, *, counts, annulus_points_per_cell
+    dump, t, ki, morph, case: IBAMRCase, *, surface, samplers, fluid, counts, annulus_points_per_cell
 ) -> dict:
     """The moving control volume's per-dump terms per unit length at time ``t`` [s]
     (:mod:`fishbeam.fluid.ibamr.controlvolume`): the momentum flux through the moving surface, the
@@ -173,7 +177,9 @@ def control_volume_terms(
     u_f = fluid["velocity"]
     flux, flux_m = cv.momentum_flux(surf, u_f, u_S, rho)
     motion = (ring_velocity, centre_velocity)
-    a_force, a_moment = _annulus(dump, surf, samplers, case, fluid["p0"], motion, annulus_points_per_cell)
+    a_force, a_moment = _annulus(
+        dump, surf, samplers, case, p0=fluid["p0"], motion=motion, points_per_cell=annulus_points_per_cell
+    )
     vel, x_c = ki.velocity(t), ki.centreline(t)
     enclosed = _enclosed(surf, samplers[1], units, rho, _station_functions(ki.s, x_c, vel), counts)
     volume_morph = float(np.trapezoid(morph.area.values, ki.s))
@@ -208,7 +214,7 @@ def control_volume_terms(
     )
 
 
-def _annulus(dump, surf, samplers, case: IBAMRCase, p0, motion, points_per_cell):
+def _annulus(dump, surf, samplers, case: IBAMRCase, *, p0, motion, points_per_cell):
     """What each segment's shell gets from its neighbours through the annular faces between skin
     and surface at the segment edges (closed segment balances): ``(force, moment)`` per segment."""
     units = case.units
