@@ -339,3 +339,28 @@ def test_nan_in_a_dump_is_named_as_such(tmp_path, eel):
             h.visititems(poison)
     with pytest.raises(InputError, match=r"dataset '.*U.00' \(variable 'U'\) holds 1 NaN/inf value"):
         extract_fluid_forces([dump], kin, morph, _eel_case(False))
+
+
+def test_every_offset_in_one_pass_equals_one_pass_per_offset(eel):
+    """IBAMR's own dumps at the three offsets of the default run (2, 3, 4 finest cells) in one pass
+    over each dump (``ibamr_chunks``, each patch read once) give what one pass per offset gives,
+    every variable bit for bit, with the control volume on; only the pass's own counts of what it
+    read differ (the union of the three surfaces' patches)."""
+    from dataclasses import replace
+
+    from fishbeam.body.frames import head_frame
+    from fishbeam.fluid.ibamr.extraction import ibamr_chunk, ibamr_chunks
+
+    kin, morph, _ = eel
+    dumps = list_dumps(RUN / "viz_eel3d")[1:3]
+    frame = head_frame(kin, morph)
+    case = _eel_case()
+    together = ibamr_chunks(dumps, kin, frame, morph, case, offsets=[2.0, 3.0, 4.0])
+    read = {"patches_read", "bytes_read"}
+    for o, one in together.items():
+        alone = ibamr_chunk(dumps, kin, frame, morph, replace(case, surface=replace(case.surface, offset=o)))
+        assert set(one.variables) == set(alone.variables) and one.attrs == alone.attrs
+        for v in set(alone.variables) - read:
+            np.testing.assert_array_equal(one[v].values, alone[v].values, err_msg=f"offset {o}: {v}")
+        assert np.all(one.patches_read.values >= alone.patches_read.values)
+    assert together[2.0].surface_offset < together[3.0].surface_offset < together[4.0].surface_offset

@@ -102,7 +102,7 @@ def test_production_size_chunk_within_its_memory_request(cluster, tmp_path):
     assert record and "JobState=COMPLETED" in record[0], record
     tres = re.search(r"Tres=\S*mem=(\d+)M", record[0])
     assert tres and int(tres.group(1)) == mem_mb, record[0]  # SLURM was asked for the rule's mem_mb
-    bench = (project / "logs/production/benchmarks/fluid_offset3_chunk0.tsv").read_text().splitlines()
+    bench = (project / "logs/production/benchmarks/fluid_chunk0.tsv").read_text().splitlines()
     cols = dict(zip(bench[0].split("\t"), bench[1].split("\t")))
     peak = float(cols["max_rss"])
     assert 0 < peak <= mem_mb, cols

@@ -134,6 +134,12 @@ def offset_label(value):
     return f"{float(value):g}"
 
 
+# every surface offset an ibamr trial's chunk jobs extract, in one pass over each dump: fluid.offset
+# first, then the uncertainty stage's other offsets; a chunk job writes one file per offset
+EXTRACTED_OFFSETS = list(dict.fromkeys(map(float, [config["fluid"]["offset"], *config["uncertainty"]["offsets"]])))
+CHUNK_FILE = "results/{trial}/fluid_chunks/offset{offset}/chunk{chunk}.nc"
+
+
 def gathered_fluid_forces(trial, offset=None):
     """A trial's gathered fluid forces (``offset``: the offset stage's at that offset, cells).
 

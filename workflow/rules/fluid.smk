@@ -1,5 +1,5 @@
-# Fluid forces per trial: IBAMR dumps in chunks (one job each, at the nominal offset fluid.offset
-# and at each of uncertainty.offsets, by the one extraction rule) gathered into one file per
+# Fluid forces per trial: IBAMR dumps in chunks (one job each, reading each dump once for the
+# nominal offset fluid.offset and every one of uncertainty.offsets) gathered into one file per
 # offset, or another fluid source (precomputed, rft, ebt). World frame only: the head frame comes
 # from the fictitious-force stage and is applied once, by the inverse stage. The chunk files are
 # kept (about 10 kB per dump here): re-running a gather (an edit of its code) then re-reads them
@@ -13,11 +13,11 @@ rule fluid_forces_chunk:
         morphology=trial_file("morphology"),
         frame=rules.fictitious_forces.output[0],
     output:
-        "results/{trial}/fluid_chunks/offset{offset}/chunk{chunk}.nc",
+        [CHUNK_FILE.format(trial="{trial}", offset=offset_label(o), chunk="{chunk}") for o in EXTRACTED_OFFSETS],
     log:
-        "logs/{trial}/fluid_offset{offset}_chunk{chunk}.log",
+        "logs/{trial}/fluid_chunk{chunk}.log",
     benchmark:
-        "logs/{trial}/benchmarks/fluid_offset{offset}_chunk{chunk}.tsv"
+        "logs/{trial}/benchmarks/fluid_chunk{chunk}.tsv"
     conda:
         "../envs/fishbeam.yaml"
     resources:
@@ -27,7 +27,8 @@ rule fluid_forces_chunk:
         dumps=trial_file("dumps"),
         chunk=lambda w: int(w.chunk),
         dumps_per_chunk=DUMPS_PER_CHUNK,
-        surface=lambda w: {**surface_params(), "offset": float(w.offset)},
+        surface=surface_params(),
+        offsets=EXTRACTED_OFFSETS,
         control=control_volume_params,
         variables={"pressure": config["fluid"]["pressure_variable"], "velocity": config["fluid"]["velocity_variable"]},
         pressure_reference=config["fluid"]["pressure_reference"],
@@ -65,7 +66,7 @@ checkpoint fluid_forces:
 
 checkpoint fluid_forces_offset:
     input:
-        chunks=lambda w: chunk_files(rules.fluid_forces_chunk.output[0], w.trial, offset=w.offset),
+        chunks=lambda w: chunk_files(CHUNK_FILE, w.trial, offset=w.offset),
     output:
         "results/{trial}/uncertainty/fluid_forces_offset{offset}.nc",
     log:

@@ -62,11 +62,7 @@ def fluid_inputs(w):
     """Inputs of the fluid_forces step: the chunks of an ibamr trial, or the files other sources need."""
     row = TRIALS[w.trial]
     if row["fluid_source"] == "ibamr":
-        return {
-            "chunks": chunk_files(
-                rules.fluid_forces_chunk.output[0], w.trial, offset=offset_label(config["fluid"]["offset"])
-            )
-        }
+        return {"chunks": chunk_files(CHUNK_FILE, w.trial, offset=offset_label(config["fluid"]["offset"]))}
     if row["fluid_source"] == "precomputed":
         return {"precomputed": row["fluid_forces"], "kinematics": row["kinematics"]}
     return {

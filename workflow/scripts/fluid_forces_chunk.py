@@ -1,4 +1,4 @@
-"""Per-dump fluid-force terms of one chunk of a trial's IBAMR dumps."""
+"""Per-dump fluid-force terms of one chunk of a trial's IBAMR dumps at every offset it needs (one read per dump)."""
 
 import logging
 
@@ -7,7 +7,7 @@ from _common import cfd_units, fluid_properties, nondimensional, setup_logging
 
 from fishbeam.fluid.ibamr.extraction import ControlVolume, GridChecks, IBAMRCase, PressureReference, SurfaceParameters
 from fishbeam.io import save_dataset
-from fishbeam.stages.ibamr import fluid_chunk
+from fishbeam.stages.ibamr import fluid_chunks
 from fishbeam.stages.trial import TrialChecks, open_trial
 
 log = setup_logging(snakemake)
@@ -18,7 +18,7 @@ kin, morph = open_trial(
 )
 with xr.open_dataset(i.frame) as fr:
     frame = fr.load()
-ds = fluid_chunk(
+chunks = fluid_chunks(
     p.dumps,
     p.chunk,
     p.dumps_per_chunk,
@@ -36,10 +36,12 @@ ds = fluid_chunk(
         velocity=p.variables["velocity"],
         checks=GridChecks.from_config(c),
     ),
+    offsets=p.offsets,
     progress=logging.getLogger("fishbeam").info,
 )
-if "time" not in ds.dims:
-    log.info("no dumps in this chunk")
-save_dataset(
-    ds, snakemake.output[0], "fluid_forces_chunk", {**p.surface, **p.control, **p.variables, **p.fluid, **p.units}
-)
+for path, offset in zip(snakemake.output, p.offsets):  # one file per offset, in the rule's order
+    ds = chunks[offset]
+    if "time" not in ds.dims:
+        log.info("no dumps in this chunk")
+    params = {**p.surface, "offset": offset, **p.control, **p.variables, **p.fluid, **p.units}
+    save_dataset(ds, path, "fluid_forces_chunk", params)

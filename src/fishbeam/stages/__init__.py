@@ -5,6 +5,7 @@ follows exactly these imports, so editing the AMR sampler does not re-run the he
 - ``trial``: :func:`~fishbeam.stages.trial.open_trial`: kinematics and morphology, checked together
 - ``frames``: :func:`~fishbeam.stages.frames.fictitious`: head frame and fictitious forces
 - ``ibamr``: :func:`~fishbeam.stages.ibamr.fluid_chunk`: per-dump fluid-force terms of a chunk
+  (:func:`~fishbeam.stages.ibamr.fluid_chunks`: at several offsets in one pass)
 - ``inverse``: :func:`~fishbeam.stages.inverse.internal_forces`: N, Q, M (inverse dynamics)
 - ``power``: :func:`~fishbeam.stages.power.power`: power, kinetic energy and its rate
 - ``uncertainty``: :func:`~fishbeam.stages.uncertainty.trial_uncertainty`: the bands of N, Q, M

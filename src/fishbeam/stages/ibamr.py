@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import xarray as xr
 
-from fishbeam.fluid.ibamr.extraction import IBAMRCase, finest_cell, ibamr_chunk, dumps_of_chunk
+from fishbeam.fluid.ibamr.extraction import IBAMRCase, dumps_of_chunk, finest_cell, ibamr_chunk, ibamr_chunks
 
 
 def fluid_chunk(dumps_dir, chunk, dumps_per_chunk, kin, frame, morph, *, case: IBAMRCase, progress=None):
@@ -18,3 +18,14 @@ def fluid_chunk(dumps_dir, chunk, dumps_per_chunk, kin, frame, morph, *, case: I
     if not mine:
         return xr.Dataset()
     return ibamr_chunk(mine, kin, frame, morph, case, finest=finest_cell(every, case.units), progress=progress)
+
+
+def fluid_chunks(dumps_dir, chunk, dumps_per_chunk, kin, frame, morph, *, case: IBAMRCase, offsets, progress=None):
+    """:func:`fluid_chunk` at every surface offset of ``offsets`` (in ``case.surface.offset_unit``)
+    in one pass over the chunk's dumps: ``{offset: chunk dataset}``."""
+    mine, every = dumps_of_chunk(dumps_dir, chunk, dumps_per_chunk)
+    if not mine:
+        return {o: xr.Dataset() for o in offsets}
+    return ibamr_chunks(
+        mine, kin, frame, morph, case, offsets=offsets, finest=finest_cell(every, case.units), progress=progress
+    )

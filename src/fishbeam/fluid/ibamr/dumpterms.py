@@ -42,24 +42,59 @@ def dump_terms(
     ``enclosed_transport``, ``body_momentum``, ``body_angular_momentum``, ``body_transport``.
     The steps: the dump's time and the surface checked, the surface built, the traction on it
     (S1-S3), the interior's misfit, and with the control volume its terms
-    (:func:`control_volume_terms`).
+    (:func:`control_volume_terms`). :func:`dump_terms_at` does the same at several offsets.
     """
+    (row,) = dump_terms_at(
+        dump,
+        ki,
+        frame,
+        morph,
+        case,
+        surfaces=[(offset, counts)],
+        read_all=read_all,
+        annulus_points_per_cell=annulus_points_per_cell,
+        probe_shifts=probe_shifts,
+    )
+    return row
+
+
+def dump_terms_at(
+    dump: VisItDump,
+    ki: KinematicsInterpolator,
+    frame: FrameInterpolator,
+    morph: xr.Dataset,
+    case: IBAMRCase,
+    *,
+    surfaces,
+    read_all=False,
+    annulus_points_per_cell: float = 1.0,
+    probe_shifts=(0.0,),
+) -> list[dict]:
+    """:func:`dump_terms` at every ``(offset [m], counts)`` of ``surfaces``, in one pass over the
+    dump: each patch is read once (the samplers cache what they read), and what does not depend
+    on the offset (the dump's time, the pressure's constant, the interior's misfit) is done once.
+    One dict per surface, each what :func:`dump_terms` gives at that offset."""
     source, t = _checked_time(dump, ki, frame, case.units)
-    _check_bend(source, t, ki, morph.width.values, offset)
-    build = _surface_builder(ki, frame, morph, case.surface, offset)
-    surf = build(t)
+    for offset, _ in surfaces:
+        _check_bend(source, t, ki, morph.width.values, offset)
     sampler = WholeFieldSampler if read_all else Sampler
     samplers = (sampler(dump, case.pressure), sampler(dump, case.velocity))
-    rows, fluid = surface_traction(dump, surf, samplers, case, source)
-    out = {"time": t, **rows, **interior_misfits(samplers[1], ki, t, case.units, probe_shifts)}
-    if case.control.enabled:
-        quadrature = {"counts": counts, "annulus_points_per_cell": annulus_points_per_cell}
-        out.update(
-            control_volume_terms(
-                dump, t, ki, morph, case, surface=(surf, build), samplers=samplers, fluid=fluid, **quadrature
+    misfits = interior_misfits(samplers[1], ki, t, case.units, probe_shifts)
+    rows = []
+    for offset, counts in surfaces:
+        build = _surface_builder(ki, frame, morph, case.surface, offset)
+        surf = build(t)
+        traction_rows, fluid = surface_traction(dump, surf, samplers, case, source)
+        out = {"time": t, **traction_rows, **misfits}
+        if case.control.enabled:
+            quadrature = {"counts": counts, "annulus_points_per_cell": annulus_points_per_cell}
+            out.update(
+                control_volume_terms(
+                    dump, t, ki, morph, case, surface=(surf, build), samplers=samplers, fluid=fluid, **quadrature
+                )
             )
-        )
-    return out
+        rows.append(out)
+    return rows
 
 
 def _checked_time(dump: VisItDump, ki: KinematicsInterpolator, frame: FrameInterpolator, units):

@@ -17,6 +17,7 @@ Everything here is in the world frame; the head-frame rotation happens once, dow
 from __future__ import annotations
 
 import warnings
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -38,7 +39,7 @@ from fishbeam.fluid.ibamr.case import (
     quadrature_points,
 )
 from fishbeam.fluid.ibamr.chunk import chunk_dataset
-from fishbeam.fluid.ibamr.dumpterms import dump_terms
+from fishbeam.fluid.ibamr.dumpterms import dump_terms, dump_terms_at
 from fishbeam.fluid.ibamr.interior import PROBE_STEPS, interior_velocity_misfit, time_offset_reference
 from fishbeam.io import attrs
 from fishbeam.units import CFDUnits
@@ -58,6 +59,8 @@ __all__ = [
     "time_offset_reference",
     "interior_velocity_misfit",
     "ibamr_chunk",
+    "ibamr_chunks",
+    "dump_terms_at",
     "dumps_of_chunk",
     "extract_fluid_forces",
 ]
@@ -95,43 +98,82 @@ def ibamr_chunk(
         pressure reference, the dumps' variables and the grid checks
     finest : the finest cell of the trial [m] (default: of these dumps), for offsets in cells
     read_all : read every patch (the whole-field baseline of benchmarks/fluid_forces.py)
+
+    :func:`ibamr_chunks` does the same at several offsets in one pass over the dumps.
     """
-    units, surface, control, checks = case.units, case.surface, case.control, case.checks
-    pressure_reference = case.pressure_reference
+    offset = case.surface.offset
+    return ibamr_chunks(
+        dump_paths, kin, frame, morph, case, offsets=[offset], finest=finest, progress=progress, read_all=read_all
+    )[offset]
+
+
+def ibamr_chunks(
+    dump_paths,
+    kin: xr.Dataset,
+    frame: xr.Dataset,
+    morph: xr.Dataset,
+    case: IBAMRCase,
+    *,
+    offsets,
+    finest: float | None = None,
+    progress=None,
+    read_all=False,
+) -> dict:
+    """:func:`ibamr_chunk` at every surface offset of ``offsets`` (in ``case.surface.offset_unit``),
+    reading each dump once: ``{offset: chunk dataset}``, each what :func:`ibamr_chunk` gives with
+    that offset in ``case.surface``. ``patches_read`` and ``bytes_read`` are the pass's (all offsets)."""
+    units, control, checks = case.units, case.control, case.checks
     ki = KinematicsInterpolator(kin)
     fi = FrameInterpolator(frame)
     morph = on_grid(morph, ki.s)
     finest = finest if finest is not None else finest_cell(dump_paths, units)
-    offset = surface.offset_m(finest)
-    if offset < 1.5 * finest:
-        msg = (
-            f"surface offset {offset:.3g} m is {offset / finest:.2f} finest cells; on immersed-boundary data the "
-            "sampling stencils then reach into the body (use >= 1.5 cells, see results/validation/offset.json)"
-        )
-        warnings.warn(msg, stacklevel=2)
-        if progress:
-            progress("WARNING: " + msg)
     where = str(Path(dump_paths[0]).parent) if len(dump_paths) else "fluid forces"
-    checks.body(float(ki.s[-1]), float(morph.width.max()), finest, offset, where, control_volume=control.enabled)
-    counts = control.counts(morph, surface, offset, finest)
+    surfaces = {}
+    for o in offsets:
+        surface = replace(case.surface, offset=float(o))
+        offset = surface.offset_m(finest)
+        if offset < 1.5 * finest:
+            msg = (
+                f"surface offset {offset:.3g} m is {offset / finest:.2f} finest cells; on immersed-boundary data the "
+                "sampling stencils then reach into the body (use >= 1.5 cells, see results/validation/offset.json)"
+            )
+            warnings.warn(msg, stacklevel=2)
+            if progress:
+                progress("WARNING: " + msg)
+        checks.body(float(ki.s[-1]), float(morph.width.max()), finest, offset, where, control_volume=control.enabled)
+        surfaces[o] = (surface, offset, control.counts(morph, surface, offset, finest))
     period, period_source = time_offset_reference(kin)
     shifts = PROBE_STEPS * period
-    rows = []
+    rows = {o: [] for o in offsets}
     for k, path in enumerate(dump_paths):
         with VisItDump.open(path) as dump:
-            row = dump_terms(
-                dump, ki, fi, morph, case, offset=offset, counts=counts, read_all=read_all, probe_shifts=shifts
+            per_offset = dump_terms_at(
+                dump,
+                ki,
+                fi,
+                morph,
+                case,
+                surfaces=[(offset, counts) for _, offset, counts in surfaces.values()],
+                read_all=read_all,
+                probe_shifts=shifts,
             )
-            row.update(patches_read=len(dump.patches_read), patches_total=len(dump.patches), bytes_read=dump.bytes_read)
-            row["dump"] = str(path)
-        rows.append(row)
+            read = {"patches_read": len(dump.patches_read), "patches_total": len(dump.patches)}
+            for o, row in zip(offsets, per_offset):
+                row.update(read, bytes_read=dump.bytes_read, dump=str(path))
+                rows[o].append(row)
         if progress:
             progress(
-                f"fluid forces: dump {k + 1}/{len(dump_paths)} (t = {row['time']:.6g} s): read "
-                f"{row['patches_read']}/{row['patches_total']} patches"
+                f"fluid forces: dump {k + 1}/{len(dump_paths)} (t = {per_offset[0]['time']:.6g} s, "
+                f"{len(offsets)} offset(s)): read {read['patches_read']}/{read['patches_total']} patches"
             )
-    rows.sort(key=lambda r: r["time"])
-    chunk = chunk_dataset(rows, surface, offset, finest, control, units=units, counts=counts)
+    return {o: _chunk(rows[o], *surfaces[o], finest, case, (shifts, period, period_source)) for o in offsets}
+
+
+def _chunk(rows, surface, offset, counts, finest, case: IBAMRCase, probes):
+    """The chunk dataset of one offset's per-dump rows, ordered by time."""
+    shifts, period, period_source = probes
+    rows = sorted(rows, key=lambda r: r["time"])
+    chunk = chunk_dataset(rows, surface, offset, finest, case.control, units=case.units, counts=counts)
     if rows:
         chunk = chunk.assign_coords(probe_shift=("probe", shifts, attrs("s", "time shift of the kinematics probed")))
         chunk["interior_velocity_misfit_shifted"] = (
@@ -141,10 +183,9 @@ def ibamr_chunk(
         )
         chunk.attrs["time_offset_reference"] = period
         chunk.attrs["time_offset_reference_source"] = period_source
+        reference = case.pressure_reference
         chunk.attrs["pressure_reference"] = (
-            f"{pressure_reference.value:.9g} (dump units)"
-            if pressure_reference.kind == "value"
-            else pressure_reference.kind
+            f"{reference.value:.9g} (dump units)" if reference.kind == "value" else reference.kind
         )
     return chunk
 
