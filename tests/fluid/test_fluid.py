@@ -383,3 +383,28 @@ def test_interior_velocity_is_reported_and_a_stokeslet_interior_is_refused_with_
 def test_a_case_with_a_fluid_that_cannot_be_is_refused(density, viscosity, name):
     with pytest.raises(InputError, match=f"{name} must be a positive number"):
         IBAMRCase(density, viscosity)
+
+
+def test_a_sampler_used_again_gives_what_a_fresh_one_gives(tmp_path):
+    """A sampler keeps the bricks it filled for earlier points; points sampled after others must
+    get what a fresh sampler gives them. (A stencil window spanning bricks along several axes was
+    skipped when its two extreme bricks had been looked at but a mixed corner brick had not, and
+    its point fell to a coarser level: found when one pass sampled the bundled larva's surfaces
+    at 3 and then 4 finest cells, and 0.04 % of the 4-cell faces left the finest level.)"""
+    from fishbeam.body.frames import orientation_dataset
+    from fishbeam.fluid.ibamr.extraction import finest_cell, ibamr_chunk, ibamr_chunks
+    from fishbeam.validation.reference.larva import LarvaTrial
+
+    larva = LarvaTrial(cycles=0.15, n_stokeslets=40)
+    larva.write_dumps(tmp_path / "viz")
+    dumps = list_dumps(tmp_path / "viz")
+    kin, morph = larva.kinematics(), larva.morphology()
+    units = CFDUnits(larva.cfd_length_unit, larva.cfd_time_unit, larva.cfd_mass_unit)
+    case = IBAMRCase(1000.0, larva.viscosity, units=units, control=ControlVolume(False))
+    args = (dumps, kin, orientation_dataset(kin), morph)
+    finest = finest_cell(dumps, units)
+    after = ibamr_chunks(*args, case, offsets=[3.0, 4.0], finest=finest)[4.0]
+    alone = ibamr_chunk(*args, IBAMRCase(1000.0, larva.viscosity, units=units, control=ControlVolume(False),
+                                        surface=SurfaceParameters(4.0)), finest=finest)  # fmt: skip
+    for v in set(alone.variables) - {"patches_read", "bytes_read"}:
+        np.testing.assert_array_equal(after[v].values, alone[v].values, err_msg=v)

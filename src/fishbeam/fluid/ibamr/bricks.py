@@ -84,7 +84,10 @@ class Bricks:
             cross = np.flatnonzero(_any_axes(b_hi != b_lo))
             if self.seen is not None:  # only windows that reach a brick not looked at yet
                 fresh = ~self.seen[lin]
-                fresh[cross] |= ~self.seen[self._lin(b_hi[cross])]
+                for pick in itertools.product((0, 1), repeat=dim):  # every corner brick of a window
+                    if any(pick) and cross.size:  # that spans two bricks along some axis
+                        corner = np.where(np.array(pick, bool), b_hi[cross], b_lo[cross])
+                        fresh[cross] |= ~self.seen[self._lin(corner)]
                 lin, b_lo, b_hi = lin[fresh], b_lo[fresh], b_hi[fresh]
                 cross = np.flatnonzero(_any_axes(b_hi != b_lo)) if cross.size else cross
             if lin.size:  # neighbouring points share bricks: runs first, then the sort
