@@ -87,7 +87,8 @@ def ibamr_chunk(
     progress=None,
     read_all=False,
 ) -> xr.Dataset:
-    """Per-dump fluid-force terms of a list of dump folders, ordered by time.
+    """Per-dump fluid-force terms of a list of dump folders, ordered by time
+    (:func:`ibamr_chunks` does the same at several offsets in one pass over the dumps).
 
     Parameters
     ----------
@@ -98,8 +99,6 @@ def ibamr_chunk(
         pressure reference, the dumps' variables and the grid checks
     finest : the finest cell of the trial [m] (default: of these dumps), for offsets in cells
     read_all : read every patch (the whole-field baseline of benchmarks/fluid_forces.py)
-
-    :func:`ibamr_chunks` does the same at several offsets in one pass over the dumps.
     """
     offset = case.surface.offset
     return ibamr_chunks(
@@ -166,11 +165,13 @@ def ibamr_chunks(
                 f"fluid forces: dump {k + 1}/{len(dump_paths)} (t = {per_offset[0]['time']:.6g} s, "
                 f"{len(offsets)} offset(s)): read {read['patches_read']}/{read['patches_total']} patches"
             )
-    return {o: _chunk(rows[o], *surfaces[o], finest, case, (shifts, period, period_source)) for o in offsets}
+    return {o: _chunk(rows[o], surfaces[o], finest, case, (shifts, period, period_source)) for o in offsets}
 
 
-def _chunk(rows, surface, offset, counts, finest, case: IBAMRCase, probes):
-    """The chunk dataset of one offset's per-dump rows, ordered by time."""
+def _chunk(rows, setup, finest, case: IBAMRCase, probes):
+    """The chunk dataset of one offset's per-dump rows, ordered by time (``setup``: the offset's
+    surface parameters, offset [m] and quadrature counts; ``probes``: the probed time shifts)."""
+    surface, offset, counts = setup
     shifts, period, period_source = probes
     rows = sorted(rows, key=lambda r: r["time"])
     chunk = chunk_dataset(rows, surface, offset, finest, case.control, units=case.units, counts=counts)
