@@ -234,5 +234,8 @@ def main():
 
 
 if __name__ == "__main__":
-    with recorded(__file__):
+    if "--child" in sys.argv:  # a child prints its rows for the parent; only the parent records
         main()
+    else:
+        with recorded(__file__):
+            main()
