@@ -67,6 +67,17 @@ def planned_rules(cwd, *args):
     return {m.group(1) for m in re.finditer(r"^(\w+)\s+\d+\s*$", table, re.M)} - {"job"}
 
 
+def eel_run():
+    """``(kin, morph, info)`` of IBAMR's own eel3d run (data/ibamr-eel3d), placed as IBAMR moved it."""
+    from fishbeam.adapters.eel3d import eel_inputs, table_names
+
+    run = ROOT / "data" / "ibamr-eel3d"
+    n = table_names(run)
+    tables = (n["com"], n["rot"], n["trans"])
+    first = run / "viz_eel3d" / "visit_dump.00040"
+    return eel_inputs(run / "input3d_small", run / "eel3d.vertex", *tables, first, console_log=run / "console.log")
+
+
 def copy_project(dst):
     for name in ("Snakefile", "config", "workflow", "src", "profiles", "data"):
         src = ROOT / name

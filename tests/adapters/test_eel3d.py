@@ -5,6 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import eel_run
 
 from fishbeam.adapters.eel3d import EelRun, eel_inputs, read_vertex, structure_volume, table_names
 from fishbeam.fluid.ibamr.extraction import IBAMRCase, SurfaceParameters, finest_cell
@@ -19,17 +20,7 @@ RUN = Path(__file__).parents[2] / "data" / "ibamr-eel3d"
 
 @pytest.fixture(scope="module")
 def eel():
-    n = table_names(RUN)
-    kin, morph, info = eel_inputs(
-        RUN / "input3d_small",
-        RUN / "eel3d.vertex",
-        n["com"],
-        n["rot"],
-        n["trans"],
-        RUN / "viz_eel3d" / "visit_dump.00040",
-        console_log=RUN / "console.log",
-    )
-    return kin, morph, info
+    return eel_run()
 
 
 def test_initial_points_are_ibamrs_vertex_file(eel):

@@ -218,26 +218,19 @@ def sphere(tmp_path_factory):
     return sp, times, folder, kin, sp.frame(kin.time.values), sp.morphology()
 
 
+def _sphere_case(sp, surface, control):
+    """The accelerating sphere's fluid with ``surface`` and ``control``, in SI units."""
+    return IBAMRCase(units=CFDUnits(), fluid_density=sp.rho, viscosity=sp.mu, surface=surface, control=control)
+
+
 @pytest.mark.parametrize("cells", [1.5, 2.5, 4.0])
 def test_accelerating_sphere_force_on_the_body_is_exact(sphere, cells):
     """Potential flow around a sphere accelerating through fluid at rest, with a co-moving shell:
     the corrected force is the exact force on the body within 0.5 %; the raw traction is the
     added-mass force and misses by the shell's momentum rate (see the reference module)."""
     sp, times, folder, kin, frame, morph = sphere
-    ch = ibamr_chunk(
-        list_dumps(folder),
-        kin,
-        frame,
-        morph,
-        IBAMRCase(
-            units=CFDUnits(),
-            fluid_density=sp.rho,
-            viscosity=sp.mu,
-            surface=SurfaceParameters(cells, "cells", 20, 6, 48),
-            control=ControlVolume(True, 2.0),
-        ),
-    )
-    ff = gather_ibamr([ch])
+    case = _sphere_case(sp, SurfaceParameters(cells, "cells", 20, 6, 48), ControlVolume(True, 2.0))
+    ff = gather_ibamr([ibamr_chunk(list_dumps(folder), kin, frame, morph, case)])
     exact = np.array([sp.exact_force(t) for t in times])
     peak = np.abs(exact).max()
     assert np.abs(ff.total_force.values[:, 0] - exact).max() / peak < 5e-3
@@ -261,20 +254,8 @@ def test_chunking_gives_byte_identical_output(sphere, tmp_path):
             if not part.size:
                 chunks.append(xr.Dataset())
                 continue
-            ch = ibamr_chunk(
-                [dumps[i] for i in part],
-                kin,
-                frame,
-                morph,
-                IBAMRCase(
-                    units=CFDUnits(),
-                    fluid_density=sp.rho,
-                    viscosity=sp.mu,
-                    surface=SurfaceParameters(2.0, "cells", 10, 4, 24),
-                    control=ControlVolume(True, 1.0),
-                ),
-                finest=sp.cell,
-            )
+            case = _sphere_case(sp, SurfaceParameters(2.0, "cells", 10, 4, 24), ControlVolume(True, 1.0))
+            ch = ibamr_chunk([dumps[i] for i in part], kin, frame, morph, case, finest=sp.cell)
             p = tmp_path / f"c{n}_{len(chunks)}.nc"
             save_dataset(ch, p, "fluid_forces_chunk", {})
             with xr.open_dataset(p) as ds:
@@ -292,23 +273,12 @@ def test_balance_of_a_known_field_around_the_real_eel_motion(tmp_path):
     volume's momentum across the real dump spacing (0.04), a closed form for both together. As in
     IBAMR's run, the step-0 dump is the fluid at rest while the eel already moves: it is flagged,
     and the gather leaves it out of the forces and of every time derivative."""
-    from pathlib import Path
+    from conftest import eel_run
 
-    from fishbeam.adapters.eel3d import eel_inputs, table_names
     from fishbeam.body.frames import head_frame
     from fishbeam.validation.reference.dumps import uniform_hierarchy, write_dumps
 
-    run = Path(__file__).parents[2] / "data" / "ibamr-eel3d"
-    n = table_names(run)
-    kin, morph, _ = eel_inputs(
-        run / "input3d_small",
-        run / "eel3d.vertex",
-        n["com"],
-        n["rot"],
-        n["trans"],
-        run / "viz_eel3d" / "visit_dump.00040",
-        console_log=run / "console.log",
-    )
+    kin, morph, _ = eel_run()
     frame = head_frame(kin, morph)
     times = np.array([0.0, 0.04, 0.08, 0.12, 0.16, 0.2])
     xlo, levels = uniform_hierarchy(

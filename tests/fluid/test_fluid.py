@@ -188,34 +188,16 @@ def test_stokes_sphere_drag_and_its_split(tmp_path):
 
     a, kin, morph, folder = _sphere_case(tmp_path, flow)
     drag = -6 * np.pi * mu * a * U[0]
-    skin = extract_fluid_forces(
-        [folder],
-        kin,
-        morph,
-        steady_case(
-            units=CFDUnits(),
-            viscosity=mu,
-            surface=SurfaceParameters(
-                offset=0.0, offset_unit="m", n_segments=20, rings_per_segment=4, points_per_ring=48
-            ),
-        ),
-    )
+
+    def at(offset):
+        surface = SurfaceParameters(offset, "m", n_segments=20, rings_per_segment=4, points_per_ring=48)
+        return extract_fluid_forces([folder], kin, morph, steady_case(units=CFDUnits(), viscosity=mu, surface=surface))
+
+    skin = at(0.0)
     assert skin.total_force.values[0, 0] == pytest.approx(drag, rel=0.01)
     assert skin.pressure_force.values[0, 0] / drag == pytest.approx(1 / 3, abs=0.01)
     assert skin.friction_force.values[0, 0] / drag == pytest.approx(2 / 3, abs=0.01)
-    off = extract_fluid_forces(
-        [folder],
-        kin,
-        morph,
-        steady_case(
-            units=CFDUnits(),
-            viscosity=mu,
-            surface=SurfaceParameters(
-                offset=1e-4, offset_unit="m", n_segments=20, rings_per_segment=4, points_per_ring=48
-            ),
-        ),
-    )
-    assert off.total_force.values[0, 0] == pytest.approx(drag, rel=0.01)  # any enclosing surface
+    assert at(1e-4).total_force.values[0, 0] == pytest.approx(drag, rel=0.01)  # any enclosing surface
 
 
 @pytest.fixture(scope="module")
