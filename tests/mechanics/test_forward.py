@@ -152,9 +152,11 @@ def test_reduced_and_method_solutions_agree(case):
         np.testing.assert_allclose(b[q].values, a[q].values, atol=1e-7 * np.abs(a[q].values).max())
 
 
-def test_reduced_newton_failure_names_step_and_residual():
+@pytest.mark.parametrize("stepper", [CondensedStepper, Stepper])
+def test_newton_failure_names_step_and_residual(stepper):
+    """The reduced and the full system's Newton alike."""
     model, loads = _driven_free_free(10)
-    st = CondensedStepper(model, 1e-4, max_iter=1, tol=1e-30)
+    st = stepper(model, 1e-4, max_iter=1, tol=1e-30)
     with pytest.raises(ConvergenceError, match=r"step 3 .*residual"):
         st.step(State.at_rest(model.n), loads(3e-4), 3e-4, 3)
 
@@ -177,13 +179,6 @@ def test_free_free_rigid_translation_under_uniform_force():
     a_exact = F / (1000.0 * 1e-2)
     np.testing.assert_allclose(ds.acceleration.values[1:, :, 1], a_exact, rtol=1e-9)
     assert np.abs(ds.bending_moment.values).max() < 1e-9
-
-
-def test_newton_failure_names_step_and_residual():
-    model, loads = _driven_free_free(10)
-    st = Stepper(model, 1e-4, max_iter=1, tol=1e-30)
-    with pytest.raises(ConvergenceError, match=r"step 3 .*residual"):
-        st.step(State.at_rest(model.n), loads(3e-4), 3e-4, 3)
 
 
 def test_beam_flux_derivative_is_derivative_of_flux():
