@@ -97,14 +97,11 @@ def same_unit(unit: str, target: str) -> str:
     the same kind with another size names the factor; another kind, or a unit that cannot be
     parsed, says so)."""
     try:
-        f, d = parse(unit)
-    except ValueError as exc:
+        k = si_factor(unit, target)
+    except ValueError as exc:  # another kind of unit, or one that cannot be parsed
         return str(exc)
-    g, e = parse(target)
-    if d != e:
-        return f"not a unit of the same kind as '{target}'"
-    if abs(f / g - 1.0) > 1e-12:
-        return f"1 {unit} is {f / g:g} {target}: fishbeam's own files are SI; write the file in '{target}'"
+    if abs(k - 1.0) > 1e-12:
+        return f"1 {unit} is {k:g} {target}: fishbeam's own files are SI; write the file in '{target}'"
     return ""
 
 

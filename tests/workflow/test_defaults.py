@@ -3,6 +3,7 @@ where the library has the setting): ``config/config.yaml``, the schema's ``defau
 ``config/README.md``'s default column are generated from it and must be current."""
 
 import dataclasses
+import importlib
 import inspect
 import sys
 
@@ -43,13 +44,23 @@ def test_the_schema_gives_every_key_its_default():
         assert node["default"] == value, path
 
 
-def test_a_changed_library_default_reaches_the_generated_files(monkeypatch):
-    """The table reads the library when it is made: a library default edited is what the files get."""
-    monkeypatch.setattr(SurfaceParameters.__dataclass_fields__["offset"], "default", 2.5)
-    assert _defaults.lib(SurfaceParameters, "offset") == 2.5
-    text = _defaults.config_yaml((ROOT / "config/config.yaml").read_text())
-    assert "offset: 3.0" in text  # the module's table was made at import, from the library as it was
-    assert _defaults.fmt(2.5) == "2.5"
+def test_a_changed_library_default_reaches_the_generated_files():
+    """The table reads the library when it is made: a library default edited is what the
+    generated files get (the table made anew from the edited library, then restored)."""
+    field = SurfaceParameters.__dataclass_fields__["offset"]
+    old = field.default
+    text = (ROOT / "config/config.yaml").read_text()
+    assert "\n  offset: 3.0 " in _defaults.config_yaml(text)
+    try:
+        field.default = 2.5
+        importlib.reload(_defaults)
+        assert _defaults.DEFAULTS["fluid"]["offset"] == 2.5
+        assert "\n  offset: 2.5 " in _defaults.config_yaml(text)
+        assert set(_defaults.stale()) == set(_defaults.GENERATED)  # every generated file says 3.0
+    finally:
+        field.default = old
+        importlib.reload(_defaults)
+    assert not _defaults.stale()
 
 
 @pytest.mark.parametrize("value", [0.05, 1e6, 2.5e-4, 3.8e-3, 2.0e4, 41, True, "far_field", [2.0, 4.0], {2.0: 0.4}])

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import xarray as xr
 
-from fishbeam.fluid.ibamr.extraction import IBAMRCase, dumps_of_chunk, finest_cell, ibamr_chunk, ibamr_chunks
+from fishbeam.fluid.ibamr.extraction import IBAMRCase, dumps_of_chunk, finest_cell, ibamr_chunks
 
 
 def fluid_chunk(dumps_dir, chunk, dumps_per_chunk, kin, frame, morph, *, case: IBAMRCase, progress=None):
@@ -14,10 +14,9 @@ def fluid_chunk(dumps_dir, chunk, dumps_per_chunk, kin, frame, morph, *, case: I
 
     The offset in cells refers to the finest cell of all the trial's dumps, so every chunk
     builds the same surface."""
-    mine, every = dumps_of_chunk(dumps_dir, chunk, dumps_per_chunk)
-    if not mine:
-        return xr.Dataset()
-    return ibamr_chunk(mine, kin, frame, morph, case, finest=finest_cell(every, case.units), progress=progress)
+    offset = case.surface.offset
+    args = (dumps_dir, chunk, dumps_per_chunk, kin, frame, morph)
+    return fluid_chunks(*args, case=case, offsets=[offset], progress=progress)[offset]
 
 
 def fluid_chunks(dumps_dir, chunk, dumps_per_chunk, kin, frame, morph, *, case: IBAMRCase, offsets, progress=None):

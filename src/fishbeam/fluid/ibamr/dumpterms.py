@@ -80,11 +80,12 @@ def dump_terms_at(
     sampler = WholeFieldSampler if read_all else Sampler
     samplers = (sampler(dump, case.pressure), sampler(dump, case.velocity))
     misfits = interior_misfits(samplers[1], ki, t, case.units, probe_shifts)
+    p0 = case.pressure_reference.constant(dump, case.pressure)  # dump units, one per dump
     rows = []
     for offset, counts in surfaces:
         build = _surface_builder(ki, frame, morph, case.surface, offset)
         surf = build(t)
-        traction_rows, fluid = surface_traction(dump, surf, samplers, case, source)
+        traction_rows, fluid = surface_traction(dump, surf, samplers, case, source, p0)
         out = {"time": t, **traction_rows, **misfits}
         if case.control.enabled:
             quadrature = {"counts": counts, "annulus_points_per_cell": annulus_points_per_cell}
@@ -144,15 +145,15 @@ def _surface_builder(ki: KinematicsInterpolator, frame: FrameInterpolator, morph
     return build
 
 
-def surface_traction(dump: VisItDump, surf, samplers, case: IBAMRCase, source):
+def surface_traction(dump: VisItDump, surf, samplers, case: IBAMRCase, source, p0):
     """The method's traction on the offset surface (S1-S3) grouped into force and moment per
-    segment, with what the dump gave for it. Returns ``(out, fluid)``: the per-dump rows, and the
-    fluid at the faces (``velocity`` [m s-1], ``p0``, the pressure constant taken off, dump units)."""
+    segment, with what the dump gave for it; ``p0`` is the constant taken off the dump's pressure
+    (dump units, :meth:`~fishbeam.fluid.ibamr.case.PressureReference.constant`). Returns ``(out,
+    fluid)``: the per-dump rows, and the fluid at the faces (``velocity`` [m s-1], ``p0``)."""
     units = case.units
     p_sampler, u_sampler = samplers
     mesh = surf.mesh
     centres = mesh.triangles_center / units.length
-    p0 = case.pressure_reference.constant(dump, case.pressure)
     p, _, lp = sample_named(p_sampler, centres, False, "the offset surface's face centres")
     u_f, gu, lu = sample_named(u_sampler, centres, True, "the offset surface's face centres")
     case.checks.levels(np.minimum(lp, lu), dump.n_levels - 1, source)
