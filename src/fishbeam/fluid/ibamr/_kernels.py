@@ -36,37 +36,46 @@ def blend(frac, corner_values):
 
 
 @njit(cache=True, inline="always")
-def _lookup(g0, g1, g2, bricks):
-    """Row of 3-D grid point (g0, g1, g2) in the bricks' data (see :func:`interpolate`)."""
-    origin, extent, table, ids, slots, shift = bricks
+def _dense_row(g0, g1, g2, span, table, shift):
+    """Row of 3-D grid point (g0, g1, g2) in the bricks' data, from the dense brick-to-slot
+    ``table`` over the level's ``span`` = (first brick (3), extent in bricks (3)); the all-NaN
+    brick's rows (slot 0) outside it (see :func:`interpolate`)."""
     top = (1 << shift) - 1
-    b0, b1, b2 = (g0 >> shift) - origin[0], (g1 >> shift) - origin[1], (g2 >> shift) - origin[2]
+    b0, b1, b2 = (g0 >> shift) - span[0], (g1 >> shift) - span[1], (g2 >> shift) - span[2]
     local = ((((g0 & top) << shift) + (g1 & top)) << shift) + (g2 & top)
-    if b0 < 0 or b1 < 0 or b2 < 0 or b0 >= extent[0] or b1 >= extent[1] or b2 >= extent[2]:
+    if b0 < 0 or b1 < 0 or b2 < 0 or b0 >= span[3] or b1 >= span[4] or b2 >= span[5]:
         return local
-    lin = (b0 * extent[1] + b1) * extent[2] + b2
-    slot = 0
-    if table.size:
-        slot = table[lin]
-    else:
-        lo, hi = 0, ids.size
-        while lo < hi:
-            mid = (lo + hi) >> 1
-            if ids[mid] < lin:
-                lo = mid + 1
-            else:
-                hi = mid
-        if lo < ids.size and ids[lo] == lin:
-            slot = slots[lo]
+    return (np.int64(table[(b0 * span[4] + b1) * span[5] + b2]) << (3 * shift)) + local
+
+
+@njit(cache=True, inline="always")
+def _sparse_row(g0, g1, g2, span, ids, slots, shift):
+    """:func:`_dense_row` from the sorted linear ``ids`` of the allocated bricks and their
+    ``slots`` (a level too wide for a dense table)."""
+    top = (1 << shift) - 1
+    b0, b1, b2 = (g0 >> shift) - span[0], (g1 >> shift) - span[1], (g2 >> shift) - span[2]
+    local = ((((g0 & top) << shift) + (g1 & top)) << shift) + (g2 & top)
+    if b0 < 0 or b1 < 0 or b2 < 0 or b0 >= span[3] or b1 >= span[4] or b2 >= span[5]:
+        return local
+    lin = (b0 * span[4] + b1) * span[5] + b2
+    lo, hi = 0, ids.size
+    while lo < hi:
+        mid = (lo + hi) >> 1
+        if ids[mid] < lin:
+            lo = mid + 1
+        else:
+            hi = mid
+    slot = slots[lo] if lo < ids.size and ids[lo] == lin else 0
     return (np.int64(slot) << (3 * shift)) + local
 
 
 @njit(cache=True)
-def interpolate(lower, frac, cell, bricks, data, node_cells):
-    """Trilinear values (n, depth) at points whose interpolation cells start at grid points
-    ``lower`` (n, 3), at fractions ``frac`` (n, 3), and whether each is usable: its cell ``cell``
-    (n, 3) lies in one of the level's patches and every corner holds data (``node_cells``: the
-    cell is ``lower``'s, as for node-centred data).
+def interpolate(points, grid, bricks, data, node_cells):
+    """Trilinear values (n, depth) at ``points`` (n, 3) (the dump's units) on a level of ``grid``
+    = (``xlo`` (3,), ``dx`` (3,), ``offset``: 0.5 for cell-centred data, else 0), and whether
+    each is usable: its cell lies in one of the level's patches and every corner holds data
+    (``node_cells``: the cell is the lower corner's, as for node-centred data). Each point's
+    interpolation cell is :func:`grid_coords`'s, computed on the fly.
 
     ``bricks`` = (``origin``, ``extent``, ``table``, ``ids``, ``slots``, ``shift``): the level's
     first brick and its span in bricks, a dense brick-to-slot table (empty: look up in the sorted
@@ -78,9 +87,14 @@ def interpolate(lower, frac, cell, bricks, data, node_cells):
     one. Written out for three dimensions (a loop over a run-time number of axes is several
     times slower); the weights and their sum are those of :func:`blend`, bit for bit.
     """
-    shift = bricks[5]
+    origin, extent, table, ids, slots, shift = bricks
+    span = (origin[0], origin[1], origin[2], extent[0], extent[1], extent[2])
+    dense = table.size > 0  # the row lookups are written out at each use: a helper taking
+    # every lookup array would cost a third of the loop's time
     rows, covered = data
-    n = frac.shape[0]
+    xlo, dx, offset = grid
+    x0, x1, x2, h0, h1, h2 = xlo[0], xlo[1], xlo[2], dx[0], dx[1], dx[2]
+    n = points.shape[0]
     depth = rows.shape[1]
     top = (1 << shift) - 1
     sx, sy = 1 << (2 * shift), 1 << shift  # row strides of the axes within a brick
@@ -88,17 +102,30 @@ def interpolate(lower, frac, cell, bricks, data, node_cells):
     ok = np.empty(n, np.bool_)
     r = np.empty(8, np.int64)
     for i in range(n):
-        i0, i1, i2 = lower[i, 0], lower[i, 1], lower[i, 2]
-        r0 = _lookup(i0, i1, i2, bricks)
+        y0, y1, y2 = (points[i, 0] - x0) / h0, (points[i, 1] - x1) / h1, (points[i, 2] - x2) / h2
+        f0, f1, f2 = np.floor(y0 - offset), np.floor(y1 - offset), np.floor(y2 - offset)
+        i0, i1, i2 = np.int64(f0), np.int64(f1), np.int64(f2)
+        r0 = _dense_row(i0, i1, i2, span, table, shift) if dense else _sparse_row(i0, i1, i2, span, ids, slots, shift)
         split = (i0 & top) == top or (i1 & top) == top or (i2 & top) == top  # the cell crosses a brick
         if split:
             for c in range(8):
-                r[c] = _lookup(i0 + (c >> 2), i1 + ((c >> 1) & 1), i2 + (c & 1), bricks)
+                g0, g1, g2 = i0 + (c >> 2), i1 + ((c >> 1) & 1), i2 + (c & 1)
+                r[c] = (
+                    _dense_row(g0, g1, g2, span, table, shift)
+                    if dense
+                    else _sparse_row(g0, g1, g2, span, ids, slots, shift)
+                )
         if node_cells:
             good = covered[r0]
         else:
-            good = covered[_lookup(cell[i, 0], cell[i, 1], cell[i, 2], bricks)]
-        fx, fy, fz = frac[i, 0], frac[i, 1], frac[i, 2]
+            g0, g1, g2 = np.int64(np.floor(y0)), np.int64(np.floor(y1)), np.int64(np.floor(y2))
+            rc = (
+                _dense_row(g0, g1, g2, span, table, shift)
+                if dense
+                else _sparse_row(g0, g1, g2, span, ids, slots, shift)
+            )
+            good = covered[rc]
+        fx, fy, fz = (y0 - offset) - f0, (y1 - offset) - f1, (y2 - offset) - f2
         gx, gy, gz = 1.0 - fx, 1.0 - fy, 1.0 - fz
         w0, w1, w2, w3 = gx * gy * gz, gx * gy * fz, gx * fy * gz, gx * fy * fz
         w4, w5, w6, w7 = fx * gy * gz, fx * gy * fz, fx * fy * gz, fx * fy * fz
@@ -175,3 +202,376 @@ def interpolate_nd(lower, frac, cell, bricks, data, node_cells):
             good = good and np.isfinite(acc)
         ok[i] = good
     return out, ok
+
+
+@njit(cache=True)
+def grid_coords(points, xlo, dx, offset, node_cells):
+    """Each point's interpolation cell on a level of spacing ``dx``: its lower grid point (n, d),
+    the fractions (n, d) and the point's own cell (n, d) (for node data the lower grid point), in
+    one pass; ``offset`` is 0.5 for cell-centred data, else 0. The operations are the sampler's
+    ``floor((x - xlo) / dx - offset)``, bit for bit."""
+    n, dim = points.shape
+    lower = np.empty((n, dim), np.int64)
+    frac = np.empty((n, dim))
+    cell = np.empty((n, dim), np.int64)
+    for i in range(n):
+        for a in range(dim):
+            y = (points[i, a] - xlo[a]) / dx[a]
+            xi = y - offset
+            f = np.floor(xi)
+            lower[i, a] = np.int64(f)
+            frac[i, a] = xi - f
+            cell[i, a] = np.int64(f) if node_cells else np.int64(np.floor(y))
+    return lower, frac, cell
+
+
+@njit(cache=True)
+def fresh_bricks(points, grid, reach, origin, extent, seen, shift):
+    """Linear ids (sorted) of the bricks inside the level's span that the stencil windows
+    ``lower - reach .. lower + 1 + reach`` of ``points`` (n, d) reach (``lower`` the lower grid
+    point of :func:`grid_coords` on ``grid``, as in :func:`interpolate`) and ``seen`` (the dense
+    table's flags) does not mark yet; marks them. A window spans at most two bricks per axis;
+    a window in the same bricks as the point before it is passed over."""
+    xlo, dx, offset = grid
+    n, dim = points.shape
+    found = np.empty(64, np.int64)
+    count = 0
+    b_lo = np.empty(dim, np.int64)
+    b_hi = np.empty(dim, np.int64)
+    last = np.full(2 * dim, np.iinfo(np.int64).min)  # the previous point's window, in bricks
+    for i in range(n):
+        same = True
+        for a in range(dim):
+            lower = np.int64(np.floor((points[i, a] - xlo[a]) / dx[a] - offset))
+            lo, hi = ((lower - reach) >> shift) - origin[a], ((lower + 1 + reach) >> shift) - origin[a]
+            if lo != last[2 * a] or hi != last[2 * a + 1]:
+                same = False
+            last[2 * a], last[2 * a + 1] = lo, hi
+            b_lo[a], b_hi[a] = lo, hi
+        if same:
+            continue
+        touches = True
+        for a in range(dim):
+            if b_hi[a] < 0 or b_lo[a] >= extent[a]:
+                touches = False
+            b_lo[a] = min(max(b_lo[a], 0), extent[a] - 1)
+            b_hi[a] = min(max(b_hi[a], 0), extent[a] - 1)
+        if not touches:
+            continue
+        for c in range(1 << dim):
+            lin = 0
+            skip = False
+            for a in range(dim):
+                hi = (c >> (dim - 1 - a)) & 1
+                if hi and b_hi[a] == b_lo[a]:
+                    skip = True  # the same brick as a corner already visited
+                lin = lin * extent[a] + (b_hi[a] if hi else b_lo[a])
+            if skip or seen[lin]:
+                continue
+            seen[lin] = True
+            if count == found.size:
+                grown = np.empty(2 * found.size, np.int64)
+                grown[:count] = found
+                found = grown
+            found[count] = lin
+            count += 1
+    return np.sort(found[:count])
+
+
+@njit(cache=True, inline="always")
+def _one_sided(rows, r, rp, rm, rp2, rm2, k, h):
+    """:func:`fishbeam.fluid.ibamr.bricks.one_sided_gradient` at row ``r`` from the rows one and
+    two points ahead and behind (the same formulas in the same order: central, one-sided second
+    order forward then backward, first order), column ``k``; the far rows are read only where
+    the central difference has no data."""
+    vp, vm = rows[rp, k], rows[rm, k]
+    g = (vp - vm) / (2 * h)
+    if np.isfinite(g):
+        return g
+    v = rows[r, k]
+    g = (-3 * v + 4 * vp - rows[rp2, k]) / (2 * h)
+    if np.isfinite(g):
+        return g
+    g = (3 * v - 4 * vm + rows[rm2, k]) / (2 * h)
+    if np.isfinite(g):
+        return g
+    g = (vp - v) / h
+    if np.isfinite(g):
+        return g
+    return (v - vm) / h
+
+
+@njit(cache=True)
+def interpolate_gradient(points, grid, bricks, rows):
+    """Trilinear interpolation (n, depth, 3) of the grid gradients at the 8 corners of the
+    interpolation cell of each of ``points`` (n, 3) on ``grid`` (as in :func:`interpolate`): at each corner the
+    second-order differences of :func:`_one_sided` from the neighbours one and two points away
+    along each axis, weighted as in :func:`blend`. The stencil's rows (the 2^3 corners and their
+    neighbours, a 6 x 6 x 6 window, which reaches at most two bricks along each axis) are
+    fixed strides from the first rows of those bricks (looked up as in :func:`interpolate`)."""
+    origin, extent, table, ids, slots, shift = bricks
+    span = (origin[0], origin[1], origin[2], extent[0], extent[1], extent[2])
+    dense = table.size > 0
+    top = (1 << shift) - 1
+    sx, sy = np.int64(1) << (2 * shift), np.int64(1) << shift
+    xlo, dx, offset = grid
+    n = points.shape[0]
+    depth = rows.shape[1]
+    out = np.zeros((n, depth, 3))
+    win = np.empty((6, 6, 6), np.int64)  # rows of the window lower - 2 .. lower + 3
+    base = np.empty((2, 2, 2), np.int64)  # first row of each brick the window reaches
+    sel = np.empty((3, 6), np.int64)  # per axis and window position: which brick, ...
+    loc = np.empty((3, 6), np.int64)  # ... and the place in it
+    for i in range(n):
+        y0, y1, y2 = (points[i, 0] - xlo[0]) / dx[0], (points[i, 1] - xlo[1]) / dx[1], (points[i, 2] - xlo[2]) / dx[2]
+        f0, f1, f2 = np.floor(y0 - offset), np.floor(y1 - offset), np.floor(y2 - offset)
+        i0, i1, i2 = np.int64(f0), np.int64(f1), np.int64(f2)
+        b0, b1, b2 = (i0 - 2) >> shift, (i1 - 2) >> shift, (i2 - 2) >> shift
+        for t in range(6):
+            sel[0, t], loc[0, t] = ((i0 - 2 + t) >> shift) - b0, (i0 - 2 + t) & top
+            sel[1, t], loc[1, t] = ((i1 - 2 + t) >> shift) - b1, (i1 - 2 + t) & top
+            sel[2, t], loc[2, t] = ((i2 - 2 + t) >> shift) - b2, (i2 - 2 + t) & top
+        for p in range(2):
+            for q in range(2):
+                for u in range(2):
+                    g0, g1, g2 = (b0 + p) << shift, (b1 + q) << shift, (b2 + u) << shift
+                    base[p, q, u] = (
+                        _dense_row(g0, g1, g2, span, table, shift)
+                        if dense
+                        else _sparse_row(g0, g1, g2, span, ids, slots, shift)
+                    )
+        for a in range(6):
+            for b in range(6):
+                for c in range(6):
+                    win[a, b, c] = base[sel[0, a], sel[1, b], sel[2, c]] + loc[0, a] * sx + loc[1, b] * sy + loc[2, c]
+        fx, fy, fz = (y0 - offset) - f0, (y1 - offset) - f1, (y2 - offset) - f2
+        for c in range(8):
+            c0, c1, c2 = c >> 2, (c >> 1) & 1, c & 1
+            w = (fx if c0 else 1.0 - fx) * (fy if c1 else 1.0 - fy) * (fz if c2 else 1.0 - fz)
+            a0, a1, a2 = c0 + 2, c1 + 2, c2 + 2
+            r = win[a0, a1, a2]
+            for k in range(depth):
+                d0 = _one_sided(
+                    rows,
+                    r,
+                    win[a0 + 1, a1, a2],
+                    win[a0 - 1, a1, a2],
+                    win[a0 + 2, a1, a2],
+                    win[a0 - 2, a1, a2],
+                    k,
+                    dx[0],
+                )
+                d1 = _one_sided(
+                    rows,
+                    r,
+                    win[a0, a1 + 1, a2],
+                    win[a0, a1 - 1, a2],
+                    win[a0, a1 + 2, a2],
+                    win[a0, a1 - 2, a2],
+                    k,
+                    dx[1],
+                )
+                d2 = _one_sided(
+                    rows,
+                    r,
+                    win[a0, a1, a2 + 1],
+                    win[a0, a1, a2 - 1],
+                    win[a0, a1, a2 + 2],
+                    win[a0, a1, a2 - 2],
+                    k,
+                    dx[2],
+                )
+                out[i, k, 0] += w * d0
+                out[i, k, 1] += w * d1
+                out[i, k, 2] += w * d2
+    return out
+
+
+@njit(cache=True)
+def enclosed_sums(points, weights, velocity, segment, s_index, anchor, normal, rho, n_seg, n_station):
+    """Per segment the momentum (n_seg, 3) and the angular momentum about each point's station
+    anchor ``anchor[s_index]`` (n_seg,) of ``rho u w`` at quadrature points, and per station the
+    sum of ``rho u w x normal`` (n_station, 3), in one pass (see
+    :func:`fishbeam.fluid.ibamr.controlvolume.enclosed_momentum`)."""
+    P = np.zeros((n_seg, 3))
+    L = np.zeros(n_seg)
+    Q = np.zeros((n_station, 3))
+    n0, n1, n2 = normal[0], normal[1], normal[2]
+    for i in range(points.shape[0]):
+        m0 = rho * velocity[i, 0] * weights[i]
+        m1 = rho * velocity[i, 1] * weights[i]
+        m2 = rho * velocity[i, 2] * weights[i]
+        q0, q1, q2 = m1 * n2 - m2 * n1, m2 * n0 - m0 * n2, m0 * n1 - m1 * n0
+        s, j = segment[i], s_index[i]
+        P[s, 0] += m0
+        P[s, 1] += m1
+        P[s, 2] += m2
+        L[s] += (
+            (points[i, 0] - anchor[j, 0]) * q0 + (points[i, 1] - anchor[j, 1]) * q1 + (points[i, 2] - anchor[j, 2]) * q2
+        )
+        Q[j, 0] += q0
+        Q[j, 1] += q1
+        Q[j, 2] += q2
+    return P, L, Q
+
+
+@njit(cache=True)
+def cell_rule(V, C, cells, rule, radial, sign, out):
+    """Points and weights of :func:`fishbeam.fluid.ibamr.quadrature._cell_rule` for station cells
+    ``cells`` that share one Gauss rule, written into ``out`` = (``points`` (q, 3), ``weights``
+    (q,), ``station`` (q,)) in the order (cell, vertex, axial, radial, angular).
+
+    ``rule`` = (``gs``, ``gr``, ``gp``, ``ws``, ``wr``, ``wp``): nodes and weights on [0, 1] along
+    sigma, r and psi; ``radial`` = (``r0``, ``r1``) per cell, the radial zone; ``sign`` orients
+    the Jacobian. ``station`` numbers each point's axial station, cell by cell (cell ``i`` of
+    ``cells``, axial node ``a``: ``i * na + a``). Returns the Jacobians' (min, max)."""
+    gs, gr, gp, ws, wr, wp = rule
+    r0s, r1s = radial
+    points, weights, station = out
+    m = V.shape[1]
+    na, nr, npsi = gs.size, gr.size, gp.size
+    q = 0
+    jmin, jmax = np.inf, -np.inf
+    for i in range(cells.size):
+        k = cells[i]
+        r0, r1 = r0s[i], r1s[i]
+        b0, b1, b2 = C[k + 1, 0] - C[k, 0], C[k + 1, 1] - C[k, 1], C[k + 1, 2] - C[k, 2]
+        for j in range(m):
+            jn = (j + 1) % m
+            c = (V[k, j, 0] - C[k, 0], V[k, j, 1] - C[k, 1], V[k, j, 2] - C[k, 2])
+            d = (
+                (V[k + 1, j, 0] - C[k + 1, 0]) - c[0],
+                (V[k + 1, j, 1] - C[k + 1, 1]) - c[1],
+                (V[k + 1, j, 2] - C[k + 1, 2]) - c[2],
+            )
+            e = (V[k, jn, 0] - V[k, j, 0], V[k, jn, 1] - V[k, j, 1], V[k, jn, 2] - V[k, j, 2])
+            f = (
+                (V[k + 1, jn, 0] - V[k + 1, j, 0]) - e[0],
+                (V[k + 1, jn, 1] - V[k + 1, j, 1]) - e[1],
+                (V[k + 1, jn, 2] - V[k + 1, j, 2]) - e[2],
+            )
+            for a in range(na):
+                sg = gs[a]
+                cs0, cs1, cs2 = c[0] + sg * d[0], c[1] + sg * d[1], c[2] + sg * d[2]
+                es0, es1, es2 = e[0] + sg * f[0], e[1] + sg * f[1], e[2] + sg * f[2]
+                g0, g1, g2 = cs1 * es2 - cs2 * es1, cs2 * es0 - cs0 * es2, cs0 * es1 - cs1 * es0
+                beta = b0 * g0 + b1 * g1 + b2 * g2
+                delta = d[0] * g0 + d[1] * g1 + d[2] * g2
+                phi = f[0] * g0 + f[1] * g1 + f[2] * g2
+                a0, a1, a2 = C[k, 0] + sg * b0, C[k, 1] + sg * b1, C[k, 2] + sg * b2
+                for ir in range(nr):
+                    r = r0 + (r1 - r0) * gr[ir]
+                    for ip in range(npsi):
+                        psi = gp[ip]
+                        J = ((r1 - r0) * r) * (beta + r * (delta + psi * phi)) * sign
+                        jmin, jmax = min(jmin, J), max(jmax, J)
+                        weights[q] = J * ((ws[a] * wr[ir]) * wp[ip])
+                        points[q, 0] = a0 + r * (cs0 + psi * es0)
+                        points[q, 1] = a1 + r * (cs1 + psi * es1)
+                        points[q, 2] = a2 + r * (cs2 + psi * es2)
+                        station[q] = i * na + a
+                        q += 1
+    return jmin, jmax
+
+
+@njit(cache=True)
+def offset_samples(frames, rates, semi, sr, angles, offset):
+    """The skin samples of :func:`fishbeam.fluid.ibamr.surface._offset_rings`, station by station:
+    uniform in the ellipse angle, then uniform in the direction of the section's normal, each with
+    its surface normal and its point at ``offset`` [m] along it.
+
+    ``frames`` = (``c``, ``L``, ``D``, ``N``) (n, 3): centreline points, in-plane axes and the
+    section planes' normals; ``rates`` = (``dc``, ``dL``, ``dD``, ``dN``) their derivatives in s;
+    ``semi`` = (``w``, ``h``) (n,) semi-axes; ``sr`` (n,) arc lengths [m]; ``angles`` =
+    (``ang`` (K,), ``psi_e`` (n, K)): the sampling angles and the normal's direction at the
+    first kind of sample (numpy's arctan2, which differs from the C library's in the last bit).
+    Returns ``values`` (n, 2K, 12): skin point, unit surface normal, in-plane normal and offset
+    point, and the offset points' components along ``D`` and ``L`` about ``c`` (n, 2K) each,
+    whose angle orders the curve.
+    """
+    c, L, D, N = frames
+    dc, dL, dD, dN = rates
+    w, h = semi
+    ang, psi_e = angles
+    n_st, K = sr.size, ang.size
+    S = 2 * K
+    values = np.empty((n_st, S, 12))
+    along_d = np.empty((n_st, S))
+    along_l = np.empty((n_st, S))
+    for i in range(n_st):
+        W, H = w[i], h[i]
+        lo, hi = max(i - 1, 0), min(i + 1, n_st - 1)
+        ds = sr[hi] - sr[lo]
+        for j in range(S):
+            k = j % K
+            ca, sa = np.cos(ang[k]), np.sin(ang[k])
+            if j < K:
+                psi, a, b = psi_e[i, k], W * ca, H * sa
+            else:
+                p = np.sqrt((W * ca) ** 2 + (H * sa) ** 2)
+                psi = ang[k]
+                a = W**2 * ca / p if p > 0 else 0.0
+                b = H**2 * sa / p if p > 0 else 0.0
+            cs, sn = np.cos(psi), np.sin(psi)
+            # the rate of the section's support in the direction psi along the body (the taper)
+            dp = (np.sqrt((w[hi] * cs) ** 2 + (h[hi] * sn) ** 2) - np.sqrt((w[lo] * cs) ** 2 + (h[lo] * sn) ** 2)) / ds
+            n2 = (cs * L[i, 0] + sn * D[i, 0], cs * L[i, 1] + sn * D[i, 1], cs * L[i, 2] + sn * D[i, 2])
+            r = (a * L[i, 0] + b * D[i, 0], a * L[i, 1] + b * D[i, 1], a * L[i, 2] + b * D[i, 2])
+            numer = (
+                (n2[0] * dc[i, 0] + n2[1] * dc[i, 1] + n2[2] * dc[i, 2])
+                - cs * (r[0] * dL[i, 0] + r[1] * dL[i, 1] + r[2] * dL[i, 2])
+                - sn * (r[0] * dD[i, 0] + r[1] * dD[i, 1] + r[2] * dD[i, 2])
+                + dp
+            )
+            denom = (dc[i, 0] * N[i, 0] + dc[i, 1] * N[i, 1] + dc[i, 2] * N[i, 2]) - (
+                r[0] * dN[i, 0] + r[1] * dN[i, 1] + r[2] * dN[i, 2]
+            )
+            tau = numer / denom
+            nv = (n2[0] - tau * N[i, 0], n2[1] - tau * N[i, 1], n2[2] - tau * N[i, 2])
+            norm = np.sqrt(nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2])
+            for q in range(3):
+                unit = nv[q] / norm if norm > 0 else 0.0
+                skin = c[i, q] + r[q]
+                values[i, j, q] = skin
+                values[i, j, 3 + q] = unit
+                values[i, j, 6 + q] = n2[q]
+                values[i, j, 9 + q] = skin + offset * unit
+            rel = (values[i, j, 9] - c[i, 0], values[i, j, 10] - c[i, 1], values[i, j, 11] - c[i, 2])
+            along_d[i, j] = rel[0] * D[i, 0] + rel[1] * D[i, 1] + rel[2] * D[i, 2]
+            along_l[i, j] = rel[0] * L[i, 0] + rel[1] * L[i, 1] + rel[2] * L[i, 2]
+    return values, along_d, along_l
+
+
+@njit(cache=True)
+def resample_curves(values, order, m):
+    """Each station's closed curve of ``values`` (n, S, 12) taken in ``order`` (n, S), resampled
+    to ``m`` points equally spaced in the arc length of its offset points (columns 9-11), the
+    first on the first sample; searched in the stations' arc lengths laid end to end, as the
+    numpy version did (the same sums, so the same rounding). Returns (n, m, 12)."""
+    n_st, S = order.shape
+    curve = np.empty((n_st, S + 1, 12))
+    arc = np.empty((n_st, S + 1))
+    for i in range(n_st):
+        for j in range(S):
+            curve[i, j] = values[i, order[i, j]]
+        curve[i, S] = curve[i, 0]  # closed curve
+        arc[i, 0] = 0.0
+        for j in range(S):
+            d0 = curve[i, j + 1, 9] - curve[i, j, 9]
+            d1 = curve[i, j + 1, 10] - curve[i, j, 10]
+            d2 = curve[i, j + 1, 11] - curve[i, j, 11]
+            arc[i, j + 1] = arc[i, j] + np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+    out = np.empty((n_st, m, 12))
+    spacing = 2 * arc[:, S].max() + 1.0
+    for i in range(n_st):
+        shift = i * spacing
+        shifted = arc[i] + shift
+        for j in range(m):
+            target = j / m * arc[i, S]
+            k = np.searchsorted(shifted, target + shift, side="right") - 1
+            k = min(max(k, 0), S - 1)
+            a0, a1 = arc[i, k], arc[i, k + 1]
+            frac = (target - a0) / (a1 - a0) if a1 > a0 else 0.0
+            for q in range(12):
+                out[i, j, q] = curve[i, k, q] + frac * (curve[i, k + 1, q] - curve[i, k, q])
+    return out

@@ -68,10 +68,27 @@ class Bricks:
             return None
         return _all_axes((b >= 0) & (b < self.extent))
 
-    def ensure(self, windows):
-        """Allocate and fill the bricks the stencil windows ``[(lo, hi), ...]`` reach (a window spans
-        at most two bricks per axis, so the bricks of its 2^d extreme corners are all of them)."""
-        B, dim, level = BRICK, self.dim, self.level
+    def ensure(self, blocks, grid, reach):
+        """Allocate and fill the bricks that the stencil windows ``lower - reach .. lower + 1 +
+        reach`` of the points of every block of ``blocks`` (n, d) reach, ``lower`` each point's
+        lower grid point on ``grid`` = (``xlo``, ``dx``, ``offset``) (a window spans at most two
+        bricks per axis, so the bricks of its 2^d extreme corners are all of them)."""
+        if self.seen is not None:  # the dense table: one compiled pass over the windows
+            from fishbeam.fluid.ibamr import _kernels
+
+            origin, extent = self.origin.astype(np.int64), self.extent.astype(np.int64)
+            found = [_kernels.fresh_bricks(pts, grid, reach, origin, extent, self.seen, SHIFT) for pts in blocks]
+            new = np.unique(np.concatenate(found)) if found else np.empty(0, np.int64)
+        else:
+            lowers = [grid_coords(pts, grid, True)[0] for pts in blocks]
+            new = self._fresh([(lo - reach, lo + 1 + reach) for lo in lowers])
+        if new.size:
+            self._allocate(new)
+
+    def _fresh(self, windows):
+        """Linear ids of the bricks the windows ``[(lo, hi), ...]`` reach that were not looked at
+        yet, marked as looked at (numpy, on the sorted ids: the path of a level too wide for a
+        dense table)."""
         found = []
         for lo, hi in windows:
             b_lo = (lo >> SHIFT) - self.origin
@@ -82,30 +99,21 @@ class Bricks:
                 b_hi = np.clip(b_hi[keep], 0, self.extent - 1)
             lin = self._lin(b_lo)
             cross = np.flatnonzero(_any_axes(b_hi != b_lo))
-            if self.seen is not None:  # only windows that reach a brick not looked at yet
-                fresh = ~self.seen[lin]
-                for pick in itertools.product((0, 1), repeat=dim):  # every corner brick of a window
-                    if any(pick) and cross.size:  # that spans two bricks along some axis
-                        corner = np.where(np.array(pick, bool), b_hi[cross], b_lo[cross])
-                        fresh[cross] |= ~self.seen[self._lin(corner)]
-                lin, b_lo, b_hi = lin[fresh], b_lo[fresh], b_hi[fresh]
-                cross = np.flatnonzero(_any_axes(b_hi != b_lo)) if cross.size else cross
             if lin.size:  # neighbouring points share bricks: runs first, then the sort
                 found.append(np.unique(lin[np.r_[True, lin[1:] != lin[:-1]]]))
-            for pick in itertools.product((0, 1), repeat=dim):
-                if any(pick) and cross.size:
+            for pick in itertools.product((0, 1), repeat=self.dim):  # every corner brick of a window
+                if any(pick) and cross.size:  # that spans two bricks along some axis
                     found.append(np.unique(self._lin(np.where(np.array(pick, bool), b_hi[cross], b_lo[cross]))))
         if not found:
-            return
-        new = np.unique(np.concatenate(found))
-        if self.seen is not None:  # a fresh window's other bricks may have been looked at already
-            new = new[~self.seen[new]]
-            self.seen[new] = True
-        else:
-            new = np.setdiff1d(new, self.checked, assume_unique=True)
-            self.checked = np.union1d(self.checked, new)
-        if new.size == 0:
-            return
+            return np.empty(0, np.int64)
+        new = np.setdiff1d(np.unique(np.concatenate(found)), self.checked, assume_unique=True)
+        self.checked = np.union1d(self.checked, new)
+        return new
+
+    def _allocate(self, new):
+        """Allocate the bricks of linear ids ``new`` that some patch overlaps and copy the patches'
+        data into them."""
+        B, dim, level = BRICK, self.dim, self.level
         coords = np.stack(np.unravel_index(new, tuple(self.extent)), axis=1)
         glo, ghi = coords.min(axis=0), coords.max(axis=0)
         shape = ghi - glo + 1
@@ -186,30 +194,45 @@ class Bricks:
     def rows(self):
         return self.data.reshape(-1, self.depth)
 
-    def interpolate(self, lower, frac, cell, node_cells):
-        """Values (n, depth) at points whose interpolation cells start at grid points ``lower``
-        (n, d), at fractions ``frac``, and whether each is usable: its cell ``cell`` (n, d) lies
-        in one of the level's patches and all 2^d corners hold data
-        (:func:`fishbeam.fluid.ibamr._kernels.interpolate`)."""
+    def _lookup_table(self):
+        """The bricks' lookup for the compiled kernels (see :func:`fishbeam.fluid.ibamr._kernels.interpolate`)."""
+        dense = self.table is not None
+        return (
+            self.origin.astype(np.int64),
+            self.extent.astype(np.int64),
+            self.table if dense else np.empty(0, np.int32),
+            self.ids,
+            self.slots,
+            SHIFT,
+        )
+
+    def interpolate(self, points, grid, node_cells):
+        """Values (n, depth) at ``points`` (n, d) on ``grid`` = (``xlo``, ``dx``, ``offset``), and
+        whether each is usable: its cell lies in one of the level's patches and all 2^d corners
+        hold data (:func:`fishbeam.fluid.ibamr._kernels.interpolate`)."""
         from fishbeam.fluid.ibamr import _kernels  # numba: loaded with the first sample, not with the module
 
-        dense = self.table is not None
-        kernel = _kernels.interpolate if self.dim == 3 else _kernels.interpolate_nd
-        return kernel(
-            np.ascontiguousarray(lower, np.int64),
-            np.ascontiguousarray(frac, float),
-            np.ascontiguousarray(cell, np.int64),
-            (
-                self.origin.astype(np.int64),
-                self.extent.astype(np.int64),
-                self.table if dense else np.empty(0, np.int32),
-                self.ids,
-                self.slots,
-                SHIFT,
-            ),
-            (self.rows, self.cells.reshape(-1)),
-            node_cells,
-        )
+        data = (self.rows, self.cells.reshape(-1))
+        if self.dim == 3:
+            return _kernels.interpolate(points, grid, self._lookup_table(), data, node_cells)
+        lower, frac, cell = grid_coords(points, grid, node_cells)
+        return _kernels.interpolate_nd(lower, frac, cell, self._lookup_table(), data, node_cells)
+
+    def interpolated_gradient(self, points, grid):
+        """Multilinear interpolation (n, depth, d) of the grid gradients (:func:`one_sided_gradient`)
+        at the 2^d corners of the interpolation cell of each of ``points`` (n, d) on ``grid``; in
+        3-D one compiled loop (:func:`fishbeam.fluid.ibamr._kernels.interpolate_gradient`), else
+        from :meth:`gradient`."""
+        if self.dim != 3:
+            from fishbeam.fluid.ibamr.sampler import _weights
+
+            lower, frac, _ = grid_coords(points, grid, True)
+            corners = np.array(list(itertools.product((0, 1), repeat=self.dim)))
+            nodes = lower[:, None, :] + corners[None]
+            return np.einsum("nc,ncvd->nvd", _weights(frac), self.gradient(nodes, grid[1]))
+        from fishbeam.fluid.ibamr import _kernels
+
+        return _kernels.interpolate_gradient(points, grid, self._lookup_table(), self.rows)
 
     def gradient(self, idx, dx):
         """Differences (..., depth, dim) at grid points ``idx`` (..., d) that hold data, from their
@@ -252,6 +275,15 @@ def _any_axes(mask):
     for k in range(1, mask.shape[-1]):
         out |= mask[..., k]
     return out
+
+
+def grid_coords(points, grid, node_cells):
+    """``(lower, frac, cell)`` of ``points`` (n, d) on ``grid`` = (``xlo``, ``dx``, ``offset``):
+    :func:`fishbeam.fluid.ibamr._kernels.grid_coords`."""
+    from fishbeam.fluid.ibamr import _kernels
+
+    xlo, dx, offset = grid
+    return _kernels.grid_coords(points, xlo, dx, offset, node_cells)
 
 
 def one_sided_gradient(v, vp, vm, vp2, vm2, h):

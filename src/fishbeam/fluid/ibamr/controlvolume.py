@@ -102,20 +102,29 @@ def enclosed_momentum(quad, velocity, *, rho, stations, normal, n_seg):
     points (n_seg,) [kg m2 s-1] and the transport term of those moving points (n_seg,) [N m],
     see the module docstring.
     """
+    from fishbeam.fluid.ibamr import _kernels  # numba: loaded with the first control volume
+
     station_centre, station_velocity, station_tangent = stations
-    mom = rho * velocity * quad["weights"][:, None]
-    seg = quad["segment"]
     # the station functions at the few distinct stations, not per point
     sv, si, s_seg = quad["s_values"], quad["s_index"], quad["s_segment"]
-    # (a x mom) . n = a . (mom x n): one cross product per point
-    q = np.cross(mom, normal)
-    arm = quad["points"] - station_centre(sv)[si]  # about the station's point (no cancellation far from 0)
+    normal = np.asarray(normal, float)
+    # per point m = rho u w and (x - c) . (m x n), about the station's point (no cancellation far
+    # from 0); per station the sum of m x n, for the transport term
+    P, L, q_station = _kernels.enclosed_sums(
+        np.ascontiguousarray(quad["points"], float),
+        np.ascontiguousarray(quad["weights"], float),
+        np.ascontiguousarray(velocity, float),
+        np.ascontiguousarray(quad["segment"], np.int64),
+        np.ascontiguousarray(si, np.int64),
+        np.ascontiguousarray(station_centre(sv), float),
+        normal,
+        float(rho),
+        int(n_seg),
+        int(sv.size),
+    )
     vc = station_velocity(sv)
     tan = station_tangent(sv)
     vperp = vc - np.sum(vc * tan, axis=1, keepdims=True) * tan
-    q_station = np.stack([np.bincount(si, weights=q[:, k], minlength=sv.size) for k in range(3)], axis=1)
-    P = _segment_sum(mom, seg, n_seg)
-    L = np.bincount(seg, weights=np.einsum("ij,ij->i", arm, q), minlength=n_seg)
     T = np.bincount(s_seg, weights=np.einsum("ij,ij->i", vperp, q_station), minlength=n_seg)
     return P, L, T
 

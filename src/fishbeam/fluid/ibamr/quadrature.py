@@ -164,39 +164,66 @@ def quadrature_blocks(surface, counts, max_points=1 << 19):
     _, J1, _, _ = _cell_rule(V, C, st, np.arange(n_cells), (1, 1, 1))
     sign = np.sign(np.median(J1[J1 != 0])) if np.any(J1 != 0) else 1.0
     per_cell = m * zones[:, :, 1:].prod(axis=2).sum(axis=1)
+    from fishbeam.fluid.ibamr import _kernels  # numba: loaded with the first control volume
+
+    V, C = np.ascontiguousarray(V, float), np.ascontiguousarray(C, float)
     start = 0
     while start < n_cells:
         stop = start + 1
         while stop < n_cells and per_cell[start : stop + 1].sum() <= max_points:
             stop += 1
-        pts, wts, sv, si, sseg, seg, jmin, jmax = [], [], [], [], [], [], np.inf, -np.inf
-        offset = 0
         cells = np.arange(start, stop)
+        n_points = int(per_cell[start:stop].sum())
+        points, weights, station = np.empty((n_points, 3)), np.empty(n_points), np.empty(n_points, np.int64)
+        sv, sseg, jmin, jmax = [], [], np.inf, -np.inf
+        q = offset = 0
         for z in range(zones.shape[1]):
             zc = zones[cells, z, 1:].astype(int)
             for c in np.unique(zc[zc.min(axis=1) > 0], axis=0):
                 k = cells[np.all(zc == c, axis=1)]
-                X, J, W, s_axial = _cell_rule(V, C, st, k, tuple(c), zones[k, z, 0], r1=ends[k, z])
-                J = J * sign
-                jmin, jmax = min(jmin, float(J.min())), max(jmax, float(J.max()))
-                pts.append(X.reshape(-1, 3))
-                wts.append((J * W).ravel())
-                axial = np.arange(k.size)[:, None, None, None, None] * c[0] + np.arange(c[0])[:, None, None]
-                si.append(np.broadcast_to(offset + axial, J.shape).ravel())
-                sv.append(s_axial.ravel())
+                n = k.size * m * int(np.prod(c))
+                lo, hi = _kernels.cell_rule(
+                    V, C, k, _gauss_rule(tuple(c)), (zones[k, z, 0], ends[k, z]), float(sign),
+                    (points[q : q + n], weights[q : q + n], station[q : q + n]),
+                )  # fmt: skip
+                station[q : q + n] += offset
+                jmin, jmax = min(jmin, lo), max(jmax, hi)
+                sv.append(
+                    (
+                        (1 - _gauss(c[0])[0])[None, :] * st[k][:, None] + _gauss(c[0])[0][None, :] * st[k + 1][:, None]
+                    ).ravel()
+                )
                 sseg.append(np.repeat(cell_seg[k], c[0]))
-                offset += s_axial.size
-                seg.append(np.broadcast_to(cell_seg[k][:, None, None, None, None], J.shape).ravel())
+                offset += k.size * c[0]
+                q += n
+        s_segment = np.concatenate(sseg)
         yield {
-            "points": np.concatenate(pts),
-            "weights": np.concatenate(wts),
+            "points": points,
+            "weights": weights,
             "s_values": np.concatenate(sv),
-            "s_index": np.concatenate(si),
-            "s_segment": np.concatenate(sseg),
-            "segment": np.concatenate(seg),
+            "s_index": station,
+            "s_segment": s_segment,
+            "segment": s_segment[station],
             "jacobian_range": (jmin, jmax),
         }
         start = stop
+
+
+def _gauss(n):
+    """:func:`gauss_legendre` of ``n`` points, remembered (the blocks ask for few rules, often)."""
+    if n not in _GAUSS:
+        _GAUSS[n] = gauss_legendre(n)
+    return _GAUSS[n]
+
+
+_GAUSS: dict = {}
+
+
+def _gauss_rule(counts):
+    """Nodes and weights ``(gs, gr, gp, ws, wr, wp)`` of the rule of ``counts`` (axial, radial,
+    angular) for :func:`fishbeam.fluid.ibamr._kernels.cell_rule`."""
+    (gs, ws), (gr, wr), (gp, wp) = (_gauss(int(n)) for n in counts)
+    return gs, gr, gp, ws, wr, wp
 
 
 def enclosed_quadrature(surface, n_axial=2, n_radial=4, n_angular=2, counts=None):

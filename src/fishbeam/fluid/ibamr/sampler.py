@@ -87,17 +87,17 @@ class Sampler:
 
         Also returns the level each point was sampled on (P,).
         """
-        pts = np.atleast_2d(np.asarray(points, float))
+        pts = np.ascontiguousarray(np.atleast_2d(np.asarray(points, float)))
         dim = self.dump.dim
         if pts.shape[1] != dim:
             raise ValueError(f"points have {pts.shape[1]} coordinates, the dump is {dim}-D")
         P = pts.shape[0]
         depth = self.var.depth
-        values = np.full((P, depth), np.nan)
-        grads = np.full((P, depth, dim), np.nan) if gradient else None
+        # every point is either sampled on some level or named in the error below
+        values = np.empty((P, depth))
+        grads = np.empty((P, depth, dim)) if gradient else None
         level_of = np.full(P, -1)
         todo = np.arange(P)
-        corners = np.array(list(itertools.product((0, 1), repeat=dim)))  # (2^d, d)
         reach = 2 if gradient else 0  # a gradient at a corner uses up to 2 neighbours each way
         for L in range(self.dump.n_levels - 1, -1, -1):
             if todo.size == 0:
@@ -105,30 +105,29 @@ class Sampler:
             level = self._level(L)
             if level is None:
                 continue
-            dx = self.dump.dx[L]
-            blocks = [todo[a : a + BLOCK] for a in range(0, todo.size, BLOCK)]
-            grid = [(pts[b] - self.dump.xlo) / dx - self.offset for b in blocks]  # in grid spacings
-            lower = [np.floor(xi).astype(np.int64) for xi in grid]
+            # the level's grid: its origin, spacing and the data's offset in grid spacings
+            grid = (np.asarray(self.dump.xlo, float), np.asarray(self.dump.dx[L], float), float(self.offset))
+            # blocks of the points still to do (slices while that is all of them: no copies)
+            whole = todo.size == P
+            blocks = [slice(a, min(a + BLOCK, P)) if whole else todo[a : a + BLOCK] for a in range(0, todo.size, BLOCK)]
+            block_points = [pts[b] for b in blocks]
             if L not in self._bricks:
                 self._bricks[L] = Bricks(self, level)
             bricks = self._bricks[L]
-            bricks.ensure([(i0 - reach, i0 + 1 + reach) for i0 in lower])
+            bricks.ensure(block_points, grid, reach)
             if bricks.n == 0:
                 continue
             done = np.zeros(P, bool)
-            for b, i0, xi in zip(blocks, lower, grid):
-                frac = xi - i0
-                # the point's cell: for node data its lower corner, for cell data from the point itself
-                cell = i0 if self.extra else np.floor((pts[b] - self.dump.xlo) / dx).astype(np.int64)
-                v, ok = bricks.interpolate(i0, frac, cell, bool(self.extra))  # NaN wherever a corner has no data
+            for b, x in zip(blocks, block_points):
+                v, ok = bricks.interpolate(x, grid, bool(self.extra))  # NaN wherever a corner has no data
                 if not ok.all():
                     if not ok.any():
                         continue
-                    b, i0, v, frac = b[ok], i0[ok], v[ok], frac[ok]
+                    b = np.arange(P)[b][ok] if isinstance(b, slice) else b[ok]
+                    x, v = x[ok], v[ok]
                 values[b] = v
                 if gradient:
-                    nodes = i0[:, None, :] + corners[None]  # (n, 2^d, d)
-                    grads[b] = np.einsum("nc,ncvd->nvd", _weights(frac), bricks.gradient(nodes, dx))
+                    grads[b] = bricks.interpolated_gradient(x, grid)
                 level_of[b] = L
                 done[b] = True
             todo = todo[~done[todo]]
@@ -170,8 +169,9 @@ class WholeFieldSampler(Sampler):
         pts = np.atleast_2d(np.asarray(points, float))
         dim = self.dump.dim
         P, depth = pts.shape[0], self.var.depth
-        values = np.full((P, depth), np.nan)
-        grads = np.full((P, depth, dim), np.nan) if gradient else None
+        # every point is either sampled on some level or named in the error below
+        values = np.empty((P, depth))
+        grads = np.empty((P, depth, dim)) if gradient else None
         level_of = np.full(P, -1)
         todo = np.arange(P)
         corners = np.array(list(itertools.product((0, 1), repeat=dim)))

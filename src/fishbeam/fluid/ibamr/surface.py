@@ -115,64 +115,22 @@ def _offset_rings(c, dc, L, D, w, h, *, sr, offset, m):
     skin, normals, inplane, rings : (n_stations, m, 3) skin points [m], unit surface normals,
     unit in-plane normals and offset vertices [m]
     """
-    n_st = sr.size
+    from fishbeam.fluid.ibamr import _kernels  # numba: loaded with the first offset surface
+
     K = OVERSAMPLING * m
     ang = np.linspace(0, 2 * np.pi, K, endpoint=False)
     W, H = w[:, None], h[:, None]
-    # samples uniform in the ellipse angle ...
     psi_e = np.where((W > 0) | (H > 0), np.arctan2(W * np.sin(ang), H * np.cos(ang)), ang)
-    a_e, b_e = W * np.cos(ang), H * np.sin(ang)
-    # ... and uniform in the normal's direction
-    psi_n = np.broadcast_to(ang, (n_st, K))
-    p_n = _support(W, H, psi_n)
-    safe = np.where(p_n > 0, p_n, 1.0)
-    a_n = np.where(p_n > 0, W**2 * np.cos(psi_n) / safe, 0.0)
-    b_n = np.where(p_n > 0, H**2 * np.sin(psi_n) / safe, 0.0)
-    psi = np.concatenate([psi_e, psi_n], axis=1)
-    a = np.concatenate([a_e, a_n], axis=1)
-    b = np.concatenate([b_e, b_n], axis=1)
-    # rate of the support along the body at fixed psi (one-sided at the end stations)
-    lo = np.maximum(np.arange(n_st) - 1, 0)
-    hi = np.minimum(np.arange(n_st) + 1, n_st - 1)
-    dp = _support(w[hi, None], h[hi, None], psi) - _support(w[lo, None], h[lo, None], psi)
-    dp = dp / (sr[hi] - sr[lo])[:, None]
     N = np.cross(L, D)
     N = np.where((np.sum(N * dc, axis=1) < 0)[:, None], -N, N)
     dL, dD, dN = (np.gradient(v, sr, axis=0) for v in (L, D, N))
-    cos, sin = np.cos(psi)[..., None], np.sin(psi)[..., None]
-    n2 = cos * L[:, None] + sin * D[:, None]
-    r = a[..., None] * L[:, None] + b[..., None] * D[:, None]
-    numer = (
-        np.sum(n2 * dc[:, None], -1)
-        - np.cos(psi) * np.sum(r * dL[:, None], -1)
-        - np.sin(psi) * np.sum(r * dD[:, None], -1)
-        + dp
-    )
-    denom = np.sum(dc * N, -1)[:, None] - np.sum(r * dN[:, None], -1)
-    normals = _unit(n2 - (numer / denom)[..., None] * N[:, None])
-    skin = c[:, None] + r
-    ring = skin + offset * normals
-    rel = ring - c[:, None]
-    theta = np.arctan2(np.sum(rel * D[:, None], -1), np.sum(rel * L[:, None], -1))
+    frames, rates = (tuple(np.ascontiguousarray(v, float) for v in group) for group in ((c, L, D, N), (dc, dL, dD, dN)))
+    semi = (np.ascontiguousarray(w, float), np.ascontiguousarray(h, float))
+    values, along_d, along_l = _kernels.offset_samples(frames, rates, semi, np.asarray(sr, float), (ang, psi_e), offset)
+    theta = np.arctan2(along_d, along_l)
     theta = np.where(theta < -1e-9, theta + 2 * np.pi, theta)  # the +L point (round-off either side) first
     order = np.argsort(theta, axis=1, kind="stable")
-    values = np.take_along_axis(np.concatenate([skin, normals, n2, ring], axis=-1), order[..., None], axis=1)
-    values = np.concatenate([values, values[:, :1]], axis=1)  # closed curve
-    steps = np.linalg.norm(np.diff(values[..., 9:], axis=1), axis=-1)
-    arc = np.concatenate([np.zeros((n_st, 1)), np.cumsum(steps, axis=1)], axis=1)
-    # m targets equally spaced in arc length on every station at once: one sorted search over the
-    # stations' arc lengths laid end to end
-    target = np.arange(m)[None] / m * arc[:, -1:]
-    shift = (np.arange(n_st) * (2 * arc[:, -1].max() + 1.0))[:, None]
-    flat = (arc + shift).ravel()
-    k = np.searchsorted(flat, (target + shift).ravel(), side="right").reshape(n_st, m) - 1
-    k = np.clip(k - (np.arange(n_st) * arc.shape[1])[:, None], 0, arc.shape[1] - 2)
-    a0 = np.take_along_axis(arc, k, axis=1)
-    a1 = np.take_along_axis(arc, k + 1, axis=1)
-    frac = np.divide(target - a0, a1 - a0, out=np.zeros_like(target), where=a1 > a0)[..., None]
-    v0 = np.take_along_axis(values, k[..., None], axis=1)
-    v1 = np.take_along_axis(values, k[..., None] + 1, axis=1)
-    out = v0 + frac * (v1 - v0)
+    out = _kernels.resample_curves(values, order, int(m))
     skin_o, normal_o, inplane_o, ring_o = out[..., 0:3], out[..., 3:6], out[..., 6:9], out[..., 9:12]
     return skin_o, _unit(normal_o), _unit(inplane_o), ring_o
 
