@@ -5,6 +5,7 @@ places it as the run moved it."""
 
 from __future__ import annotations
 
+import functools
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -77,13 +78,22 @@ class EelDefinition:
         between consecutive stations (alpha is a polynomial times sines: converged to round-off).
         """
         s = np.asarray(s, float)
-        x, w = np.polynomial.legendre.leggauss(order)
+        x, w = _gauss_legendre(order)
         a, b = np.concatenate([[0.0], s[:-1]]), s
         nodes = 0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * x[None]
         al = self.alpha(nodes, t)
         dx = 0.5 * (b - a) * (np.cos(al) @ w)
         dy = 0.5 * (b - a) * (np.sin(al) @ w)
         return np.stack([np.cumsum(dx), np.cumsum(dy)], -1)
+
+
+@functools.lru_cache(maxsize=None)
+def _gauss_legendre(order):
+    """Gauss-Legendre nodes and weights on [-1, 1] (read-only; computed once per order: the
+    backbone is evaluated at every time the fluid stage asks for)."""
+    x, w = np.polynomial.legendre.leggauss(order)
+    x.flags.writeable = w.flags.writeable = False
+    return x, w
 
 
 def half_width(s):

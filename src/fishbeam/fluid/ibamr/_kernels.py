@@ -304,33 +304,39 @@ def _one_sided(rows, r, rp, rm, rp2, rm2, k, h):
 @njit(cache=True)
 def interpolate_gradient(points, grid, bricks, rows):
     """Trilinear interpolation (n, depth, 3) of the grid gradients at the 8 corners of the
-    interpolation cell of each of ``points`` (n, 3) on ``grid`` (as in :func:`interpolate`): at each corner the
-    second-order differences of :func:`_one_sided` from the neighbours one and two points away
-    along each axis, weighted as in :func:`blend`. The stencil's rows (the 2^3 corners and their
-    neighbours, a 6 x 6 x 6 window, which reaches at most two bricks along each axis) are
-    fixed strides from the first rows of those bricks (looked up as in :func:`interpolate`)."""
+    interpolation cell of each of ``points`` (n, 3) on ``grid`` (as in :func:`interpolate`): at
+    each corner the second-order differences of :func:`_one_sided` from the neighbours one and
+    two points away along each axis, weighted as in :func:`blend`. Along each axis the corners
+    lie on 4 lines of the stencil, 6 grid points each (``lower - 2 .. lower + 3``), which reach
+    at most two bricks: their rows are fixed strides from the first rows of those bricks (looked
+    up as in :func:`interpolate`)."""
     origin, extent, table, ids, slots, shift = bricks
     span = (origin[0], origin[1], origin[2], extent[0], extent[1], extent[2])
     dense = table.size > 0
     top = (1 << shift) - 1
-    sx, sy = np.int64(1) << (2 * shift), np.int64(1) << shift
+    stride = (np.int64(1) << (2 * shift), np.int64(1) << shift, np.int64(1))
     xlo, dx, offset = grid
     n = points.shape[0]
     depth = rows.shape[1]
     out = np.zeros((n, depth, 3))
-    win = np.empty((6, 6, 6), np.int64)  # rows of the window lower - 2 .. lower + 3
-    base = np.empty((2, 2, 2), np.int64)  # first row of each brick the window reaches
-    sel = np.empty((3, 6), np.int64)  # per axis and window position: which brick, ...
-    loc = np.empty((3, 6), np.int64)  # ... and the place in it
+    base = np.empty((2, 2, 2), np.int64)  # first row of each brick the stencil reaches
+    sel = np.empty((3, 6), np.int64)  # per axis and stencil position: which brick, ...
+    loc = np.empty((3, 6), np.int64)  # ... and the row offset in it
+    line = np.empty(6, np.int64)
+    grad = np.empty((8, depth, 3))  # the differences at the corners
+    lower = np.empty(3, np.int64)
+    frac = np.empty(3)
     for i in range(n):
-        y0, y1, y2 = (points[i, 0] - xlo[0]) / dx[0], (points[i, 1] - xlo[1]) / dx[1], (points[i, 2] - xlo[2]) / dx[2]
-        f0, f1, f2 = np.floor(y0 - offset), np.floor(y1 - offset), np.floor(y2 - offset)
-        i0, i1, i2 = np.int64(f0), np.int64(f1), np.int64(f2)
-        b0, b1, b2 = (i0 - 2) >> shift, (i1 - 2) >> shift, (i2 - 2) >> shift
-        for t in range(6):
-            sel[0, t], loc[0, t] = ((i0 - 2 + t) >> shift) - b0, (i0 - 2 + t) & top
-            sel[1, t], loc[1, t] = ((i1 - 2 + t) >> shift) - b1, (i1 - 2 + t) & top
-            sel[2, t], loc[2, t] = ((i2 - 2 + t) >> shift) - b2, (i2 - 2 + t) & top
+        for a in range(3):
+            y = (points[i, a] - xlo[a]) / dx[a]
+            f = np.floor(y - offset)
+            lower[a], frac[a] = np.int64(f), (y - offset) - f
+        b0, b1, b2 = (lower[0] - 2) >> shift, (lower[1] - 2) >> shift, (lower[2] - 2) >> shift
+        for a in range(3):
+            first = (lower[a] - 2) >> shift
+            for t in range(6):
+                g = lower[a] - 2 + t
+                sel[a, t], loc[a, t] = (g >> shift) - first, (g & top) * stride[a]
         for p in range(2):
             for q in range(2):
                 for u in range(2):
@@ -340,50 +346,47 @@ def interpolate_gradient(points, grid, bricks, rows):
                         if dense
                         else _sparse_row(g0, g1, g2, span, ids, slots, shift)
                     )
-        for a in range(6):
-            for b in range(6):
-                for c in range(6):
-                    win[a, b, c] = base[sel[0, a], sel[1, b], sel[2, c]] + loc[0, a] * sx + loc[1, b] * sy + loc[2, c]
-        fx, fy, fz = (y0 - offset) - f0, (y1 - offset) - f1, (y2 - offset) - f2
-        for c in range(8):
+        for a in range(3):  # the axis differenced
+            for e in range(4):  # the line: the corner's place along the other two axes
+                u, v = e >> 1, e & 1
+                for t in range(6):
+                    if a == 0:
+                        s0, s1, s2, lc = (
+                            sel[0, t],
+                            sel[1, 2 + u],
+                            sel[2, 2 + v],
+                            loc[0, t] + loc[1, 2 + u] + loc[2, 2 + v],
+                        )
+                    elif a == 1:
+                        s0, s1, s2, lc = (
+                            sel[0, 2 + u],
+                            sel[1, t],
+                            sel[2, 2 + v],
+                            loc[0, 2 + u] + loc[1, t] + loc[2, 2 + v],
+                        )
+                    else:
+                        s0, s1, s2, lc = (
+                            sel[0, 2 + u],
+                            sel[1, 2 + v],
+                            sel[2, t],
+                            loc[0, 2 + u] + loc[1, 2 + v] + loc[2, t],
+                        )
+                    line[t] = base[s0, s1, s2] + lc
+                for c in range(2):  # the corner along the axis differenced: stencil position 2 + c
+                    bits = (c, u, v) if a == 0 else ((u, c, v) if a == 1 else (u, v, c))
+                    corner = (bits[0] << 2) | (bits[1] << 1) | bits[2]
+                    r = line[2 + c]
+                    for k in range(depth):
+                        grad[corner, k, a] = _one_sided(
+                            rows, r, line[3 + c], line[1 + c], line[4 + c], line[c], k, dx[a]
+                        )
+        fx, fy, fz = frac[0], frac[1], frac[2]
+        for c in range(8):  # the corners in blend's order, weighted as there
             c0, c1, c2 = c >> 2, (c >> 1) & 1, c & 1
             w = (fx if c0 else 1.0 - fx) * (fy if c1 else 1.0 - fy) * (fz if c2 else 1.0 - fz)
-            a0, a1, a2 = c0 + 2, c1 + 2, c2 + 2
-            r = win[a0, a1, a2]
             for k in range(depth):
-                d0 = _one_sided(
-                    rows,
-                    r,
-                    win[a0 + 1, a1, a2],
-                    win[a0 - 1, a1, a2],
-                    win[a0 + 2, a1, a2],
-                    win[a0 - 2, a1, a2],
-                    k,
-                    dx[0],
-                )
-                d1 = _one_sided(
-                    rows,
-                    r,
-                    win[a0, a1 + 1, a2],
-                    win[a0, a1 - 1, a2],
-                    win[a0, a1 + 2, a2],
-                    win[a0, a1 - 2, a2],
-                    k,
-                    dx[1],
-                )
-                d2 = _one_sided(
-                    rows,
-                    r,
-                    win[a0, a1, a2 + 1],
-                    win[a0, a1, a2 - 1],
-                    win[a0, a1, a2 + 2],
-                    win[a0, a1, a2 - 2],
-                    k,
-                    dx[2],
-                )
-                out[i, k, 0] += w * d0
-                out[i, k, 1] += w * d1
-                out[i, k, 2] += w * d2
+                for a in range(3):
+                    out[i, k, a] += w * grad[c, k, a]
     return out
 
 

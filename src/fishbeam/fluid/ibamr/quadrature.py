@@ -6,13 +6,19 @@ annular faces between the skin and the surface at the segments' edges.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 
+@functools.lru_cache(maxsize=None)
 def gauss_legendre(n):
-    """Gauss-Legendre nodes and weights of ``n`` points on [0, 1]."""
+    """Gauss-Legendre nodes and weights of ``n`` points on [0, 1] (read-only arrays, computed once
+    per ``n``: the quadratures of every dump ask for the same few rules)."""
     x, w = np.polynomial.legendre.leggauss(n)
-    return 0.5 * (x + 1.0), 0.5 * w
+    nodes, weights = 0.5 * (x + 1.0), 0.5 * w
+    nodes.flags.writeable = weights.flags.writeable = False
+    return nodes, weights
 
 
 def _station_cells(surface):
@@ -188,11 +194,8 @@ def quadrature_blocks(surface, counts, max_points=1 << 19):
                 )  # fmt: skip
                 station[q : q + n] += offset
                 jmin, jmax = min(jmin, lo), max(jmax, hi)
-                sv.append(
-                    (
-                        (1 - _gauss(c[0])[0])[None, :] * st[k][:, None] + _gauss(c[0])[0][None, :] * st[k + 1][:, None]
-                    ).ravel()
-                )
+                gs = gauss_legendre(int(c[0]))[0]  # the axial stations' arc lengths
+                sv.append(((1 - gs)[None, :] * st[k][:, None] + gs[None, :] * st[k + 1][:, None]).ravel())
                 sseg.append(np.repeat(cell_seg[k], c[0]))
                 offset += k.size * c[0]
                 q += n
@@ -209,20 +212,10 @@ def quadrature_blocks(surface, counts, max_points=1 << 19):
         start = stop
 
 
-def _gauss(n):
-    """:func:`gauss_legendre` of ``n`` points, remembered (the blocks ask for few rules, often)."""
-    if n not in _GAUSS:
-        _GAUSS[n] = gauss_legendre(n)
-    return _GAUSS[n]
-
-
-_GAUSS: dict = {}
-
-
 def _gauss_rule(counts):
     """Nodes and weights ``(gs, gr, gp, ws, wr, wp)`` of the rule of ``counts`` (axial, radial,
     angular) for :func:`fishbeam.fluid.ibamr._kernels.cell_rule`."""
-    (gs, ws), (gr, wr), (gp, wp) = (_gauss(int(n)) for n in counts)
+    (gs, ws), (gr, wr), (gp, wp) = (gauss_legendre(int(n)) for n in counts)
     return gs, gr, gp, ws, wr, wp
 
 
