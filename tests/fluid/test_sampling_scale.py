@@ -163,6 +163,50 @@ def test_zoned_quadrature_is_exact_for_volume_and_linear_fields():
             np.testing.assert_array_equal(b["s_segment"][b["s_index"]], b["segment"])
 
 
+def test_compiled_enclosed_rule_equals_the_vectorised_blend():
+    """The blocks' points and weights (compiled, point by point) are those of the blend written
+    with numpy broadcasting (``_cell_rule``), cell group by cell group, to round-off; the
+    stations' arc lengths and segments follow."""
+    from fishbeam.fluid.ibamr import quadrature as qd
+
+    surf = _larva_surface(5e-5)
+    counts = cv.quadrature_counts(cv.station_cell_sizes(surf), 1.5, 1.5e-5, 8e-5, 0.5)
+    (block,) = cv.quadrature_blocks(surf, counts, max_points=np.inf)
+    V, C, st, cell_seg = qd._station_cells(surf)
+    zones = qd._zones(counts, V.shape[0] - 1)
+    ends = np.concatenate([zones[:, 1:, 0], np.ones((zones.shape[0], 1))], axis=1)
+    _, J1, _, _ = qd._cell_rule(V, C, st, np.arange(zones.shape[0]), (1, 1, 1))
+    sign = np.sign(np.median(J1[J1 != 0]))
+    pts, wts, jac, sv = [], [], [], []
+    cells = np.arange(zones.shape[0])
+    for z in range(zones.shape[1]):
+        zc = zones[:, z, 1:].astype(int)
+        for c in np.unique(zc[zc.min(axis=1) > 0], axis=0):
+            k = cells[np.all(zc == c, axis=1)]
+            X, J, W, s_axial = qd._cell_rule(V, C, st, k, tuple(c), zones[k, z, 0], r1=ends[k, z])
+            pts.append(X.reshape(-1, 3))
+            wts.append((sign * J * W).ravel())
+            jac.append((sign * J).ravel())
+            sv.append(s_axial.ravel())
+    scale = np.abs(block["points"]).max()
+    np.testing.assert_allclose(block["points"], np.concatenate(pts), rtol=0, atol=1e-15 * scale)
+    np.testing.assert_allclose(
+        block["weights"], np.concatenate(wts), rtol=0, atol=1e-14 * np.abs(block["weights"]).max()
+    )
+    np.testing.assert_allclose(block["s_values"], np.concatenate(sv), rtol=0, atol=1e-15 * st.max())
+    jac = np.concatenate(jac)
+    np.testing.assert_allclose(block["jacobian_range"], (jac.min(), jac.max()), rtol=0, atol=1e-14 * jac.max())
+
+
+def test_mesh_volume_is_trimesh_s():
+    """The offset surface's own enclosed volume (the divergence theorem over its faces) is
+    trimesh's, and positive: the faces wind outward."""
+    for offset in (0.0, 5e-5):
+        surf = _larva_surface(offset)
+        assert surf.volume > 0
+        assert surf.volume == pytest.approx(surf.mesh.volume, rel=1e-12)
+
+
 def test_quadrature_counts_follow_the_cells():
     """Counts per cell from its own size: more points where the volume is thick, a core of few
     points inside the band, at least one point, and one more only past 5 % of a whole cell."""

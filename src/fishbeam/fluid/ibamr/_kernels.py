@@ -578,3 +578,33 @@ def resample_curves(values, order, m):
             for q in range(12):
                 out[i, j, q] = curve[i, k, q] + frac * (curve[i, k + 1, q] - curve[i, k, q])
     return out
+
+
+@njit(cache=True)
+def copy_patch(arr, box, targets, data, cells):
+    """Copy a patch's data ``arr`` (nx, ny, nz, depth) into the bricks it overlaps: ``targets``
+    (t, 4) rows of (brick's slot, its first grid point (3)); ``box`` (3, 3): the patch's first
+    grid point, its last data point and its last cell, per axis. ``data`` (slots, B, B, B,
+    depth) and ``cells`` (slots, B, B, B) (whether a grid point's cell is the patch's) are
+    written where the patch reaches."""
+    B = data.shape[1]
+    depth = data.shape[4]
+    for t in range(targets.shape[0]):
+        k = targets[t, 0]
+        lo = np.empty(3, np.int64)
+        hi = np.empty(3, np.int64)
+        ch = np.empty(3, np.int64)
+        for a in range(3):
+            b0 = targets[t, 1 + a]
+            lo[a] = max(b0, box[0, a])
+            hi[a] = min(b0 + B - 1, box[1, a])
+            ch[a] = min(b0 + B - 1, box[2, a])
+        for x in range(lo[0], hi[0] + 1):
+            for y in range(lo[1], hi[1] + 1):
+                for z in range(lo[2], hi[2] + 1):
+                    px, py, pz = x - box[0, 0], y - box[0, 1], z - box[0, 2]
+                    bx, by, bz = x - targets[t, 1], y - targets[t, 2], z - targets[t, 3]
+                    for d in range(depth):
+                        data[k, bx, by, bz, d] = arr[px, py, pz, d]
+                    if x <= ch[0] and y <= ch[1] and z <= ch[2]:
+                        cells[k, bx, by, bz] = True

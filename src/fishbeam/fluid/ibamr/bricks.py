@@ -49,9 +49,32 @@ class Bricks:
         self.ids = np.empty(0, np.int64)  # sparse: sorted ids of the allocated bricks ...
         self.slots = np.empty(0, np.int64)  # ... and their slots
         self.checked = np.empty(0, np.int64)  # sparse: sorted ids looked at
-        self.data = np.full((1,) + (B,) * self.dim + (self.depth,), np.nan)
-        self.cells = np.zeros((1,) + (B,) * self.dim, bool)
+        # slots 0 .. n of room for more (slot 0: the all-NaN brick); grown by doubling
+        self._data = np.full((1,) + (B,) * self.dim + (self.depth,), np.nan)
+        self._cells = np.zeros((1,) + (B,) * self.dim, bool)
         self.n = 0
+
+    @property
+    def data(self):
+        """The bricks' data (n + 1, B, ..., depth), slot 0 the all-NaN brick."""
+        return self._data[: self.n + 1]
+
+    @property
+    def cells(self):
+        """Whether each grid point's cell lies in a patch (n + 1, B, ...)."""
+        return self._cells[: self.n + 1]
+
+    def _reserve(self, slots):
+        """Room for ``slots`` bricks, the new ones NaN and outside every patch (doubling, so that
+        adding bricks call after call copies the data a bounded number of times)."""
+        have = self._data.shape[0]
+        if slots <= have:
+            return
+        size = max(slots, 2 * have)
+        data = np.full((size,) + self._data.shape[1:], np.nan)
+        cells = np.zeros((size,) + self._cells.shape[1:], bool)
+        data[:have], cells[:have] = self._data, self._cells
+        self._data, self._cells = data, cells
 
     def _lin(self, b):
         """Linear ids of brick coordinates ``b`` (..., d), relative to the level's first brick."""
@@ -140,27 +163,32 @@ class Bricks:
             return
         slot = np.zeros(tuple(shape), np.int64)
         slot[alloc] = self.n + 1 + np.arange(n_new)
-        data = np.full((n_new,) + (B,) * dim + (self.depth,), np.nan)
-        cells = np.zeros((n_new,) + (B,) * dim, bool)
+        self._reserve(self.n + 1 + n_new)
+        data, cells = self._data, self._cells  # the new bricks' slots hold NaN and False
         for i in used:
             arr = self.sampler._read(level.patches[i])
             lo, dhi, chi = level.lo[i], level.data_hi[i], level.hi[i]
-            for rel in np.argwhere(alloc[tuple(slice(a, b + 1) for a, b in zip(plo[i], phi[i]))]):
-                bidx = rel + plo[i]
-                k = slot[tuple(bidx)] - self.n - 1
-                b0 = (bidx + glo + self.origin) * B
-                s0, s1 = np.maximum(b0, lo), np.minimum(b0 + B - 1, dhi)
+            window = tuple(slice(a, b + 1) for a, b in zip(plo[i], phi[i]))
+            rel = np.argwhere(alloc[window]) + plo[i]  # the patch's new bricks
+            k = slot[tuple(rel.T)]
+            b0 = (rel + glo + self.origin) * B  # their first grid points
+            if dim == 3:
+                from fishbeam.fluid.ibamr import _kernels
+
+                targets = np.ascontiguousarray(np.column_stack([k, b0]), np.int64)
+                _kernels.copy_patch(arr, np.stack([lo, dhi, chi]).astype(np.int64), targets, data, cells)
+                continue
+            for kk, start in zip(k, b0):
+                s0, s1 = np.maximum(start, lo), np.minimum(start + B - 1, dhi)
                 if np.any(s1 < s0):
                     continue
-                data[(k,) + tuple(slice(a - o, b - o + 1) for a, b, o in zip(s0, s1, b0))] = arr[
+                data[(kk,) + tuple(slice(a - o, b - o + 1) for a, b, o in zip(s0, s1, start))] = arr[
                     tuple(slice(a - p, b - p + 1) for a, b, p in zip(s0, s1, lo))
                 ]
-                c1 = np.minimum(b0 + B - 1, chi)
+                c1 = np.minimum(start + B - 1, chi)
                 if np.all(c1 >= s0):
-                    cells[(k,) + tuple(slice(a - o, b - o + 1) for a, b, o in zip(s0, c1, b0))] = True
+                    cells[(kk,) + tuple(slice(a - o, b - o + 1) for a, b, o in zip(s0, c1, start))] = True
         ids = self._lin(np.argwhere(alloc) + glo)  # row-major, as slot numbers were given
-        self.data = np.concatenate([self.data, data])
-        self.cells = np.concatenate([self.cells, cells])
         if self.table is not None:
             self.table[ids] = self.n + 1 + np.arange(n_new)
         else:

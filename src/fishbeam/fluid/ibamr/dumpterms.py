@@ -171,7 +171,7 @@ def surface_traction(dump: VisItDump, surf, samplers, case: IBAMRCase, source, p
         "pressure_force": f_p.sum(0),
         "friction_force": f_f.sum(0),
         "face_level": np.minimum(lp, lu),
-        "surface_volume": float(mesh.volume),
+        "surface_volume": surf.volume,
         "pressure_reference": p0 * units.pressure,
     }
     return out, {"velocity": u_f * units.velocity, "p0": p0}

@@ -54,6 +54,7 @@ class BodySurface:
     edge_rings : (n_seg + 1,) the ring at each segment edge (its centre is the edge's centreline point)
     edge_axes : (n_seg + 1, 2, 3) the section's in-plane axes there (lateral, dorsal)
     edge_semi_axes : (n_seg + 1, 2) the skin section's semi-axes along them [m]
+    volume : the volume the mesh encloses [m3] (the mesh's own, :func:`_signed_volume`)
     """
 
     mesh: trimesh.Trimesh
@@ -70,10 +71,19 @@ class BodySurface:
     edge_rings: np.ndarray = None
     edge_axes: np.ndarray = None
     edge_semi_axes: np.ndarray = None
+    volume: float = None
 
     @property
     def segment_centres(self):
         return 0.5 * (self.segment_edges[1:] + self.segment_edges[:-1])
+
+
+def _signed_volume(verts, faces):
+    """Volume enclosed by a closed triangle mesh [m3], positive when its faces wind outward: the
+    divergence theorem, ``sum v0 . (v1 x v2) / 6`` over the faces (trimesh's mass properties do
+    the same sum with the inertia besides, several times the cost)."""
+    v0, v1, v2 = (verts[faces[:, k]] for k in range(3))
+    return float(np.einsum("ij,ij->", v0, np.cross(v1, v2))) / 6.0
 
 
 def _unit(v):
@@ -262,9 +272,10 @@ def body_surface(
         [tube_faces(n_rings), np.stack([np.full(m, e0), j, jn], 1), np.stack([np.full(m, e1), last + jn, last + j], 1)]
     )
     seg = np.concatenate([np.repeat(ring_segment, 2 * m), np.zeros(m, int), np.full(m, n_segments - 1)])
+    volume = _signed_volume(verts, faces)
+    if volume < 0:  # wound inward: turn every face
+        faces, volume = faces[:, ::-1], -volume
     mesh = trimesh.Trimesh(verts, faces, process=False)
-    if mesh.volume < 0:
-        mesh = trimesh.Trimesh(verts, faces[:, ::-1], process=False)
     v_s = np.concatenate([np.repeat(ring_s, m), [0.0, length]])
     face_s = v_s[mesh.faces].mean(axis=1)
-    return BodySurface(mesh, seg, face_s, edges, spl, normal, **stations)
+    return BodySurface(mesh, seg, face_s, edges, spl, normal, **stations, volume=volume)
