@@ -13,7 +13,14 @@ import sys
 import traceback
 import warnings
 
+import xarray as xr
+
 from fishbeam.units import CFDUnits
+
+# Where numbagg is installed (the trackers extra brings it), xarray's reductions compile its
+# gufuncs on first use, in every job's process: 0.5-1.5 CPU s a job, for arrays of a few
+# thousand values that numpy reduces in microseconds (measured on the default run, 2026-12-24)
+xr.set_options(use_numbagg=False)
 
 
 def setup_logging(snakemake):
