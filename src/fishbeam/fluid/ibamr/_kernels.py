@@ -48,10 +48,11 @@ def _dense_row(g0, g1, g2, span, table, shift):
     return (np.int64(table[(b0 * span[4] + b1) * span[5] + b2]) << (3 * shift)) + local
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _sparse_row(g0, g1, g2, span, ids, slots, shift):
     """:func:`_dense_row` from the sorted linear ``ids`` of the allocated bricks and their
-    ``slots`` (a level too wide for a dense table)."""
+    ``slots`` (a level too wide for a dense table; called, not inlined: the rare path need not
+    grow every kernel's code, whose compilation is paid once per checkout)."""
     top = (1 << shift) - 1
     b0, b1, b2 = (g0 >> shift) - span[0], (g1 >> shift) - span[1], (g2 >> shift) - span[2]
     local = ((((g0 & top) << shift) + (g1 & top)) << shift) + (g2 & top)
@@ -227,7 +228,7 @@ def grid_coords(points, xlo, dx, offset, node_cells):
 
 @njit(cache=True)
 def fresh_bricks(points, grid, reach, origin, extent, seen, shift):
-    """Linear ids (sorted) of the bricks inside the level's span that the stencil windows
+    """Linear ids (unsorted) of the bricks inside the level's span that the stencil windows
     ``lower - reach .. lower + 1 + reach`` of ``points`` (n, d) reach (``lower`` the lower grid
     point of :func:`grid_coords` on ``grid``, as in :func:`interpolate`) and ``seen`` (the dense
     table's flags) does not mark yet; marks them. A window spans at most two bricks per axis;
@@ -238,7 +239,9 @@ def fresh_bricks(points, grid, reach, origin, extent, seen, shift):
     count = 0
     b_lo = np.empty(dim, np.int64)
     b_hi = np.empty(dim, np.int64)
-    last = np.full(2 * dim, np.iinfo(np.int64).min)  # the previous point's window, in bricks
+    last = np.empty(2 * dim, np.int64)  # the previous point's window, in bricks (none yet)
+    for a in range(2 * dim):
+        last[a] = -(1 << 62)
     for i in range(n):
         same = True
         for a in range(dim):
@@ -271,11 +274,12 @@ def fresh_bricks(points, grid, reach, origin, extent, seen, shift):
             seen[lin] = True
             if count == found.size:
                 grown = np.empty(2 * found.size, np.int64)
-                grown[:count] = found
+                for q in range(count):
+                    grown[q] = found[q]
                 found = grown
             found[count] = lin
             count += 1
-    return np.sort(found[:count])
+    return found[:count]
 
 
 @njit(cache=True, inline="always")
@@ -555,9 +559,10 @@ def resample_curves(values, order, m):
     curve = np.empty((n_st, S + 1, 12))
     arc = np.empty((n_st, S + 1))
     for i in range(n_st):
-        for j in range(S):
-            curve[i, j] = values[i, order[i, j]]
-        curve[i, S] = curve[i, 0]  # closed curve
+        for j in range(S + 1):  # the last closes the curve
+            src = order[i, j % S]
+            for q in range(12):
+                curve[i, j, q] = values[i, src, q]
         arc[i, 0] = 0.0
         for j in range(S):
             d0 = curve[i, j + 1, 9] - curve[i, j, 9]
@@ -565,14 +570,22 @@ def resample_curves(values, order, m):
             d2 = curve[i, j + 1, 11] - curve[i, j, 11]
             arc[i, j + 1] = arc[i, j] + np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
     out = np.empty((n_st, m, 12))
-    spacing = 2 * arc[:, S].max() + 1.0
+    longest = 0.0
+    for i in range(n_st):
+        longest = max(longest, arc[i, S])
+    spacing = 2 * longest + 1.0
+    shifted = np.empty(S + 1)
     for i in range(n_st):
         shift = i * spacing
-        shifted = arc[i] + shift
+        for j in range(S + 1):
+            shifted[j] = arc[i, j] + shift
+        above = 0  # the shifted arc lengths up to the target: a sorted search to the right, by a
+        # pointer that only moves on (the targets grow; numba's searchsorted costs seconds to compile)
         for j in range(m):
             target = j / m * arc[i, S]
-            k = np.searchsorted(shifted, target + shift, side="right") - 1
-            k = min(max(k, 0), S - 1)
+            while above <= S and shifted[above] <= target + shift:
+                above += 1
+            k = min(max(above - 1, 0), S - 1)
             a0, a1 = arc[i, k], arc[i, k + 1]
             frac = (target - a0) / (a1 - a0) if a1 > a0 else 0.0
             for q in range(12):
