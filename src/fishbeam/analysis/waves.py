@@ -42,10 +42,21 @@ def _design(t, f):
 
 
 def _explained(t, u, f):
-    """Sum of squares of ``u`` (nt, ns) about its mean explained by the first harmonic at ``f`` (nf,)."""
-    X = _design(t - t.mean(), f)
-    G = np.swapaxes(X, -1, -2) @ X
-    b = np.swapaxes(X, -1, -2) @ u
+    """Sum of squares of ``u`` (nt, ns) about its mean explained by the first harmonic at ``f`` (nf,).
+
+    The least-squares fit's normal equations ``G c = b`` with the design ``[1, cos w t, sin w t]``
+    formed from the cosines and sines themselves (``G``'s six sums, ``b``'s three), not from the
+    stacked design: the frequency search evaluates a few thousand frequencies per record."""
+    w = 2 * np.pi * np.asarray(f, float)[:, None] * (t - t.mean())  # (nf, nt)
+    C, S = np.cos(w), np.sin(w)
+    G = np.empty((w.shape[0], 3, 3))
+    G[:, 0, 0] = t.size
+    G[:, 0, 1] = G[:, 1, 0] = C.sum(1)
+    G[:, 0, 2] = G[:, 2, 0] = S.sum(1)
+    G[:, 1, 1] = np.einsum("ft,ft->f", C, C)
+    G[:, 1, 2] = G[:, 2, 1] = np.einsum("ft,ft->f", C, S)
+    G[:, 2, 2] = np.einsum("ft,ft->f", S, S)
+    b = np.stack([np.broadcast_to(u.sum(0), (w.shape[0], u.shape[1])), C @ u, S @ u], axis=1)  # (nf, 3, ns)
     coef = np.linalg.solve(G, b)
     return np.sum(coef * b, axis=(-2, -1)) - u.shape[0] * np.sum(u.mean(0) ** 2)
 
