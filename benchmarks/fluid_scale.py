@@ -189,7 +189,7 @@ def main():
                         f"{' (first of the process)' if k == 0 else ''}: "
                         f"{r['wall']:.2f} s wall, {r['cpu']:.2f} s CPU, peak {r['peak_mib']:.0f} MiB, "
                         f"{r['patches_read']}/{r['patches_total']} patches read "
-                        f"({r['bytes_read'] / 1e6:.0f} MB as float64), "
+                        f"({r['bytes_read'] / 1e6:.0f} MB as stored), "
                         f"{r['quadrature_points']} quadrature points; raw read of the touched P, U "
                         f"{r['raw_read']:.3f} s ({r['raw_bytes'] / 1e6:.0f} MB); "
                         f"ratio {r['wall'] / r['raw_read']:.1f}",

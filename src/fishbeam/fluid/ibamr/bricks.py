@@ -97,10 +97,10 @@ class Bricks:
         lower grid point on ``grid`` = (``xlo``, ``dx``, ``offset``) (a window spans at most two
         bricks per axis, so the bricks of its 2^d extreme corners are all of them)."""
         if self.seen is not None:  # the dense table: one compiled pass over the windows
-            from fishbeam.fluid.ibamr import _kernels
+            from fishbeam.fluid.ibamr import _brick_kernels
 
-            origin, extent = self.origin.astype(np.int64), self.extent.astype(np.int64)
-            found = [_kernels.fresh_bricks(pts, grid, reach, origin, extent, self.seen, SHIFT) for pts in blocks]
+            span = (self.origin.astype(np.int64), self.extent.astype(np.int64), SHIFT)
+            found = [_brick_kernels.fresh_bricks(pts, grid, reach, span, self.seen) for pts in blocks]
             new = np.unique(np.concatenate(found)) if found else np.empty(0, np.int64)
         else:
             lowers = [grid_coords(pts, grid, True)[0] for pts in blocks]
@@ -166,18 +166,20 @@ class Bricks:
         self._reserve(self.n + 1 + n_new)
         data, cells = self._data, self._cells  # the new bricks' slots hold NaN and False
         for i in used:
-            arr = self.sampler._read(level.patches[i])
             lo, dhi, chi = level.lo[i], level.data_hi[i], level.hi[i]
             window = tuple(slice(a, b + 1) for a, b in zip(plo[i], phi[i]))
             rel = np.argwhere(alloc[window]) + plo[i]  # the patch's new bricks
             k = slot[tuple(rel.T)]
             b0 = (rel + glo + self.origin) * B  # their first grid points
-            if dim == 3:
-                from fishbeam.fluid.ibamr import _kernels
+            if dim == 3:  # from the stored values, converted as they are copied
+                from fishbeam.fluid.ibamr import _brick_kernels
 
+                comps = self.sampler._read_stored(level.patches[i])
                 targets = np.ascontiguousarray(np.column_stack([k, b0]), np.int64)
-                _kernels.copy_patch(arr, np.stack([lo, dhi, chi]).astype(np.int64), targets, data, cells)
+                box = np.stack([lo, dhi, chi]).astype(np.int64)
+                _brick_kernels.copy_patch(comps, (dhi - lo + 1).astype(np.int64), box, targets, data, cells)
                 continue
+            arr = self.sampler._read(level.patches[i])
             for kk, start in zip(k, b0):
                 s0, s1 = np.maximum(start, lo), np.minimum(start + B - 1, dhi)
                 if np.any(s1 < s0):

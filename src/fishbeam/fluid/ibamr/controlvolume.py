@@ -102,7 +102,7 @@ def enclosed_momentum(quad, velocity, *, rho, stations, normal, n_seg):
     points (n_seg,) [kg m2 s-1] and the transport term of those moving points (n_seg,) [N m],
     see the module docstring.
     """
-    from fishbeam.fluid.ibamr import _kernels  # numba: loaded with the first control volume
+    from fishbeam.fluid.ibamr import _volume_kernels  # numba: loaded with the first control volume
 
     station_centre, station_velocity, station_tangent = stations
     # the station functions at the few distinct stations, not per point
@@ -110,17 +110,16 @@ def enclosed_momentum(quad, velocity, *, rho, stations, normal, n_seg):
     normal = np.asarray(normal, float)
     # per point m = rho u w and (x - c) . (m x n), about the station's point (no cancellation far
     # from 0); per station the sum of m x n, for the transport term
-    P, L, q_station = _kernels.enclosed_sums(
+    points = (
         np.ascontiguousarray(quad["points"], float),
         np.ascontiguousarray(quad["weights"], float),
-        np.ascontiguousarray(velocity, float),
         np.ascontiguousarray(quad["segment"], np.int64),
         np.ascontiguousarray(si, np.int64),
-        np.ascontiguousarray(station_centre(sv), float),
-        normal,
-        float(rho),
-        int(n_seg),
-        int(sv.size),
+    )
+    anchor = np.ascontiguousarray(station_centre(sv), float)
+    sizes = (int(n_seg), int(sv.size))
+    P, L, q_station = _volume_kernels.enclosed_sums(
+        points, np.ascontiguousarray(velocity, float), anchor, normal, float(rho), sizes
     )
     vc = station_velocity(sv)
     tan = station_tangent(sv)

@@ -170,7 +170,7 @@ def quadrature_blocks(surface, counts, max_points=1 << 19):
     _, J1, _, _ = _cell_rule(V, C, st, np.arange(n_cells), (1, 1, 1))
     sign = np.sign(np.median(J1[J1 != 0])) if np.any(J1 != 0) else 1.0
     per_cell = m * zones[:, :, 1:].prod(axis=2).sum(axis=1)
-    from fishbeam.fluid.ibamr import _kernels  # numba: loaded with the first control volume
+    from fishbeam.fluid.ibamr import _volume_kernels  # numba: loaded with the first control volume
 
     V, C = np.ascontiguousarray(V, float), np.ascontiguousarray(C, float)
     start = 0
@@ -188,8 +188,8 @@ def quadrature_blocks(surface, counts, max_points=1 << 19):
             for c in np.unique(zc[zc.min(axis=1) > 0], axis=0):
                 k = cells[np.all(zc == c, axis=1)]
                 n = k.size * m * int(np.prod(c))
-                lo, hi = _kernels.cell_rule(
-                    V, C, k, _gauss_rule(tuple(c)), (zones[k, z, 0], ends[k, z]), float(sign),
+                lo, hi = _volume_kernels.cell_rule(
+                    (V, C), k, _gauss_rule(tuple(c)), (zones[k, z, 0], ends[k, z]), float(sign),
                     (points[q : q + n], weights[q : q + n], station[q : q + n]),
                 )  # fmt: skip
                 station[q : q + n] += offset
@@ -214,7 +214,7 @@ def quadrature_blocks(surface, counts, max_points=1 << 19):
 
 def _gauss_rule(counts):
     """Nodes and weights ``(gs, gr, gp, ws, wr, wp)`` of the rule of ``counts`` (axial, radial,
-    angular) for :func:`fishbeam.fluid.ibamr._kernels.cell_rule`."""
+    angular) for :func:`fishbeam.fluid.ibamr._volume_kernels.cell_rule`."""
     (gs, ws), (gr, wr), (gp, wp) = (gauss_legendre(int(n)) for n in counts)
     return gs, gr, gp, ws, wr, wp
 

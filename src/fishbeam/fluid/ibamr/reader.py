@@ -165,30 +165,39 @@ class VisItDump:
 
     def read(self, patch: Patch, variable: str) -> np.ndarray:
         """Patch data of a variable, shape ``data_shape + (depth,)``, float64."""
+        shape = self.data_shape(patch, variable)
+        comps = self.read_stored(patch, variable)
+        out = np.empty(shape + (comps.shape[0],))
+        for k, flat in enumerate(comps):
+            out[..., k] = flat.reshape(shape, order="F")
+        return out
+
+    def read_stored(self, patch: Patch, variable: str) -> np.ndarray:
+        """Patch data of a variable as the file stores it: (depth, n) in the file's precision, each
+        component's values in the file's order (Fortran order of ``data_shape``), checked (the
+        count the summary's box needs, every value finite)."""
         var = self.variable(variable)
         f = self._file(patch.cluster)
         group = f"processor.{patch.processor:05d}/level.{patch.level:05d}/patch.{patch.number:05d}"
-        shape = self.data_shape(patch, variable)
-        out = np.empty(shape + (var.depth,))
-        for k, comp in enumerate(var.components):
+        n = int(np.prod(self.data_shape(patch, variable)))
+        comps = []
+        for comp in var.components:
             key = f"{group}/{comp}"
             try:
-                ds = f[key]
-                flat = ds[()]
+                flat = f[key][()]
             except KeyError as exc:
                 raise InputError(f"{f.filename}: dataset '{key}' is missing") from exc
             except OSError as exc:
                 raise InputError(f"{f.filename}: dataset '{key}' cannot be read (truncated file?): {exc}") from exc
-            if flat.size != np.prod(shape):
+            if flat.size != n:
                 raise InputError(
-                    f"{f.filename}: dataset '{key}' has {flat.size} values, the summary's patch box "
-                    f"needs {int(np.prod(shape))}"
+                    f"{f.filename}: dataset '{key}' has {flat.size} values, the summary's patch box needs {n}"
                 )
             _check_finite(flat, f.filename, key, variable)
-            out[..., k] = flat.reshape(shape, order="F")
+            comps.append(flat.ravel())
             self.bytes_read += flat.nbytes
         self.patches_read.add(patch.index)
-        return out
+        return np.stack(comps)
 
     def read_values(self, patch: Patch, variable: str, index) -> np.ndarray:
         """Values (n, depth) of a variable at grid indices ``index`` (n, dim) of one patch (the
@@ -277,7 +286,11 @@ class VisItDump:
 
 def _check_finite(values, filename, key, variable):
     """NaN or inf in a dump's data is the CFD run's (diverged, or a damaged file), not a place the
-    sampler may pass over: an InputError naming the file, the dataset and the variable."""
+    sampler may pass over: an InputError naming the file, the dataset and the variable. (The sum
+    in float64 is finite exactly when every value is, float32 or float64 ones alike: one pass
+    without a mask.)"""
+    if values.dtype.itemsize <= 4 and np.isfinite(values.sum(dtype=np.float64)):
+        return
     bad = ~np.isfinite(values)
     if bad.any():
         raise InputError(

@@ -72,9 +72,18 @@ class Sampler:
         self._bricks = {}
 
     def _read(self, patch):
+        """The patch's data (``data_shape + (depth,)``, float64), read once per sampler."""
         if patch.index not in self._cache:
             self._cache[patch.index] = self.dump.read(patch, self.var.name)
         return self._cache[patch.index]
+
+    def _read_stored(self, patch):
+        """The patch's data as stored (:meth:`fishbeam.fluid.ibamr.reader.VisItDump.read_stored`),
+        read once per sampler: what the bricks copy from."""
+        key = ("stored", patch.index)
+        if key not in self._cache:
+            self._cache[key] = self.dump.read_stored(patch, self.var.name)
+        return self._cache[key]
 
     def _level(self, L):
         if L not in self._levels:

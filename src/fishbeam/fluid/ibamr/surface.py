@@ -125,7 +125,7 @@ def _offset_rings(c, dc, L, D, w, h, *, sr, offset, m):
     skin, normals, inplane, rings : (n_stations, m, 3) skin points [m], unit surface normals,
     unit in-plane normals and offset vertices [m]
     """
-    from fishbeam.fluid.ibamr import _kernels  # numba: loaded with the first offset surface
+    from fishbeam.fluid.ibamr import _volume_kernels  # numba: loaded with the first offset surface
 
     K = OVERSAMPLING * m
     ang = np.linspace(0, 2 * np.pi, K, endpoint=False)
@@ -136,11 +136,13 @@ def _offset_rings(c, dc, L, D, w, h, *, sr, offset, m):
     dL, dD, dN = (np.gradient(v, sr, axis=0) for v in (L, D, N))
     frames, rates = (tuple(np.ascontiguousarray(v, float) for v in group) for group in ((c, L, D, N), (dc, dL, dD, dN)))
     semi = (np.ascontiguousarray(w, float), np.ascontiguousarray(h, float))
-    values, along_d, along_l = _kernels.offset_samples(frames, rates, semi, np.asarray(sr, float), (ang, psi_e), offset)
+    values, along_d, along_l = _volume_kernels.offset_samples(
+        frames, rates, semi, np.asarray(sr, float), (ang, psi_e), offset
+    )
     theta = np.arctan2(along_d, along_l)
     theta = np.where(theta < -1e-9, theta + 2 * np.pi, theta)  # the +L point (round-off either side) first
     order = np.argsort(theta, axis=1, kind="stable")
-    out = _kernels.resample_curves(values, order, int(m))
+    out = _volume_kernels.resample_curves(values, order, int(m))
     skin_o, normal_o, inplane_o, ring_o = out[..., 0:3], out[..., 3:6], out[..., 6:9], out[..., 9:12]
     return skin_o, _unit(normal_o), _unit(inplane_o), ring_o
 
