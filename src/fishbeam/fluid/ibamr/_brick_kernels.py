@@ -87,12 +87,13 @@ def copy_patch(comps, shape, box, targets, data, cells):
             lo[a] = max(b0, box[0, a])
             hi[a] = min(b0 + B - 1, box[1, a])
             ch[a] = min(b0 + B - 1, box[2, a])
-        for x in range(lo[0], hi[0] + 1):
+        for z in range(lo[2], hi[2] + 1):  # the stored order: x fastest
             for y in range(lo[1], hi[1] + 1):
-                for z in range(lo[2], hi[2] + 1):
-                    src = (x - box[0, 0]) + nx * (y - box[0, 1]) + nxy * (z - box[0, 2])
-                    bx, by, bz = x - targets[t, 1], y - targets[t, 2], z - targets[t, 3]
+                row = nx * (y - box[0, 1]) + nxy * (z - box[0, 2]) - box[0, 0]
+                by, bz = y - targets[t, 2], z - targets[t, 3]
+                for x in range(lo[0], hi[0] + 1):
+                    bx = x - targets[t, 1]
                     for d in range(depth):
-                        data[k, bx, by, bz, d] = comps[d, src]
+                        data[k, bx, by, bz, d] = comps[d, row + x]
                     if x <= ch[0] and y <= ch[1] and z <= ch[2]:
                         cells[k, bx, by, bz] = True
