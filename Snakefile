@@ -32,9 +32,9 @@ include: "workflow/rules/frames.smk"
 include: "workflow/rules/fluid.smk"
 include: "workflow/rules/inverse.smk"
 include: "workflow/rules/power.smk"
-include: "workflow/rules/figures.smk"
 include: "workflow/rules/uncertainty.smk"
 include: "workflow/rules/actuation.smk"
+include: "workflow/rules/figures.smk"
 include: "workflow/rules/reference.smk"
 
 

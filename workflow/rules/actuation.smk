@@ -33,42 +33,6 @@ rule actuation:
         "../scripts/actuation.py"
 
 
-rule actuation_figures:
-    input:
-        contributions=rules.actuation.output.contributions,
-        muscle=rules.actuation.output.muscle,
-        waves=rules.actuation.output.waves,
-    output:
-        png=report(
-            "results/{trial}/actuation.png",
-            caption="../report/actuation.rst",
-            category="Trials",
-            subcategory="{trial}",
-        ),
-        pdf="results/{trial}/actuation.pdf",
-        waves_png=report(
-            "results/{trial}/waves.png",
-            caption="../report/waves.rst",
-            category="Trials",
-            subcategory="{trial}",
-        ),
-        waves_pdf="results/{trial}/waves.pdf",
-    log:
-        "logs/{trial}/actuation_figures.log",
-    benchmark:
-        "logs/{trial}/benchmarks/actuation_figures.tsv"
-    conda:
-        "../envs/fishbeam.yaml"
-    resources:
-        mem_mb=1000,
-        runtime=10,
-    params:
-        units=trial_units,
-        lib=lib_hash("actuation_figures.py"),
-    script:
-        "../scripts/actuation_figures.py"
-
-
 # a manifest's trials together: adding a trial re-runs that trial's jobs and this one
 rule cohort:
     input:

@@ -36,31 +36,3 @@ rule uncertainty:
         lib=lib_hash("uncertainty.py"),
     script:
         "../scripts/uncertainty.py"
-
-
-rule uncertainty_figure:
-    input:
-        uncertainty=rules.uncertainty.output[0],
-        gathered=gathers_of(),
-    output:
-        png=report(
-            "results/{trial}/uncertainty.png",
-            caption="../report/uncertainty.rst",
-            category="Trials",
-            subcategory="{trial}",
-        ),
-        pdf="results/{trial}/uncertainty.pdf",
-    log:
-        "logs/{trial}/uncertainty_figure.log",
-    benchmark:
-        "logs/{trial}/benchmarks/uncertainty_figure.tsv"
-    conda:
-        "../envs/fishbeam.yaml"
-    resources:
-        mem_mb=1000,
-        runtime=10,
-    params:
-        units=trial_units,
-        lib=lib_hash("uncertainty_figure.py"),
-    script:
-        "../scripts/uncertainty_figure.py"
