@@ -656,9 +656,10 @@ def test_a_job_runs_alone_in_one_python_process(ran):
 # default run would see them planned).
 def test_chunking_change_reruns_only_the_chunks_and_their_gather(ran, tmp_path):
     """fluid.dumps_per_chunk changes how the dumps are split into jobs, not a number: the chunks
-    and their gather re-run (the gathered file byte-identical), nothing after it (the gather is a
-    checkpoint). A real run: only after the gather has run can Snakemake compare its file's
-    checksum, so a dry run still lists the jobs downstream."""
+    and their gathers (nominal and the uncertainty's offsets, which the figures depend on through
+    the uncertainty stage) re-run, the gathered files byte-identical, nothing after them (the
+    gathers are checkpoints). A real run: only after a gather has run can Snakemake compare its
+    file's checksum, so a dry run still lists the jobs downstream."""
     project, _ = ran
     eel = ["results/eel3d/maps.png", "results/validation/ibamr_eel3d_internal.json"]  # one and two stages on
     gathered = project / "results/eel3d/fluid_forces.nc"
@@ -667,7 +668,7 @@ def test_chunking_change_reruns_only_the_chunks_and_their_gather(ran, tmp_path):
     chunks = tmp_path / "chunks.yaml"
     chunks.write_text("fluid:\n  dumps_per_chunk: 7\n")
     r = smk(project, "--cores", "2", *eel, "--configfile", str(chunks))  # targets first: --configfile takes the rest
-    assert _executed_rules(r) == {"fluid_forces_chunk", "fluid_forces"}, r.stdout[-2000:]
+    assert _executed_rules(r) == {"fluid_forces_chunk", "fluid_forces", "fluid_forces_offset"}, r.stdout[-2000:]
     assert gathered.read_bytes() == before
     assert {f: f.stat().st_mtime for f in after} == after
     assert planned_rules(project, *eel, "--configfile", str(chunks)) == set()

@@ -1,6 +1,7 @@
 # What the bending moment is made of per trial (one job: three small files of one trial's
 # results): the part of N, Q, M from each load, the passive and muscle moments with the power
-# inside the body, and the waves along the body; their figures apart (a figure edit re-draws).
+# inside the body, and the waves along the body; their figures apart (figures.smk: a figure
+# edit re-draws).
 
 
 rule actuation:
@@ -10,6 +11,7 @@ rule actuation:
         morphology=trial_file("morphology"),
         power=rules.power.output[0],
         uncertainty=rules.uncertainty.output[0],
+        gathered=gathers_of(),
     output:
         contributions="results/{trial}/contributions.nc",
         muscle="results/{trial}/muscle.nc",
