@@ -1,7 +1,7 @@
 """Helpers for workflow scripts: logging to snakemake.log and to the console, the CFD units.
 
-Library imports sit at the top of the module (never inside functions), so the workflow's code
-hash, which follows a script's imports into this module, sees every one of them.
+The workflow's code hash follows a script's imports into this module, at any depth (its
+``_codehash``): an edit of a library module this one imports re-runs the jobs whose scripts use it.
 
 Progress lines go to the rule's log file; warnings and errors go to the log and to the console
 (the terminal Snakemake runs in), so a bad input is reported where the user looks, with the
