@@ -12,7 +12,8 @@ from numba import njit
 def fresh_bricks(points, grid, reach, level, seen):
     """Linear ids (unsorted) of the bricks inside the level's span that the stencil windows
     ``lower - reach .. lower + 1 + reach`` of ``points`` (n, d) reach (``lower`` the lower grid
-    point of :func:`grid_coords` on ``grid``, as in :func:`interpolate`) and ``seen`` (the dense
+    point of :func:`fishbeam.fluid.ibamr._kernels.grid_coords` on ``grid``, as in
+    :func:`fishbeam.fluid.ibamr._kernels.interpolate`) and ``seen`` (the dense
     table's flags) does not mark yet; marks them. A window spans at most two bricks per axis;
     a window in the same bricks as the point before it is passed over. ``level`` = (``origin``,
     ``extent``, ``shift``): the level's first brick, its span in bricks and log2 of the brick edge."""

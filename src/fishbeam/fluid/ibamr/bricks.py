@@ -254,12 +254,10 @@ class Bricks:
         3-D one compiled loop (:func:`fishbeam.fluid.ibamr._kernels.interpolate_gradient`), else
         from :meth:`gradient`."""
         if self.dim != 3:
-            from fishbeam.fluid.ibamr.sampler import _weights
-
             lower, frac, _ = grid_coords(points, grid, True)
             corners = np.array(list(itertools.product((0, 1), repeat=self.dim)))
             nodes = lower[:, None, :] + corners[None]
-            return np.einsum("nc,ncvd->nvd", _weights(frac), self.gradient(nodes, grid[1]))
+            return np.einsum("nc,ncvd->nvd", corner_weights(frac), self.gradient(nodes, grid[1]))
         from fishbeam.fluid.ibamr import _kernels
 
         return _kernels.interpolate_gradient(points, grid, self._lookup_table(), self.rows)
@@ -305,6 +303,17 @@ def _any_axes(mask):
     for k in range(1, mask.shape[-1]):
         out |= mask[..., k]
     return out
+
+
+def corner_weights(frac):
+    """Multilinear weights (n, 2^d) of the corners of each point's cell, in the order of
+    ``itertools.product((0, 1), repeat=d)`` (the first axis slowest), from the fractional
+    positions ``frac`` (n, d): the product of ``1 - f`` or ``f`` over the axes, first axis first."""
+    cols = [1 - frac[:, 0], frac[:, 0]]
+    for a in range(1, frac.shape[1]):
+        lo, hi = 1 - frac[:, a], frac[:, a]
+        cols = [c * f for c in cols for f in (lo, hi)]
+    return np.stack(cols, axis=1)
 
 
 def grid_coords(points, grid, node_cells):

@@ -286,9 +286,9 @@ class VisItDump:
 
 def _check_finite(values, filename, key, variable):
     """NaN or inf in a dump's data is the CFD run's (diverged, or a damaged file), not a place the
-    sampler may pass over: an InputError naming the file, the dataset and the variable. (The sum
-    in float64 is finite exactly when every value is, float32 or float64 ones alike: one pass
-    without a mask.)"""
+    sampler may pass over: an InputError naming the file, the dataset and the variable. Values of
+    at most single precision are checked by their sum in float64, finite exactly when every value
+    is (it cannot overflow): one pass without a mask; wider ones by the mask."""
     if values.dtype.itemsize <= 4 and np.isfinite(values.sum(dtype=np.float64)):
         return
     bad = ~np.isfinite(values)

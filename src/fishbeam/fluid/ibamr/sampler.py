@@ -30,22 +30,11 @@ import itertools
 
 import numpy as np
 
-from fishbeam.fluid.ibamr.bricks import Bricks, Level, one_sided_gradient
+from fishbeam.fluid.ibamr.bricks import Bricks, Level, corner_weights, one_sided_gradient
 from fishbeam.fluid.ibamr.reader import VisItDump
 from fishbeam.io import InputError
 
 BLOCK = 1 << 17  # points processed at once
-
-
-def _weights(frac):
-    """Multilinear weights (n, 2^d) of the corners of each point's cell, in the order of
-    ``itertools.product((0, 1), repeat=d)`` (the first axis slowest), from the fractional
-    positions ``frac`` (n, d): the product of ``1 - f`` or ``f`` over the axes, first axis first."""
-    cols = [1 - frac[:, 0], frac[:, 0]]
-    for a in range(1, frac.shape[1]):
-        lo, hi = 1 - frac[:, a], frac[:, a]
-        cols = [c * f for c in cols for f in (lo, hi)]
-    return np.stack(cols, axis=1)
 
 
 def _blend(frac, corner_values):
@@ -207,7 +196,7 @@ class WholeFieldSampler(Sampler):
             values[todo[ok]] = _blend(frac[ok], cv[ok])
             if gradient:
                 cg = garr[tuple(idx[ok][..., d] for d in range(dim))]
-                grads[todo[ok]] = np.einsum("nc,ncvd->nvd", _weights(frac[ok]), cg)
+                grads[todo[ok]] = np.einsum("nc,ncvd->nvd", corner_weights(frac[ok]), cg)
             level_of[todo[ok]] = L
             todo = todo[~ok]
         if todo.size:

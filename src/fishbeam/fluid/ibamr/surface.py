@@ -94,11 +94,6 @@ def _unit(v):
 OVERSAMPLING = 2  # samples of each section's offset curve per output vertex, before resampling
 
 
-def _support(w, h, psi):
-    """Support function of the ellipse of semi-axes ``w``, ``h`` in the in-plane direction ``psi``."""
-    return np.sqrt((w * np.cos(psi)) ** 2 + (h * np.sin(psi)) ** 2)
-
-
 def _offset_rings(c, dc, L, D, w, h, *, sr, offset, m):
     """Vertex rings of the surface at ``offset`` outside the skin, with the skin points and normals
     they come from.
