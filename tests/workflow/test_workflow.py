@@ -661,7 +661,8 @@ def test_chunking_change_reruns_only_the_chunks_and_their_gather(ran, tmp_path):
     gathers are checkpoints). A real run: only after a gather has run can Snakemake compare its
     file's checksum, so a dry run still lists the jobs downstream."""
     project, _ = ran
-    eel = ["results/eel3d/maps.png", "results/validation/ibamr_eel3d_internal.json"]  # one and two stages on
+    # the figures (after every stage of the trial, uncertainty and actuation included) and a validation
+    eel = ["results/eel3d/maps.png", "results/validation/ibamr_eel3d_internal.json"]
     gathered = project / "results/eel3d/fluid_forces.nc"
     before = gathered.read_bytes()
     after = {f: f.stat().st_mtime for f in [project / p for p in eel] + [project / "results/eel3d/internal_forces.nc"]}
