@@ -22,6 +22,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from fishbeam.fluid.ibamr.hdf5_chunks import read_into
 from fishbeam.io import InputError
 
 
@@ -49,6 +50,15 @@ class Variable:
     @property
     def components(self):
         return [self.name] if self.depth == 1 else [f"{self.name}.{k:02d}" for k in range(self.depth)]
+
+
+def _patches(pmap, pext, dim):
+    """The summary's patches from its ``patch_map`` and ``patch_extents`` tables, built from
+    whole columns (a production dump lists thousands of patches; record by record, field by field,
+    this was a tenth of a dump's extraction)."""
+    columns = [pmap[k].tolist() for k in ("level_number", "patch_number", "processor_number", "file_cluster_number")]
+    boxes = [[tuple(r) for r in pext[k][:, :dim].tolist()] for k in ("lower", "upper", "xlo", "xup")]
+    return [Patch(i, *row) for i, row in enumerate(zip(*columns, *boxes))]
 
 
 def _scalar(ds):
@@ -105,22 +115,7 @@ class VisItDump:
                     b["var_cell_centred"][()] if "var_cell_centred" in b else b["var_cell_centered"][()]
                 ).ravel()
                 variables = {n: Variable(n, int(d), bool(c)) for n, d, c in zip(names, depth, cell)}
-                pmap = f["extents/patch_map"][()]
-                pext = f["extents/patch_extents"][()]
-                patches = [
-                    Patch(
-                        i,
-                        int(m["level_number"]),
-                        int(m["patch_number"]),
-                        int(m["processor_number"]),
-                        int(m["file_cluster_number"]),
-                        tuple(int(v) for v in e["lower"][:dim]),
-                        tuple(int(v) for v in e["upper"][:dim]),
-                        tuple(float(v) for v in e["xlo"][:dim]),
-                        tuple(float(v) for v in e["xup"][:dim]),
-                    )
-                    for i, (m, e) in enumerate(zip(pmap, pext))
-                ]
+                patches = _patches(f["extents/patch_map"][()], f["extents/patch_extents"][()], dim)
                 extents = {}
                 for var in variables.values():
                     for comp in var.components:
@@ -180,24 +175,27 @@ class VisItDump:
         f = self._file(patch.cluster)
         group = f"processor.{patch.processor:05d}/level.{patch.level:05d}/patch.{patch.number:05d}"
         n = int(np.prod(self.data_shape(patch, variable)))
-        comps = []
-        for comp in var.components:
+        out = None
+        for k, comp in enumerate(var.components):
             key = f"{group}/{comp}"
-            try:
-                flat = f[key][()]
+            try:  # h5py's low-level calls (a patch's few values do not pay for high-level objects)
+                dataset = h5py.h5d.open(f.id, key.encode())
+                size = int(np.prod(dataset.shape))
+                if size != n:
+                    raise InputError(
+                        f"{f.filename}: dataset '{key}' has {size} values, the summary's patch box needs {n}"
+                    )
+                if out is None:  # in native byte order (HDF5 swaps as it reads): what compiled loops take
+                    out = np.empty((len(var.components), n), dataset.dtype.newbyteorder("="))
+                read_into(dataset, out[k])
             except KeyError as exc:
                 raise InputError(f"{f.filename}: dataset '{key}' is missing") from exc
             except OSError as exc:
                 raise InputError(f"{f.filename}: dataset '{key}' cannot be read (truncated file?): {exc}") from exc
-            if flat.size != n:
-                raise InputError(
-                    f"{f.filename}: dataset '{key}' has {flat.size} values, the summary's patch box needs {n}"
-                )
-            _check_finite(flat, f.filename, key, variable)
-            comps.append(flat.ravel())
-            self.bytes_read += flat.nbytes
+            _check_finite(out[k], f.filename, key, variable)
+            self.bytes_read += out[k].nbytes
         self.patches_read.add(patch.index)
-        return np.stack(comps)
+        return out
 
     def read_values(self, patch: Patch, variable: str, index) -> np.ndarray:
         """Values (n, depth) of a variable at grid indices ``index`` (n, dim) of one patch (the
@@ -286,16 +284,12 @@ class VisItDump:
 
 def _check_finite(values, filename, key, variable):
     """NaN or inf in a dump's data is the CFD run's (diverged, or a damaged file), not a place the
-    sampler may pass over: an InputError naming the file, the dataset and the variable. Values of
-    at most single precision are checked by their sum in float64, finite exactly when every value
-    is (it cannot overflow): one pass without a mask; wider ones by the mask."""
-    if values.dtype.itemsize <= 4 and np.isfinite(values.sum(dtype=np.float64)):
-        return
-    bad = ~np.isfinite(values)
-    if bad.any():
+    sampler may pass over: an InputError naming the file, the dataset and the variable."""
+    finite = np.isfinite(values)
+    if not finite.all():
         raise InputError(
-            f"{filename}: dataset '{key}' (variable '{variable}') holds {int(bad.sum())} NaN/inf value(s) of "
-            f"{bad.size}: did the CFD run diverge, or is the dump damaged?"
+            f"{filename}: dataset '{key}' (variable '{variable}') holds {finite.size - int(finite.sum())} NaN/inf "
+            f"value(s) of {finite.size}: did the CFD run diverge, or is the dump damaged?"
         )
 
 

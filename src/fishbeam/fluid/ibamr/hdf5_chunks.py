@@ -1,0 +1,81 @@
+"""A dataset read by its stored chunks: h5py's ``read_direct_chunk`` hands over each chunk's
+bytes as the file holds them, and the two filters IBAMR's HDF5 files use are undone here: deflate
+by libdeflate (the ``deflate`` package, environment.txt) and the byte shuffle by a transpose in
+numpy.
+
+Inflating is most of a patch's read, and libdeflate inflates about twice as fast as the zlib in
+HDF5's filter pipeline (``benchmarks/fluid_scale.py`` prints both reads; measured figures in
+``docs/benchmarks.md``). The values are the same bit for bit (tested on IBAMR's own dumps):
+deflate is lossless and the shuffle a permutation of bytes. Whatever else a dataset holds (a
+contiguous or compact layout, another filter such as a checksum, a chunk whose filters the writer
+skipped, chunks never written), and every dataset where libdeflate is not installed, is read by
+HDF5 itself.
+"""
+
+from __future__ import annotations
+
+import h5py
+import numpy as np
+
+try:
+    import deflate
+except ImportError:  # HDF5 reads every dataset
+    deflate = None
+
+# the pipelines decoded here, in the writer's order: shuffle (if any) before deflate
+_DECODED = {(), (h5py.h5z.FILTER_DEFLATE,), (h5py.h5z.FILTER_SHUFFLE,), (h5py.h5z.FILTER_SHUFFLE, h5py.h5z.FILTER_DEFLATE)}
+
+
+def read_into(dataset: h5py.h5d.DatasetID, out: np.ndarray) -> None:
+    """Read all of a 1-D ``dataset`` (h5py's low-level dataset) into ``out`` (1-D, of the
+    dataset's size, any numeric dtype: the values are converted as HDF5 would). Chunks filtered by shuffle and deflate
+    only are decoded here; anything else goes through HDF5's read.
+
+    Raises OSError where a chunk's bytes do not decode (a damaged file), as HDF5's read does.
+    """
+    layout = _chunk_layout(dataset) if deflate is not None else None
+    if layout is None:
+        dataset.read(h5py.h5s.ALL, h5py.h5s.ALL, out)
+        return
+    chunk, filters = layout
+    n, dtype = out.size, dataset.dtype
+    width = dtype.itemsize
+    chunks = -(-n // chunk)
+    if dataset.get_num_chunks() != chunks:  # some chunk never written: HDF5 supplies its fill value
+        dataset.read(h5py.h5s.ALL, h5py.h5s.ALL, out)
+        return
+    for k in range(chunks):
+        mask, stored = dataset.read_direct_chunk((k * chunk,))
+        if mask:  # the writer skipped a filter for this chunk
+            dataset.read(h5py.h5s.ALL, h5py.h5s.ALL, out)
+            return
+        raw = _inflate(stored, k, chunk * width) if h5py.h5z.FILTER_DEFLATE in filters else stored
+        if len(raw) != chunk * width:
+            raise OSError(f"chunk {k} decodes to {len(raw)} bytes, not the {chunk * width} of {chunk} values")
+        if h5py.h5z.FILTER_SHUFFLE in filters:  # the writer stored byte 0 of every value, then byte 1, ...
+            raw = np.ascontiguousarray(np.frombuffer(raw, np.uint8).reshape(width, chunk).T)
+        values = np.frombuffer(raw, dtype)
+        stop = min(n, (k + 1) * chunk)
+        out[k * chunk : stop] = values[: stop - k * chunk]
+
+
+def _chunk_layout(dataset: h5py.h5d.DatasetID):
+    """``(chunk length, filter ids)`` of a chunked 1-D dataset of numbers whose filter pipeline is
+    one decoded here, else None."""
+    plist = dataset.get_create_plist()
+    if plist.get_layout() != h5py.h5d.CHUNKED or len(dataset.shape) != 1:
+        return None
+    if dataset.dtype.kind not in "fiu":
+        return None
+    filters = tuple(plist.get_filter(i)[0] for i in range(plist.get_nfilters()))
+    if filters not in _DECODED:
+        return None
+    return int(plist.get_chunk()[0]), filters
+
+
+def _inflate(stored, k, size):
+    """The zlib stream of chunk ``k`` inflated (``size`` bytes expected: a longer stream fails)."""
+    try:
+        return deflate.zlib_decompress(stored, size)
+    except deflate.DeflateError as exc:
+        raise OSError(f"chunk {k} does not inflate to {size} bytes ({exc})") from exc
