@@ -93,7 +93,7 @@ def test_a_chunk_stored_unfiltered_and_an_unwritten_chunk_go_to_hdf5(tmp_path):
         ds = f.create_dataset("masked", shape=(2000,), dtype="<f4", chunks=(1000,), shuffle=True, compression="gzip")
         ds[:1000] = np.arange(1000)
         ds.id.write_direct_chunk((1000,), np.full(1000, 7.0, "<f4").tobytes(), filter_mask=0b11)
-        sparse = f.create_dataset("sparse", shape=(3000,), dtype="<f4", chunks=(1000,), compression="gzip", fillvalue=-1)
+        sparse = f.create_dataset("sparse", shape=(3000,), dtype="<f4", chunks=(1000,), compression="gzip", fillvalue=9)
         sparse[:1000] = 1.0
     with h5py.File(tmp_path / "d.h5", "r") as f:
         for name in ("masked", "sparse"):

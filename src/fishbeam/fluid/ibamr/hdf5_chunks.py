@@ -23,7 +23,8 @@ except ImportError:  # HDF5 reads every dataset
     deflate = None
 
 # the pipelines decoded here, in the writer's order: shuffle (if any) before deflate
-_DECODED = {(), (h5py.h5z.FILTER_DEFLATE,), (h5py.h5z.FILTER_SHUFFLE,), (h5py.h5z.FILTER_SHUFFLE, h5py.h5z.FILTER_DEFLATE)}
+_SHUFFLE, _DEFLATE = h5py.h5z.FILTER_SHUFFLE, h5py.h5z.FILTER_DEFLATE
+_DECODED = {(), (_DEFLATE,), (_SHUFFLE,), (_SHUFFLE, _DEFLATE)}
 
 
 def read_into(dataset: h5py.h5d.DatasetID, out: np.ndarray) -> None:
@@ -49,10 +50,10 @@ def read_into(dataset: h5py.h5d.DatasetID, out: np.ndarray) -> None:
         if mask:  # the writer skipped a filter for this chunk
             dataset.read(h5py.h5s.ALL, h5py.h5s.ALL, out)
             return
-        raw = _inflate(stored, k, chunk * width) if h5py.h5z.FILTER_DEFLATE in filters else stored
+        raw = _inflate(stored, k, chunk * width) if _DEFLATE in filters else stored
         if len(raw) != chunk * width:
             raise OSError(f"chunk {k} decodes to {len(raw)} bytes, not the {chunk * width} of {chunk} values")
-        if h5py.h5z.FILTER_SHUFFLE in filters:  # the writer stored byte 0 of every value, then byte 1, ...
+        if _SHUFFLE in filters:  # the writer stored byte 0 of every value, then byte 1, ...
             raw = np.ascontiguousarray(np.frombuffer(raw, np.uint8).reshape(width, chunk).T)
         values = np.frombuffer(raw, dtype)
         stop = min(n, (k + 1) * chunk)
