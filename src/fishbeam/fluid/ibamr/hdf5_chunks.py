@@ -14,6 +14,8 @@ HDF5 itself.
 
 from __future__ import annotations
 
+import sys
+
 import h5py
 import numpy as np
 
@@ -29,8 +31,8 @@ _DECODED = {(), (_DEFLATE,), (_SHUFFLE,), (_SHUFFLE, _DEFLATE)}
 
 def read_into(dataset: h5py.h5d.DatasetID, out: np.ndarray) -> None:
     """Read all of a 1-D ``dataset`` (h5py's low-level dataset) into ``out`` (1-D, of the
-    dataset's size, any numeric dtype: the values are converted as HDF5 would). Chunks filtered by shuffle and deflate
-    only are decoded here; anything else goes through HDF5's read.
+    dataset's size, any numeric dtype: the values are converted as HDF5 would). Chunks filtered
+    by shuffle and deflate only are decoded here; anything else goes through HDF5's read.
 
     Raises OSError where a chunk's bytes do not decode (a damaged file), as HDF5's read does.
     """
@@ -41,6 +43,8 @@ def read_into(dataset: h5py.h5d.DatasetID, out: np.ndarray) -> None:
     chunk, filters = layout
     n, dtype = out.size, dataset.dtype
     width = dtype.itemsize
+    in_place = out.dtype == dtype.newbyteorder("=") and out.flags.c_contiguous  # bytes go straight to out
+    place = _byte_places(width, swap=not dtype.isnative)
     chunks = -(-n // chunk)
     if dataset.get_num_chunks() != chunks:  # some chunk never written: HDF5 supplies its fill value
         dataset.read(h5py.h5s.ALL, h5py.h5s.ALL, out)
@@ -53,11 +57,25 @@ def read_into(dataset: h5py.h5d.DatasetID, out: np.ndarray) -> None:
         raw = _inflate(stored, k, chunk * width) if _DEFLATE in filters else stored
         if len(raw) != chunk * width:
             raise OSError(f"chunk {k} decodes to {len(raw)} bytes, not the {chunk * width} of {chunk} values")
+        stop = min(n, (k + 1) * chunk)
+        if _SHUFFLE in filters and width > 1 and in_place:  # bytes put back in place, in one pass
+            from fishbeam.fluid.ibamr._shuffle_kernel import unshuffle
+
+            unshuffle(np.frombuffer(raw, np.uint8), chunk, place, out[k * chunk : stop].view(np.uint8))
+            continue
         if _SHUFFLE in filters:  # the writer stored byte 0 of every value, then byte 1, ...
             raw = np.ascontiguousarray(np.frombuffer(raw, np.uint8).reshape(width, chunk).T)
-        values = np.frombuffer(raw, dtype)
-        stop = min(n, (k + 1) * chunk)
-        out[k * chunk : stop] = values[: stop - k * chunk]
+        out[k * chunk : stop] = np.frombuffer(raw, dtype)[: stop - k * chunk]
+
+
+def _byte_places(width, swap):
+    """Where byte ``j`` of a stored value goes in the machine's value: its index, or for four-byte
+    values its shift in bits (see :func:`fishbeam.fluid.ibamr._shuffle_kernel.unshuffle`)."""
+    index = np.arange(width)[::-1] if swap else np.arange(width)
+    if width != 4:
+        return index.astype(np.int64)
+    significance = index if sys.byteorder == "little" else width - 1 - index
+    return (8 * significance).astype(np.int64)
 
 
 def _chunk_layout(dataset: h5py.h5d.DatasetID):
