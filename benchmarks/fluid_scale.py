@@ -12,14 +12,16 @@ setting, one fresh process runs the fluid stage on every dump in turn, as a chun
 timed), and reports per dump wall and CPU seconds, the process's peak resident memory so far
 (``ru_maxrss``: Python and libraries included; a chunk's peak must not grow with its dumps), the
 patches and bytes read, and the raw read of the touched P and U patches with h5py
-(decompression included) in the same process after the stage. The per-dump cost quoted is the
+(decompression included) in the same process after the stage, then the same patches read as the
+stage reads them (:meth:`fishbeam.fluid.ibamr.reader.VisItDump.read_stored`, which inflates with
+libdeflate: faster than h5py's read). The per-dump cost quoted is the
 median over the dumps after each process's first (the first also pays the process's one-off
 costs, printed on its own).
 
 On h1 the method's own whole-field algorithm (every patch read, gradient fields formed on whole
 levels, :class:`fishbeam.fluid.ibamr.sampler.WholeFieldSampler`) runs once on one dump, without the correction,
 for comparison. Last line: ``ratio <stage with the correction / raw read of the touched
-patches>`` on h1.
+patches with h5py>`` on h1; the line before it also gives the stage over its own read.
 Run: .venv/bin/python benchmarks/fluid_scale.py [--dumps 4]   (about 5 minutes here)
 """
 
@@ -137,6 +139,12 @@ def run_one(folder, hierarchy, dumps_wanted, control, read_all=False):
         raw = time.perf_counter() - r0
         for f in files.values():
             f.close()
+        with VisItDump.open(dumps[dump]) as again:  # the same patches read as the stage reads them
+            o0 = time.perf_counter()
+            for p in touched:
+                again.read_stored(p, "P")
+                again.read_stored(p, "U")
+            own = time.perf_counter() - o0
         rows.append(
             {
                 "dump": dump,
@@ -147,6 +155,7 @@ def run_one(folder, hierarchy, dumps_wanted, control, read_all=False):
                 "patches_total": n_patches,
                 "bytes_read": bytes_read,
                 "raw_read": raw,
+                "own_read": own,
                 "raw_bytes": nbytes,
                 "quadrature_points": points,
             }
@@ -191,8 +200,8 @@ def main():
                         f"{r['patches_read']}/{r['patches_total']} patches read "
                         f"({r['bytes_read'] / 1e6:.0f} MB as stored), "
                         f"{r['quadrature_points']} quadrature points; raw read of the touched P, U "
-                        f"{r['raw_read']:.3f} s ({r['raw_bytes'] / 1e6:.0f} MB); "
-                        f"ratio {r['wall'] / r['raw_read']:.1f}",
+                        f"{r['raw_read']:.3f} s ({r['raw_bytes'] / 1e6:.0f} MB), fishbeam's read of them "
+                        f"{r['own_read']:.3f} s; ratio {r['wall'] / r['raw_read']:.2f}",
                         flush=True,
                     )
                 results[name, control] = rows
@@ -210,6 +219,7 @@ def main():
         peak = {key: max(r["peak_mib"] for r in rows) for key, rows in results.items()}
         touched = {key: float(np.median([r["patches_read"] for r in rows])) for key, rows in steady.items()}
         raw = float(np.median([r["raw_read"] for r in steady["h1", True]]))
+        own = float(np.median([r["own_read"] for r in steady["h1", True]]))
         for name in HIERARCHIES:
             print(
                 f"{name}: median {med[name, False]:.2f} s per dump without the correction, {med[name, True]:.2f} s "
@@ -228,7 +238,12 @@ def main():
             f"{base['wall'] / results['h1', False][1]['wall']:.1f} times fishbeam's stage (its dump 1, "
             f"the second of its process)"
         )
-        print(f"ratio {med['h1', True] / raw:.1f}")
+        print(
+            f"h1 with the correction: median {med['h1', True]:.3f} s per dump; raw read of the touched P, U "
+            f"with h5py {raw:.3f} s, fishbeam's own read of them (libdeflate, fishbeam.fluid.ibamr.hdf5_chunks) "
+            f"{own:.3f} s: the stage is {med['h1', True] / own:.2f} times its own read"
+        )
+        print(f"ratio {med['h1', True] / raw:.2f}")
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 
