@@ -214,8 +214,12 @@ class VisItDump:
         out = np.empty((flat.size, var.depth))
         for k, comp in enumerate(var.components):
             key = f"{group}/{comp}"
-            try:
-                vals = f[key][unique]
+            try:  # HDF5 selects the elements (h5py's low-level calls; it inflates the chunks holding them)
+                dataset = h5py.h5d.open(f.id, key.encode())
+                space = dataset.get_space()
+                space.select_elements(unique[:, None].astype(np.uint64))
+                vals = np.empty(unique.size, dataset.dtype.newbyteorder("="))
+                dataset.read(h5py.h5s.create_simple((unique.size,)), space, vals)
             except KeyError as exc:
                 raise InputError(f"{f.filename}: dataset '{key}' is missing") from exc
             except OSError as exc:
