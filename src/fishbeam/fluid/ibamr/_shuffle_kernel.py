@@ -10,8 +10,9 @@ from numba import njit
 
 
 @njit(cache=True)
-def unshuffle(raw, chunk, place, dest):
-    """Write the first ``dest.size // width`` values of a shuffled chunk into ``dest`` (uint8).
+def unshuffle(raw, chunk, place, dest, start, stop):
+    """Write the first ``stop - start`` values of a shuffled chunk into values ``start`` to
+    ``stop`` of ``dest`` (their bytes, uint8).
 
     ``raw`` (uint8, ``width * chunk``) holds byte 0 of each of the chunk's ``chunk`` values, then
     byte 1 of each, and so on (HDF5's shuffle filter); ``place`` (``width``,) says where byte ``j``
@@ -19,12 +20,12 @@ def unshuffle(raw, chunk, place, dest):
     is not the machine's). Four-byte values (IBAMR's float32) are assembled as words, ``place``
     then giving each byte's shift in bits; other widths go byte by byte."""
     width = place.size
-    count = dest.size // width
+    count = stop - start
     if width == 4:
         words = dest.view(np.uint32)
         s0, s1, s2, s3 = place[0], place[1], place[2], place[3]
         for i in range(count):
-            words[i] = (
+            words[start + i] = (
                 (np.uint32(raw[i]) << s0)
                 | (np.uint32(raw[chunk + i]) << s1)
                 | (np.uint32(raw[2 * chunk + i]) << s2)
@@ -35,4 +36,4 @@ def unshuffle(raw, chunk, place, dest):
         k = place[j]
         row = j * chunk
         for i in range(count):
-            dest[i * width + k] = raw[row + i]
+            dest[(start + i) * width + k] = raw[row + i]

@@ -45,6 +45,10 @@ def read_into(dataset: h5py.h5d.DatasetID, out: np.ndarray) -> None:
     width = dtype.itemsize
     in_place = out.dtype == dtype.newbyteorder("=") and out.flags.c_contiguous  # bytes go straight to out
     place = _byte_places(width, swap=not dtype.isnative)
+    if _SHUFFLE in filters and width > 1 and in_place:
+        from fishbeam.fluid.ibamr._shuffle_kernel import unshuffle
+
+        out_bytes = out.view(np.uint8)
     chunks = -(-n // chunk)
     if dataset.get_num_chunks() != chunks:  # some chunk never written: HDF5 supplies its fill value
         dataset.read(h5py.h5s.ALL, h5py.h5s.ALL, out)
@@ -59,9 +63,7 @@ def read_into(dataset: h5py.h5d.DatasetID, out: np.ndarray) -> None:
             raise OSError(f"chunk {k} decodes to {len(raw)} bytes, not the {chunk * width} of {chunk} values")
         stop = min(n, (k + 1) * chunk)
         if _SHUFFLE in filters and width > 1 and in_place:  # bytes put back in place, in one pass
-            from fishbeam.fluid.ibamr._shuffle_kernel import unshuffle
-
-            unshuffle(np.frombuffer(raw, np.uint8), chunk, place, out[k * chunk : stop].view(np.uint8))
+            unshuffle(np.frombuffer(raw, np.uint8), chunk, place, out_bytes, k * chunk, stop)
             continue
         if _SHUFFLE in filters:  # the writer stored byte 0 of every value, then byte 1, ...
             raw = np.ascontiguousarray(np.frombuffer(raw, np.uint8).reshape(width, chunk).T)

@@ -176,10 +176,17 @@ class VisItDump:
         group = f"processor.{patch.processor:05d}/level.{patch.level:05d}/patch.{patch.number:05d}"
         n = int(np.prod(self.data_shape(patch, variable)))
         out = None
+        first = f"{group}/{var.components[0]}"
+        try:  # h5py's low-level calls (a patch's few values do not pay for high-level objects)
+            patch_group = h5py.h5g.open(f.id, group.encode())
+        except KeyError as exc:
+            raise InputError(f"{f.filename}: dataset '{first}' is missing (no group '{group}')") from exc
+        except OSError as exc:
+            raise InputError(f"{f.filename}: dataset '{first}' cannot be read (truncated file?): {exc}") from exc
         for k, comp in enumerate(var.components):
             key = f"{group}/{comp}"
-            try:  # h5py's low-level calls (a patch's few values do not pay for high-level objects)
-                dataset = h5py.h5d.open(f.id, key.encode())
+            try:
+                dataset = h5py.h5d.open(patch_group, comp.encode())
                 size = int(np.prod(dataset.shape))
                 if size != n:
                     raise InputError(
