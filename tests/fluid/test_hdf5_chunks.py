@@ -63,7 +63,7 @@ CASES = {  # name: (h5py create_dataset options, decoded here)
 
 
 @pytest.mark.parametrize("case", CASES)
-@pytest.mark.parametrize("dtype", [">f4", "<f8", "<i4"])
+@pytest.mark.parametrize("dtype", [">f4", "<f4", ">f8", "<i4", ">i2"])
 def test_every_layout_reads_as_hdf5_does(tmp_path, case, dtype):
     options, decoded = CASES[case]
     values = (np.random.default_rng(0).normal(size=4321) * 1e3).astype(dtype)
