@@ -49,13 +49,12 @@ def read_into(dataset: h5py.h5d.DatasetID, out: np.ndarray) -> None:
         from fishbeam.fluid.ibamr._shuffle_kernel import unshuffle
 
         out_bytes = out.view(np.uint8)
-    chunks = -(-n // chunk)
-    if dataset.get_num_chunks() != chunks:  # some chunk never written: HDF5 supplies its fill value
-        dataset.read(h5py.h5s.ALL, h5py.h5s.ALL, out)
-        return
-    for k in range(chunks):
-        mask, stored = dataset.read_direct_chunk((k * chunk,))
-        if mask:  # the writer skipped a filter for this chunk
+    for k in range(-(-n // chunk)):
+        try:
+            mask, stored = dataset.read_direct_chunk((k * chunk,))
+        except RuntimeError:  # a chunk never written ("chunk storage is not allocated"): HDF5 gives its fill value
+            mask = -1
+        if mask:  # or the writer skipped a filter for this chunk
             dataset.read(h5py.h5s.ALL, h5py.h5s.ALL, out)
             return
         raw = _inflate(stored, k, chunk * width) if _DEFLATE in filters else stored
