@@ -59,6 +59,7 @@ CASES = {  # name: (h5py create_dataset options, decoded here)
     "contiguous": (dict(), False),
     "fletcher32 checksum": (dict(chunks=(1000,), shuffle=True, compression="gzip", fletcher32=True), False),
     "lzf": (dict(chunks=(1000,), compression="lzf"), False),
+    "two dimensions": (dict(chunks=(10, 87), shuffle=True, compression="gzip"), False),
 }
 
 
@@ -67,13 +68,15 @@ CASES = {  # name: (h5py create_dataset options, decoded here)
 def test_every_layout_reads_as_hdf5_does(tmp_path, case, dtype):
     options, decoded = CASES[case]
     values = (np.random.default_rng(0).normal(size=4321) * 1e3).astype(dtype)
+    if case == "two dimensions":
+        values = values[:4320].reshape(48, 90)
     with h5py.File(tmp_path / "d.h5", "w") as f:
         f.create_dataset("x", data=values, **options)
     with h5py.File(tmp_path / "d.h5", "r") as f:
         assert (hdf5_chunks._chunk_layout(h5py.h5d.open(f.id, b"x")) is not None) == decoded
         for out_dtype in (None, np.float64):  # as stored, and converted on the way
             mine, hdf5 = _both_reads(f, "x", out_dtype)
-            assert np.array_equal(mine, hdf5) and np.array_equal(mine, values.astype(mine.dtype))
+            assert np.array_equal(mine, hdf5) and np.array_equal(mine, values.astype(mine.dtype).ravel())
 
 
 def test_without_libdeflate_hdf5_reads_everything(tmp_path, monkeypatch):

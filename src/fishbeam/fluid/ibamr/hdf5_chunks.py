@@ -1,7 +1,7 @@
 """A dataset read by its stored chunks: h5py's ``read_direct_chunk`` hands over each chunk's
 bytes as the file holds them, and the two filters IBAMR's HDF5 files use are undone here: deflate
-by libdeflate (the ``deflate`` package, environment.txt) and the byte shuffle by a transpose in
-numpy.
+by libdeflate (the ``deflate`` package, environment.txt) and the byte shuffle by a compiled loop
+(:mod:`fishbeam.fluid.ibamr._shuffle_kernel`) that writes the values straight into their array.
 
 Inflating is most of a patch's read, and libdeflate inflates about twice as fast as the zlib in
 HDF5's filter pipeline (``benchmarks/fluid_scale.py`` prints both reads; measured figures in
@@ -30,15 +30,16 @@ _DECODED = {(), (_DEFLATE,), (_SHUFFLE,), (_SHUFFLE, _DEFLATE)}
 
 
 def read_into(dataset: h5py.h5d.DatasetID, out: np.ndarray) -> None:
-    """Read all of a 1-D ``dataset`` (h5py's low-level dataset) into ``out`` (1-D, of the
-    dataset's size, any numeric dtype: the values are converted as HDF5 would). Chunks filtered
-    by shuffle and deflate only are decoded here; anything else goes through HDF5's read.
+    """Read all of ``dataset`` (h5py's low-level dataset) into ``out`` (1-D, of the dataset's
+    size, any numeric dtype: the values are converted as HDF5 would; a dataset of several
+    dimensions in C order). Chunks of a 1-D dataset filtered by shuffle and deflate only are
+    decoded here; anything else goes through HDF5's read.
 
     Raises OSError where a chunk's bytes do not decode (a damaged file), as HDF5's read does.
     """
     layout = _chunk_layout(dataset) if deflate is not None else None
     if layout is None:
-        dataset.read(h5py.h5s.ALL, h5py.h5s.ALL, out)
+        _hdf5_read(dataset, out)
         return
     chunk, filters = layout
     n, dtype = out.size, dataset.dtype
@@ -55,7 +56,7 @@ def read_into(dataset: h5py.h5d.DatasetID, out: np.ndarray) -> None:
         except RuntimeError:  # a chunk never written ("chunk storage is not allocated"): HDF5 gives its fill value
             mask = -1
         if mask:  # or the writer skipped a filter for this chunk
-            dataset.read(h5py.h5s.ALL, h5py.h5s.ALL, out)
+            _hdf5_read(dataset, out)
             return
         raw = _inflate(stored, k, chunk * width) if _DEFLATE in filters else stored
         if len(raw) != chunk * width:
@@ -67,6 +68,11 @@ def read_into(dataset: h5py.h5d.DatasetID, out: np.ndarray) -> None:
         if _SHUFFLE in filters:  # the writer stored byte 0 of every value, then byte 1, ...
             raw = np.ascontiguousarray(np.frombuffer(raw, np.uint8).reshape(width, chunk).T)
         out[k * chunk : stop] = np.frombuffer(raw, dtype)[: stop - k * chunk]
+
+
+def _hdf5_read(dataset, out):
+    """HDF5's own read of the whole dataset into ``out`` (1-D, its values in C order)."""
+    dataset.read(h5py.h5s.create_simple((out.size,)), h5py.h5s.ALL, out)
 
 
 def _byte_places(width, swap):
