@@ -33,8 +33,8 @@ def _both_reads(f, name, dtype=None):
 
 
 def test_ibamr_s_own_patches_decode_as_hdf5_reads_them():
-    """Every patch dataset of one of IBAMR's own dumps (big-endian float32, shuffle + deflate, one
-    chunk a patch component): the values HDF5 gives, bit for bit, all of them decoded here."""
+    """Every patch dataset of one of IBAMR's own dumps (big-endian float32, shuffle + deflate at
+    level 5, chunks of 4096 values): the values HDF5 gives, bit for bit, all of them decoded here."""
     files = sorted(EEL_DUMP.glob("processor_cluster.*.samrai"))
     assert files
     decoded = total = 0
