@@ -233,7 +233,7 @@ def test_memory_error_names_the_dump_and_the_point_set(monkeypatch):
     d = VisItDump.open(REAL / "visit_dump.00040")
     s = Sampler(d, "U")
 
-    def exhausted(points, gradient=False):
+    def exhausted(points, gradient=False, bounds=None):
         raise MemoryError("Unable to allocate 14.9 GiB")
 
     monkeypatch.setattr(s, "sample", exhausted)
@@ -273,3 +273,46 @@ def test_sparse_brick_index_equals_the_dense_one(monkeypatch, variable):
     for x, y in zip(a, ref):
         np.testing.assert_array_equal(x, y)
     np.testing.assert_array_equal(a2[0], a[0][::-1])
+
+
+def test_the_quadrature_s_cell_boxes_hold_its_points():
+    """Every Gauss point of a block lies in one of the boxes the block gives for its cells (what
+    lets the sampler skip the per-point search for new bricks)."""
+    surf = _larva_surface(5e-5)
+    counts = cv.quadrature_counts(cv.station_cell_sizes(surf), 1.5, 1.5e-5, 8e-5, 0.5)
+    blocks = list(cv.quadrature_blocks(surf, counts, max_points=20000))
+    assert len(blocks) > 3
+    rng = np.random.default_rng(5)
+    for block in blocks:
+        lo, hi = block["cell_bounds"]
+        pts = block["points"][rng.choice(len(block["points"]), 2000)]
+        inside = np.all((pts[:, None] >= lo[None]) & (pts[:, None] <= hi[None]), axis=2)
+        assert inside.any(axis=1).all()
+        assert len(lo) < 0.2 * len(block["points"])  # a box a cell, far fewer than the points
+
+
+def test_bricks_found_from_boxes_around_the_points_sample_the_same(monkeypatch):
+    """With boxes around the points (the enclosed volume's cells), the bricks are found from the
+    boxes, without the per-point search: the answers are those without the boxes bit for bit
+    (levels included), from the bricks the points need and a few more."""
+    from fishbeam.fluid.ibamr import _brick_kernels
+
+    calls = []
+    search = _brick_kernels.fresh_bricks
+    monkeypatch.setattr(_brick_kernels, "fresh_bricks", lambda *a: calls.append(1) or search(*a))
+    d = VisItDump.open(REAL / "visit_dump.00160")
+    fine = d.describe()["levels"][-1]
+    lo, hi = np.array(fine["box_lower"]), np.array(fine["box_upper"])
+    rng = np.random.default_rng(3)
+    with_boxes, plain = Sampler(d, "U"), Sampler(d, "U")
+    for a, b in ((0.0, 0.5), (0.1, 0.4), (0.3, 1.0)):  # the second inside the first, the third beyond
+        pts = rng.uniform(lo + a * (hi - lo), lo + b * (hi - lo), (3000, 3))
+        boxes = [np.array([p.min(axis=0), p.max(axis=0)]) for p in np.array_split(pts[np.argsort(pts[:, 0])], 7)]
+        calls.clear()
+        got = with_boxes.sample(pts, bounds=(np.array([b[0] for b in boxes]), np.array([b[1] for b in boxes])))
+        assert not calls
+        for x, y in zip(got, plain.sample(pts)):
+            np.testing.assert_array_equal(x, y)
+    L = d.n_levels - 1
+    n_box, n_plain = with_boxes._bricks[L].n, plain._bricks[L].n
+    assert n_plain <= n_box <= 1.5 * n_plain

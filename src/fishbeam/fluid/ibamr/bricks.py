@@ -91,11 +91,23 @@ class Bricks:
             return None
         return _all_axes((b >= 0) & (b < self.extent))
 
-    def ensure(self, blocks, grid, reach):
+    def ensure(self, blocks, grid, reach, bounds=None):
         """Allocate and fill the bricks that the stencil windows ``lower - reach .. lower + 1 +
         reach`` of the points of every block of ``blocks`` (n, d) reach, ``lower`` each point's
         lower grid point on ``grid`` = (``xlo``, ``dx``, ``offset``) (a window spans at most two
-        bricks per axis, so the bricks of its 2^d extreme corners are all of them)."""
+        bricks per axis, so the bricks of its 2^d extreme corners are all of them).
+
+        ``bounds`` = (``lo``, ``hi``) (b, d): boxes that hold every point (optional). The bricks
+        are then those the boxes' windows reach, found from the boxes instead of point by point
+        (the enclosed volume's cells: a few bricks more than its points reach, filled as any
+        other, so no point's answer changes)."""
+        if bounds is not None and self.seen is not None:  # the dense table
+            ids = self._box_bricks(bounds, grid, reach)
+            new = np.unique(ids[~self.seen[ids]])
+            self.seen[new] = True
+            if new.size:
+                self._allocate(new)
+            return
         if self.seen is not None:  # the dense table: one compiled pass over the windows
             from fishbeam.fluid.ibamr import _brick_kernels
 
@@ -107,6 +119,23 @@ class Bricks:
             new = self._fresh([(lo - reach, lo + 1 + reach) for lo in lowers])
         if new.size:
             self._allocate(new)
+
+    def _box_bricks(self, bounds, grid, reach):
+        """Linear ids of the bricks of the level's span that the windows of boxes ``bounds``
+        reach (the grid index of a coordinate, as the compiled pass computes it, does not decrease
+        with it: a box's windows hold those of every point inside it)."""
+        xlo, dx, offset = grid
+        lo, hi = (np.floor((np.asarray(x, float) - xlo) / dx - offset).astype(np.int64) for x in bounds)
+        b_lo = ((lo - reach) >> SHIFT) - self.origin
+        b_hi = ((hi + 1 + reach) >> SHIFT) - self.origin
+        keep = _all_axes((b_hi >= 0) & (b_lo < self.extent))  # boxes that touch the level
+        b_lo = np.clip(b_lo[keep], 0, self.extent - 1)
+        b_hi = np.clip(b_hi[keep], 0, self.extent - 1)
+        if b_lo.size == 0:
+            return np.empty(0, np.int64)
+        steps = np.stack(np.meshgrid(*(np.arange(n) for n in (b_hi - b_lo).max(axis=0) + 1), indexing="ij"), -1)
+        candidates = b_lo[:, None, :] + steps.reshape(-1, self.dim)[None]  # every box's bricks, and a few more
+        return self._lin(candidates[_all_axes(candidates <= b_hi[:, None, :])])
 
     def _fresh(self, windows):
         """Linear ids of the bricks the windows ``[(lo, hi), ...]`` reach that were not looked at

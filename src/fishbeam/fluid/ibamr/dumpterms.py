@@ -286,7 +286,8 @@ def _enclosed(surf, u_sampler, units, rho, stations, counts):
     ranges, volume, at_rest = [], 0.0, True
     for quad in cv.quadrature_blocks(surf, counts):
         what = f"the enclosed-volume quadrature ({quad['points'].shape[0]} points of a block)"
-        u_q, _, _ = sample_named(u_sampler, quad["points"] / units.length, False, what)
+        bounds = tuple(b / units.length for b in quad["cell_bounds"])
+        u_q, _, _ = sample_named(u_sampler, quad["points"] / units.length, False, what, bounds=bounds)
         at_rest = at_rest and not np.any(u_q)
         P, L, T = cv.enclosed_momentum(
             quad, u_q * units.velocity, rho=rho, stations=stations, normal=surf.normal, n_seg=n_seg

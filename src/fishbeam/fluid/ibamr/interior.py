@@ -45,10 +45,10 @@ def interior_velocity_misfit(sampler, ki: KinematicsInterpolator, t, units: CFDU
     return float(np.sqrt(np.mean(np.sum((u * units.velocity - v) ** 2, axis=1))) / scale)
 
 
-def sample_named(sampler, points, gradient, what):
+def sample_named(sampler, points, gradient, what, bounds=None):
     """``sampler.sample`` with a memory error that names the dump, the variable and the point set."""
     try:
-        return sampler.sample(points, gradient=gradient)
+        return sampler.sample(points, gradient=gradient, bounds=bounds)
     except MemoryError as exc:
         raise MemoryError(
             f"{sampler.dump.path}: out of memory sampling '{sampler.var.name}' at {what}; "

@@ -159,8 +159,10 @@ def quadrature_blocks(surface, counts, max_points=1 << 19):
 
     Yields dicts with ``points`` (q, 3) [m], ``weights`` (q,) [m3], ``s_values`` (n,) and
     ``s_index`` (q,) (each point's station arc length is ``s_values[s_index]``) [m],
-    ``s_segment`` (n,) the segment of each station value, ``segment`` (q,) and ``jacobian_range``
-    (min, max) of the block's oriented Jacobians.
+    ``s_segment`` (n,) the segment of each station value, ``segment`` (q,), ``jacobian_range``
+    (min, max) of the block's oriented Jacobians and ``cell_bounds`` (lo, hi), each (cells, 3)
+    [m]: a box around each of the block's cells (every point is a convex combination of its
+    cell's ring vertices and centres, so the boxes hold the block's points).
     """
     V, C, st, cell_seg = _station_cells(surface)
     n_cells, m = V.shape[0] - 1, V.shape[1]
@@ -200,6 +202,9 @@ def quadrature_blocks(surface, counts, max_points=1 << 19):
                 offset += k.size * c[0]
                 q += n
         s_segment = np.concatenate(sseg)
+        corners = np.concatenate(
+            [V[start:stop], V[start + 1 : stop + 1], C[start:stop, None], C[start + 1 : stop + 1, None]], 1
+        )
         yield {
             "points": points,
             "weights": weights,
@@ -208,8 +213,18 @@ def quadrature_blocks(surface, counts, max_points=1 << 19):
             "s_segment": s_segment,
             "segment": s_segment[station],
             "jacobian_range": (jmin, jmax),
+            "cell_bounds": _padded_boxes(corners),
         }
         start = stop
+
+
+def _padded_boxes(corners):
+    """Boxes ``(lo, hi)`` around each row of ``corners`` (cells, k, 3), widened by 1e-9 of their
+    size (the points are convex combinations of the corners in exact arithmetic; the margin
+    covers the rounding of computed ones)."""
+    lo, hi = corners.min(axis=1), corners.max(axis=1)
+    pad = 1e-9 * (hi - lo).max(axis=1, keepdims=True)
+    return lo - pad, hi + pad
 
 
 def _gauss_rule(counts):

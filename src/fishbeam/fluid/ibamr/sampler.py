@@ -80,10 +80,13 @@ class Sampler:
             self._levels[L] = Level(patches, self.extra) if patches else None
         return self._levels[L]
 
-    def sample(self, points, gradient=False):
+    def sample(self, points, gradient=False, bounds=None):
         """Values (P, depth) and, with ``gradient``, gradients (P, depth, dim) at ``points`` (P, dim).
 
-        Also returns the level each point was sampled on (P,).
+        Also returns the level each point was sampled on (P,). ``bounds`` = (``lo``, ``hi``)
+        (b, dim): boxes that hold every point, if the caller knows them (the enclosed volume's
+        cells): the bricks are then found from the boxes, not point by point
+        (:meth:`fishbeam.fluid.ibamr.bricks.Bricks.ensure`); the answers are the same.
         """
         pts = np.ascontiguousarray(np.atleast_2d(np.asarray(points, float)))
         dim = self.dump.dim
@@ -112,7 +115,7 @@ class Sampler:
             if L not in self._bricks:
                 self._bricks[L] = Bricks(self, level)
             bricks = self._bricks[L]
-            bricks.ensure(block_points, grid, reach)
+            bricks.ensure(block_points, grid, reach, bounds=bounds if whole else None)  # boxes: all points
             if bricks.n == 0:
                 continue
             done = np.zeros(P, bool)
