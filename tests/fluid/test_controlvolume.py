@@ -296,20 +296,19 @@ def test_balance_of_a_known_field_around_the_real_eel_motion(tmp_path):
         # step 0 at rest while the eel already moves (IBAMR's impulsive start), then the field
         lambda i: {"P": zero, "U": (lambda x: (U0 + (x - c0) @ G.T) * (i > 0), False)},
     )
-    ch = ibamr_chunk(
-        list_dumps(tmp_path / "viz"),
-        kin,
-        frame,
-        morph,
-        IBAMRCase(
-            units=CFDUnits(nondimensional=True),
-            fluid_density=1.0,
-            viscosity=1e-12,
-            surface=SurfaceParameters(2.0, "cells"),
-            control=ControlVolume(True, 2.0),
-        ),
-        finest=0.015625,
+    case = IBAMRCase(
+        units=CFDUnits(nondimensional=True),
+        fluid_density=1.0,
+        viscosity=1e-12,
+        surface=SurfaceParameters(2.0, "cells"),
+        control=ControlVolume(True, 2.0),
     )
+    ch = ibamr_chunk(list_dumps(tmp_path / "viz"), kin, frame, morph, case, finest=0.015625)
+    # the method's whole-field algorithm gives every term the same, bit for bit
+    whole = ibamr_chunk(list_dumps(tmp_path / "viz"), kin, frame, morph, case, finest=0.015625, read_all=True)
+    for name, v in ch.data_vars.items():
+        if v.dtype.kind == "f":
+            np.testing.assert_array_equal(whole[name].values, v.values, err_msg=name)
     assert list(ch.impulsive_start.values) == [1, 0, 0, 0, 0, 0]
     # a prescribed linear field, not an interior that follows the eel: accepted as such (issue 34 refuses it by default)
     ff = gather_ibamr([ch], np.inf)  # the dump at rest is neither a force time nor a stencil neighbour

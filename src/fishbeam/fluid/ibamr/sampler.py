@@ -164,7 +164,8 @@ class WholeFieldSampler(Sampler):
             cells[tuple(slice(a, b) for a, b in zip(start, stop))] = True
         return arr, cells, lo
 
-    def sample(self, points, gradient=False):
+    def sample(self, points, gradient=False, bounds=None):
+        """:meth:`Sampler.sample` the method's way (``bounds`` unused: every patch is read)."""
         for p in self.dump.patches:  # whole-field loading: every patch of every level, up front
             self._read(p)
         pts = np.atleast_2d(np.asarray(points, float))
