@@ -100,7 +100,8 @@ class Bricks:
         ``bounds`` = (``lo``, ``hi``) (b, d): boxes that hold every point (optional). The bricks
         are then those the boxes' windows reach, found from the boxes instead of point by point
         (the enclosed volume's cells: a few bricks more than its points reach, filled as any
-        other, so no point's answer changes)."""
+        other, so no point's answer changes). A level indexed by sorted ids (too wide for the
+        dense table) still searches point by point."""
         if bounds is not None and self.seen is not None:  # the dense table
             ids = self._box_bricks(bounds, grid, reach)
             new = np.unique(ids[~self.seen[ids]])
