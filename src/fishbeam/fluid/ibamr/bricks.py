@@ -123,10 +123,9 @@ class Bricks:
 
     def _box_bricks(self, bounds, grid, reach):
         """Linear ids of the bricks of the level's span that the windows of boxes ``bounds``
-        reach (the grid index of a coordinate, as the compiled pass computes it, does not decrease
-        with it: a box's windows hold those of every point inside it)."""
-        xlo, dx, offset = grid
-        lo, hi = (np.floor((np.asarray(x, float) - xlo) / dx - offset).astype(np.int64) for x in bounds)
+        reach (a coordinate's lower grid point, :func:`grid_coords` as the points' own, does not
+        decrease with it: a box's windows hold those of every point inside it)."""
+        lo, hi = (grid_coords(np.ascontiguousarray(x, float), grid, True)[0] for x in bounds)
         b_lo = ((lo - reach) >> SHIFT) - self.origin
         b_hi = ((hi + 1 + reach) >> SHIFT) - self.origin
         keep = _all_axes((b_hi >= 0) & (b_lo < self.extent))  # boxes that touch the level

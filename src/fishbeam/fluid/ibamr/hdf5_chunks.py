@@ -14,6 +14,7 @@ HDF5 itself.
 
 from __future__ import annotations
 
+import functools
 import sys
 
 import h5py
@@ -44,12 +45,13 @@ def read_into(dataset: h5py.h5d.DatasetID, out: np.ndarray) -> None:
     chunk, filters = layout
     n, dtype = out.size, dataset.dtype
     width = dtype.itemsize
-    in_place = out.dtype == dtype.newbyteorder("=") and out.flags.c_contiguous  # bytes go straight to out
-    place = _byte_places(width, swap=not dtype.isnative)
-    if _SHUFFLE in filters and width > 1 and in_place:
+    # shuffled values put back in one compiled pass, their bytes straight into out (out in the
+    # stored type, machine order); otherwise numpy transposes and converts
+    direct = _SHUFFLE in filters and width > 1 and out.dtype == dtype.newbyteorder("=") and out.flags.c_contiguous
+    if direct:
         from fishbeam.fluid.ibamr._shuffle_kernel import unshuffle
 
-        out_bytes = out.view(np.uint8)
+        out_bytes, place = out.view(np.uint8), _byte_places(width, not dtype.isnative)
     for k in range(-(-n // chunk)):
         try:
             mask, stored = dataset.read_direct_chunk((k * chunk,))
@@ -62,7 +64,7 @@ def read_into(dataset: h5py.h5d.DatasetID, out: np.ndarray) -> None:
         if len(raw) != chunk * width:
             raise OSError(f"chunk {k} decodes to {len(raw)} bytes, not the {chunk * width} of {chunk} values")
         stop = min(n, (k + 1) * chunk)
-        if _SHUFFLE in filters and width > 1 and in_place:  # bytes put back in place, in one pass
+        if direct:
             unshuffle(np.frombuffer(raw, np.uint8), chunk, place, out_bytes, k * chunk, stop)
             continue
         if _SHUFFLE in filters:  # the writer stored byte 0 of every value, then byte 1, ...
@@ -75,14 +77,19 @@ def _hdf5_read(dataset, out):
     dataset.read(h5py.h5s.create_simple((out.size,)), h5py.h5s.ALL, out)
 
 
+@functools.lru_cache(maxsize=None)
 def _byte_places(width, swap):
     """Where byte ``j`` of a stored value goes in the machine's value: its index, or for four-byte
     values its shift in bits (see :func:`fishbeam.fluid.ibamr._shuffle_kernel.unshuffle`)."""
     index = np.arange(width)[::-1] if swap else np.arange(width)
     if width != 4:
-        return index.astype(np.int64)
+        places = index.astype(np.int64)
+        places.flags.writeable = False  # shared by every call (cached)
+        return places
     significance = index if sys.byteorder == "little" else width - 1 - index
-    return (8 * significance).astype(np.int64)
+    places = (8 * significance).astype(np.int64)
+    places.flags.writeable = False  # shared by every call (cached)
+    return places
 
 
 def _chunk_layout(dataset: h5py.h5d.DatasetID):

@@ -54,8 +54,8 @@ class Variable:
 
 def _patches(pmap, pext, dim):
     """The summary's patches from its ``patch_map`` and ``patch_extents`` tables, built from
-    whole columns (a production dump lists thousands of patches; record by record, field by field,
-    this was a tenth of a dump's extraction)."""
+    whole columns (a production dump lists hundreds to thousands of patches; record by record,
+    field by field, this took about 5 ms a dump on h1's 602 patches)."""
     columns = [pmap[k].tolist() for k in ("level_number", "patch_number", "processor_number", "file_cluster_number")]
     boxes = [[tuple(r) for r in pext[k][:, :dim].tolist()] for k in ("lower", "upper", "xlo", "xup")]
     return [Patch(i, *row) for i, row in enumerate(zip(*columns, *boxes))]
