@@ -127,21 +127,24 @@ def offset_samples(frames, rates, semi, sr, angles, offset):
     values = np.empty((n_st, S, 12))
     along_d = np.empty((n_st, S))
     along_l = np.empty((n_st, S))
+    cos_a, sin_a = np.empty(K), np.empty(K)  # the same at every station (scalar calls, as before)
+    for k in range(K):
+        cos_a[k], sin_a[k] = np.cos(ang[k]), np.sin(ang[k])
     for i in range(n_st):
         W, H = w[i], h[i]
         lo, hi = max(i - 1, 0), min(i + 1, n_st - 1)
         ds = sr[hi] - sr[lo]
         for j in range(S):
             k = j % K
-            ca, sa = np.cos(ang[k]), np.sin(ang[k])
+            ca, sa = cos_a[k], sin_a[k]
             if j < K:
-                psi, a, b = psi_e[i, k], W * ca, H * sa
-            else:
+                a, b = W * ca, H * sa
+                cs, sn = np.cos(psi_e[i, k]), np.sin(psi_e[i, k])
+            else:  # the normal's direction is the angle itself
                 p = np.sqrt((W * ca) ** 2 + (H * sa) ** 2)
-                psi = ang[k]
                 a = W**2 * ca / p if p > 0 else 0.0
                 b = H**2 * sa / p if p > 0 else 0.0
-            cs, sn = np.cos(psi), np.sin(psi)
+                cs, sn = ca, sa
             # the rate of the section's support in the direction psi along the body (the taper)
             dp = (np.sqrt((w[hi] * cs) ** 2 + (h[hi] * sn) ** 2) - np.sqrt((w[lo] * cs) ** 2 + (h[lo] * sn) ** 2)) / ds
             n2 = (cs * L[i, 0] + sn * D[i, 0], cs * L[i, 1] + sn * D[i, 1], cs * L[i, 2] + sn * D[i, 2])

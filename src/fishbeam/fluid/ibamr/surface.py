@@ -223,12 +223,11 @@ def body_surface(
     seg_body = np.minimum(np.arange(n_body - 1) // rings_per_segment, n_segments - 1)
 
     def tube_faces(n_rings):
-        rows = []
-        for r in range(n_rings - 1):
-            a, b = r * m + j, r * m + jn
-            a2, b2 = (r + 1) * m + j, (r + 1) * m + jn
-            rows += [np.stack([a, a2, b], 1), np.stack([b, a2, b2], 1)]
-        return np.concatenate(rows)
+        # per pair of rings r, r + 1: the triangles (a, a2, b), then (b, a2, b2) of every vertex j
+        a = np.arange(n_rings - 1)[:, None] * m + j  # (rings - 1, m)
+        b = a - j + jn
+        pair = np.stack([np.stack([a, a + m, b], -1), np.stack([b, a + m, b + m], -1)], axis=1)
+        return pair.reshape(-1, 3)
 
     if offset:
         skin_o, normal_o, inplane_o, body = _offset_rings(c, dspl(sr), lat, d, w, h, sr=sr, offset=offset, m=m)
