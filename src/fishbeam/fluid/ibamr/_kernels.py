@@ -75,11 +75,12 @@ def _sparse_row(g0, g1, g2, span, index):
 
 
 @njit(cache=True)
-def interpolate(points, grid, bricks, data, node_cells):
-    """Trilinear values (n, depth) at ``points`` (n, 3) (the dump's units) on a level of ``grid``
-    = (``xlo`` (3,), ``dx`` (3,), ``offset``: 0.5 for cell-centred data, else 0), and whether
-    each is usable: its cell lies in one of the level's patches and every corner holds data
-    (``node_cells``: the cell is the lower corner's, as for node-centred data). Each point's
+def interpolate(points, grid, bricks, data, node_cells, out):
+    """Trilinear values at ``points`` (n, 3) (the dump's units) on a level of ``grid`` = (``xlo``
+    (3,), ``dx`` (3,), ``offset``: 0.5 for cell-centred data, else 0), written into ``out`` (n,
+    depth; the caller's array, so that a block's values land where they are kept); returns
+    whether each is usable: its cell lies in one of the level's patches and every corner holds
+    data (``node_cells``: the cell is the lower corner's, as for node-centred data). Each point's
     interpolation cell is :func:`grid_coords`'s, computed on the fly.
 
     ``bricks`` = (``origin``, ``extent``, ``table``, ``ids``, ``slots``, ``shift``): the level's
@@ -103,7 +104,6 @@ def interpolate(points, grid, bricks, data, node_cells):
     depth = rows.shape[1]
     top = (1 << shift) - 1
     sx, sy = 1 << (2 * shift), 1 << shift  # row strides of the axes within a brick
-    out = np.empty((n, depth))
     ok = np.empty(n, np.bool_)
     r = np.empty(8, np.int64)
     for i in range(n):
@@ -161,7 +161,7 @@ def interpolate(points, grid, bricks, data, node_cells):
                 out[i, k] = acc
                 good = good and np.isfinite(acc)
         ok[i] = good
-    return out, ok
+    return ok
 
 
 @njit(cache=True)

@@ -12,6 +12,7 @@ import numpy as np
 SHIFT = 4
 BRICK = 1 << SHIFT  # grid points along each axis of a brick (>= the 6-point window of a gradient stencil)
 DENSE_TABLE = 1 << 24  # bricks a level may span for a dense lookup table (else sorted searches)
+RESERVE = 64 << 20  # bytes of bricks' data set aside at the first allocation (address space only)
 
 
 class Level:
@@ -65,15 +66,22 @@ class Bricks:
         return self._cells[: self.n + 1]
 
     def _reserve(self, slots):
-        """Room for ``slots`` bricks, the new ones NaN and outside every patch (doubling, so that
-        adding bricks call after call copies the data a bounded number of times)."""
+        """Room for ``slots`` bricks (doubling, so that adding bricks call after call copies the
+        data a bounded number of times). The room past the allocated bricks is left as the system
+        gives it (no pages touched, so none resident until used): :meth:`_allocate` clears each
+        brick it takes to NaN and outside every patch."""
         have = self._data.shape[0]
         if slots <= have:
             return
-        size = max(slots, 2 * have)
-        data = np.full((size,) + self._data.shape[1:], np.nan)
+        # the first time, room for RESERVE bytes of bricks (the level's span at the most): pages
+        # are only resident once bricks are written, and most dumps need no second growth, whose
+        # copy of every brick so far cost more than filling them (20-35 ms an h1 dump at 3 offsets)
+        first = min(int(np.prod(self.extent.astype(float))) + 1, max(2, RESERVE // self._data[0].nbytes))
+        size = max(slots, 2 * have, first if have == 1 else 0)
+        used = self.n + 1  # the all-NaN brick and the allocated ones
+        data = np.empty((size,) + self._data.shape[1:])
         cells = np.zeros((size,) + self._cells.shape[1:], bool)
-        data[:have], cells[:have] = self._data, self._cells
+        data[:used], cells[:used] = self._data[:used], self._cells[:used]
         self._data, self._cells = data, cells
 
     def _lin(self, b):
@@ -193,7 +201,9 @@ class Bricks:
         slot = np.zeros(tuple(shape), np.int64)
         slot[alloc] = self.n + 1 + np.arange(n_new)
         self._reserve(self.n + 1 + n_new)
-        data, cells = self._data, self._cells  # the new bricks' slots hold NaN and False
+        data, cells = self._data, self._cells
+        taken = slice(self.n + 1, self.n + 1 + n_new)
+        data[taken], cells[taken] = np.nan, False  # where no patch reaches, the new bricks hold no data
         for i in used:
             lo, dhi, chi = level.lo[i], level.data_hi[i], level.hi[i]
             window = tuple(slice(a, b + 1) for a, b in zip(plo[i], phi[i]))
@@ -265,17 +275,23 @@ class Bricks:
             SHIFT,
         )
 
-    def interpolate(self, points, grid, node_cells):
+    def interpolate(self, points, grid, node_cells, out=None):
         """Values (n, depth) at ``points`` (n, d) on ``grid`` = (``xlo``, ``dx``, ``offset``), and
         whether each is usable: its cell lies in one of the level's patches and all 2^d corners
-        hold data (:func:`fishbeam.fluid.ibamr._kernels.interpolate`)."""
+        hold data (:func:`fishbeam.fluid.ibamr._kernels.interpolate`). ``out``: an (n, depth)
+        float64 array to write the values into (every row written, usable or not)."""
         from fishbeam.fluid.ibamr import _kernels  # numba: loaded with the first sample, not with the module
 
         data = (self.rows, self.cells.reshape(-1))
         if self.dim == 3:
-            return _kernels.interpolate(points, grid, self._lookup_table(), data, node_cells)
+            out = np.empty((points.shape[0], self.depth)) if out is None else out
+            return out, _kernels.interpolate(points, grid, self._lookup_table(), data, node_cells, out)
         lower, frac, cell = grid_coords(points, grid, node_cells)
-        return _kernels.interpolate_nd(lower, frac, cell, self._lookup_table(), data, node_cells)
+        values, ok = _kernels.interpolate_nd(lower, frac, cell, self._lookup_table(), data, node_cells)
+        if out is None:
+            return values, ok
+        out[...] = values
+        return out, ok
 
     def interpolated_gradient(self, points, grid):
         """Multilinear interpolation (n, depth, d) of the grid gradients (:func:`one_sided_gradient`)

@@ -120,13 +120,17 @@ class Sampler:
                 continue
             done = np.zeros(P, bool)
             for b, x in zip(blocks, block_points):
-                v, ok = bricks.interpolate(x, grid, bool(self.extra))  # NaN wherever a corner has no data
-                if not ok.all():
+                # a block of all the points is written in place; a row whose point this level
+                # cannot give is given by a coarser level later (or named in the error below)
+                in_place = isinstance(b, slice)
+                v, ok = bricks.interpolate(x, grid, bool(self.extra), out=values[b] if in_place else None)
+                if not ok.all():  # NaN wherever a corner has no data
                     if not ok.any():
                         continue
-                    b = np.arange(P)[b][ok] if isinstance(b, slice) else b[ok]
-                    x, v = x[ok], v[ok]
-                values[b] = v
+                    b = np.arange(P)[b][ok] if in_place else b[ok]
+                    x, v, in_place = x[ok], v[ok], False
+                if not in_place:
+                    values[b] = v
                 if gradient:
                     grads[b] = bricks.interpolated_gradient(x, grid)
                 level_of[b] = L
