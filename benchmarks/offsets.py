@@ -10,12 +10,15 @@ own), with the moving control volume on:
    (``ibamr_chunks``) on all its dumps;
 2. the production-size hierarchy h1 of ``benchmarks/fluid_scale.py`` (602 patches, finest cell
    l/250, written here into a temporary folder): the per-dump stage (``dump_terms_at``) on 3
-   dumps, the median over the dumps after the process's first.
+   dumps, the fastest of the dumps after the process's first.
+
+Each setting runs in ``REPEATS`` processes, one offset and three taken in turn, and the fastest
+of each is kept (the machine's speed drifts over minutes).
 
 Printed per case: seconds for one offset, for three in one pass, and for three passes (today's
 cost before), the peak memory of each process, and the ratios. Last line: ``ratio <three
 offsets in one pass over one offset, on h1>``.
-Run: .venv/bin/python benchmarks/offsets.py   (about 3 minutes here)
+Run: .venv/bin/python benchmarks/offsets.py   (about 4 minutes here)
 """
 
 from __future__ import annotations
@@ -36,6 +39,7 @@ from _record import recorded
 ROOT = Path(__file__).resolve().parents[1]
 OFFSETS = (3.0, 2.0, 4.0)
 H1 = (32, 8)  # largest patch (cells per axis), processor files: fluid_scale.py's h1
+REPEATS = 3  # processes per case and number of offsets, taken in turn
 
 
 def _eel(offsets):
@@ -92,7 +96,7 @@ def _h1(folder, offsets):
         with VisItDump.open(path) as d:
             dump_terms_at(d, ki, FrameInterpolator(frame), morph, case, surfaces=surfaces)
         walls.append(time.perf_counter() - w0)
-    return {"seconds": float(np.median(walls[1:])), "first": walls[0], "dumps": len(dumps)}
+    return {"seconds": float(np.min(walls[1:])), "first": walls[0], "dumps": len(dumps)}
 
 
 def _child(case, offsets, folder=""):
@@ -133,9 +137,14 @@ def main():
         write_production_dumps(folder / "h1", 3, *H1)
         print(f"h1: 3 production-size dumps written in {time.time() - t0:.0f} s", flush=True)
         for case in ("eel3d", "h1"):
-            one = min((_child(case, OFFSETS[:1], folder) for _ in range(2)), key=lambda r: r["seconds"])
-            three = min((_child(case, OFFSETS, folder) for _ in range(2)), key=lambda r: r["seconds"])
-            per = "per dump (median after the first)" if case == "h1" else f"for its {one['dumps']} dumps"
+            # one and three offsets in turn, the fastest of each kept: this machine's speed drifts
+            # by up to twice over minutes, and a drift within one pair must not decide the ratio
+            runs = {1: [], 3: []}
+            for _ in range(REPEATS):
+                for k in runs:
+                    runs[k].append(_child(case, OFFSETS[:k], folder))
+            one, three = (min(runs[k], key=lambda r: r["seconds"]) for k in (1, 3))
+            per = "per dump (fastest after the first)" if case == "h1" else f"for its {one['dumps']} dumps"
             ratios[case] = three["seconds"] / one["seconds"]
             print(
                 f"{case}, control volume on, seconds {per}: one offset {one['seconds']:.2f} s "
