@@ -74,8 +74,9 @@ class Bricks:
         if slots <= have:
             return
         # the first time, room for RESERVE bytes of bricks (the level's span at the most): pages
-        # are only resident once bricks are written, and most dumps need no second growth, whose
-        # copy of every brick so far cost more than filling them (20-35 ms an h1 dump at 3 offsets)
+        # are only resident once bricks are written, and an h1 dump needs no second growth (with
+        # the fill of the doubled room, the growths from one brick cost about 10 ms of its 0.6 s
+        # at three offsets)
         first = min(int(np.prod(self.extent.astype(float))) + 1, max(2, RESERVE // self._data[0].nbytes))
         size = max(slots, 2 * have, first if have == 1 else 0)
         used = self.n + 1  # the all-NaN brick and the allocated ones
