@@ -258,6 +258,35 @@ def test_each_brick_is_allocated_once_across_calls():
 
 
 @pytest.mark.parametrize("variable", ["U", "P"])
+def test_the_bricks_room_past_the_allocated_ones_is_never_read(monkeypatch, variable):
+    """The bricks' room past the allocated ones is left as the system gives it: filled here with
+    finite garbage and marked inside a patch at every growth (growing from a room of two bricks,
+    call after call), the answers are still the whole-field algorithm's bit for bit, because each
+    brick is cleared as it is taken."""
+    monkeypatch.setattr(bricks, "RESERVE", 1)  # the first room: two bricks, then doubling
+    grown = []
+    reserve = bricks.Bricks._reserve
+
+    def dirty_reserve(self, slots):
+        reserve(self, slots)
+        self._data[self.n + 1 :] = 7.0
+        self._cells[self.n + 1 :] = True
+        grown.append(self._data.shape[0])
+
+    monkeypatch.setattr(bricks.Bricks, "_reserve", dirty_reserve)
+    d = VisItDump.open(REAL / "visit_dump.00200")
+    info = d.describe()
+    rng = np.random.default_rng(11)
+    lo, hi = np.array(info["domain_lower"]) + 1e-6, np.array(info["domain_upper"]) - 1e-6
+    s, ref = Sampler(d, variable), WholeFieldSampler(d, variable)
+    for part in range(3):  # bricks added over three calls
+        pts = rng.uniform(lo + part / 3 * (hi - lo), lo + (part + 1) / 3 * (hi - lo), (2000, 3))
+        for x, y in zip(s.sample(pts, gradient=True), ref.sample(pts, gradient=True)):
+            np.testing.assert_array_equal(x, y)
+    assert len(set(grown)) > 3  # the room grew several times
+
+
+@pytest.mark.parametrize("variable", ["U", "P"])
 def test_sparse_brick_index_equals_the_dense_one(monkeypatch, variable):
     """Levels too large for a dense table of bricks are searched by sorted ids: the same answers."""
     monkeypatch.setattr(bricks, "DENSE_TABLE", 0)
