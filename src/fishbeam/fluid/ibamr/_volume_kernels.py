@@ -127,7 +127,7 @@ def offset_samples(frames, rates, semi, sr, angles, offset):
     values = np.empty((n_st, S, 12))
     along_d = np.empty((n_st, S))
     along_l = np.empty((n_st, S))
-    cos_a, sin_a = np.empty(K), np.empty(K)  # the same at every station (scalar calls, as before)
+    cos_a, sin_a = np.empty(K), np.empty(K)  # the same at every station
     for k in range(K):
         cos_a[k], sin_a[k] = np.cos(ang[k]), np.sin(ang[k])
     for i in range(n_st):

@@ -44,13 +44,14 @@ class Bricks:
         # a brick's slot (0: the all-NaN brick) and whether it was looked at already (allocated or
         # empty): a dense table where the level spans few enough bricks (64 MB at the most), else
         # sorted linear ids searched
-        dense = int(np.prod(self.extent.astype(float))) <= DENSE_TABLE
-        self.table = np.zeros(int(np.prod(self.extent)), np.int32) if dense else None
-        self.seen = np.zeros(int(np.prod(self.extent)), bool) if dense else None
+        self.span = int(np.prod(self.extent.astype(float)))  # bricks in the level's span (float: no overflow)
+        dense = self.span <= DENSE_TABLE
+        self.table = np.zeros(self.span, np.int32) if dense else None
+        self.seen = np.zeros(self.span, bool) if dense else None
         self.ids = np.empty(0, np.int64)  # sparse: sorted ids of the allocated bricks ...
         self.slots = np.empty(0, np.int64)  # ... and their slots
         self.checked = np.empty(0, np.int64)  # sparse: sorted ids looked at
-        # slots 0 .. n of room for more (slot 0: the all-NaN brick); grown by doubling
+        # slots 0 .. n of room for more (slot 0: the all-NaN brick); grown by doubling (see _reserve)
         self._data = np.full((1,) + (B,) * self.dim + (self.depth,), np.nan)
         self._cells = np.zeros((1,) + (B,) * self.dim, bool)
         self.n = 0
@@ -73,12 +74,12 @@ class Bricks:
         have = self._data.shape[0]
         if slots <= have:
             return
-        # the first time, room for RESERVE bytes of bricks (the level's span at the most): pages
-        # are only resident once bricks are written, and an h1 dump needs no second growth (with
-        # the fill of the doubled room, the growths from one brick cost about 10 ms of its 0.6 s
-        # at three offsets)
-        first = min(int(np.prod(self.extent.astype(float))) + 1, max(2, RESERVE // self._data[0].nbytes))
-        size = max(slots, 2 * have, first if have == 1 else 0)
+        size = max(slots, 2 * have)
+        if have == 1:  # the first time, room for RESERVE bytes of bricks (the level's span at the
+            # most): pages are only resident once bricks are written, and an h1 dump needs no
+            # second growth (growing from one brick and filling the room, with the values' copy
+            # now saved, cost about 10 ms of an h1 dump's 0.6 s at three offsets)
+            size = max(size, min(self.span + 1, RESERVE // self._data[0].nbytes))
         used = self.n + 1  # the all-NaN brick and the allocated ones
         data = np.empty((size,) + self._data.shape[1:])
         cells = np.zeros((size,) + self._cells.shape[1:], bool)

@@ -81,13 +81,10 @@ def _hdf5_read(dataset, out):
 def _byte_places(width, swap):
     """Where byte ``j`` of a stored value goes in the machine's value: its index, or for four-byte
     values its shift in bits (see :func:`fishbeam.fluid.ibamr._shuffle_kernel.unshuffle`)."""
-    index = np.arange(width)[::-1] if swap else np.arange(width)
-    if width != 4:
-        places = index.astype(np.int64)
-        places.flags.writeable = False  # shared by every call (cached)
-        return places
-    significance = index if sys.byteorder == "little" else width - 1 - index
-    places = (8 * significance).astype(np.int64)
+    index = np.arange(width, dtype=np.int64)[::-1] if swap else np.arange(width, dtype=np.int64)
+    if width == 4:
+        index = 8 * (index if sys.byteorder == "little" else width - 1 - index)
+    places = np.ascontiguousarray(index)
     places.flags.writeable = False  # shared by every call (cached)
     return places
 

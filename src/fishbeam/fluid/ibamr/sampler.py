@@ -128,7 +128,8 @@ class Sampler:
                     if not ok.any():
                         continue
                     b = np.arange(P)[b][ok] if in_place else b[ok]
-                    x, v, in_place = x[ok], v[ok], False
+                    x = x[ok]
+                    v = v if in_place else v[ok]
                 if not in_place:
                     values[b] = v
                 if gradient:
